@@ -1,0 +1,24 @@
+// Exact point location in a tetra-tree (DESIGN §1): every leaf whose closed
+// cone holds the point, with the point's location at each level. Exact
+// rationals throughout; child selection reuses the parent's cone coordinates
+// (α ≥ β+γ, ... no new determinant per level).
+#pragma once
+#include <vector>
+
+#include "tetratree/location.h"
+#include "tetratree/mesh.h"
+#include "tetratree/tree.h"
+
+namespace tetratree {
+
+struct LevelLocation {
+  NodeKey node;
+  ConeLocation where;  // location of the point in this node's closed cone
+};
+
+// One path (root first, leaf last) per leaf holding p. A point inside a leaf
+// gets one path; on a face shared by two leaves, two; on a ray or at the apex,
+// every leaf around it. Cost: O(paths · depth) exact operations.
+std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p);
+
+}  // namespace tetratree

@@ -1,0 +1,269 @@
+#include "commands.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "tetratree/error.h"
+#include "tetratree/exact.h"
+#include "tetratree/exact_model.h"
+#include "tetratree/locate.h"
+#include "tetratree/mesh_io.h"
+#include "tetratree/remesh.h"
+#include "tetratree/stats.h"
+#include "tetratree/topology.h"
+#include "tetratree/verify.h"
+
+namespace tetratree::cli {
+
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what) {
+  if (path.empty()) return;
+  const std::string e = lower_ext(path);
+  if (!exts.empty() && std::find(exts.begin(), exts.end(), e) == exts.end()) {
+    std::string list;
+    for (const auto& x : exts) list += (list.empty() ? "" : ", ") + x;
+    throw UsageError(path + ": unsupported " + what + " extension '" + e + "' (expected " + list + ")");
+  }
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw OutputError(path, "directory '" + dir.string() + "' does not exist");
+}
+
+std::size_t count_degenerate(const Mesh& m) {
+  std::size_t n = 0;
+  for (const Tri& t : m.triangles) {
+    const RVec3 a = to_rational(m.points[t[0]]), b = to_rational(m.points[t[1]]), c = to_rational(m.points[t[2]]);
+    const Rational u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n += (u[1] * v[2] == u[2] * v[1] && u[2] * v[0] == u[0] * v[2] && u[0] * v[1] == u[1] * v[0]);
+  }
+  return n;
+}
+
+std::string fmt(const Vec3& p) {
+  std::ostringstream s;
+  s << std::setprecision(17) << p[0] << ", " << p[1] << ", " << p[2];
+  return s.str();
+}
+
+}  // namespace
+
+int run_info(const InfoArgs& a) {
+  const Mesh mesh = read_mesh(a.input);
+  const Topology t = topology(mesh.points, mesh.triangles);
+  const auto box = bounding_box(mesh);
+  TreeOptions bb, cen;
+  cen.apex_mode = ApexMode::centroid;
+  std::cout << "file: " << a.input << "\n"
+            << "vertices: " << t.vertices << " (" << t.used_vertices << " used, " << t.duplicate_vertices << " duplicate)\n"
+            << "faces in file: " << mesh.file_faces << "\n"
+            << "triangles: " << t.triangles << " (" << count_degenerate(mesh) << " of zero area)\n"
+            << "edges: " << t.edges << "\n"
+            << "bounding box: (" << fmt(box[0]) << ") - (" << fmt(box[1]) << ")\n"
+            << "apex (bbox centre): (" << fmt(compute_apex(mesh, bb)) << ")\n"
+            << "apex (centroid): (" << fmt(compute_apex(mesh, cen)) << ")\n";
+  if (a.apex != "bbox" && a.apex != "centroid") std::cout << "apex (given): (" << fmt(parse_point(a.apex)) << ")\n";
+  std::cout << "closed: " << (t.closed() ? "yes" : "no") << " (" << t.boundary_edges << " boundary edges, "
+            << t.boundary_loops << " boundary loops)\n"
+            << "manifold: " << (t.manifold() ? "yes" : "no") << " (" << t.non_manifold_edges << " non-manifold edges, "
+            << t.non_manifold_vertices << " non-manifold vertices)\n"
+            << "consistently oriented: " << (t.oriented() ? "yes" : "no") << "\n"
+            << "components: " << t.components << "\n"
+            << "euler characteristic: " << t.euler << "\n";
+  if (t.genus() >= 0) std::cout << "genus: " << t.genus() << "\n";
+  else std::cout << "genus: undefined (not an oriented manifold)\n";
+  return 0;
+}
+
+int run_locate(const LocateArgs& a) {
+  const Mesh mesh = read_mesh(a.input);
+  const TreeOptions to = tree_options(a.tree);
+  Tree tree = Tree::uniform(to.roots, compute_apex(mesh, to), to.adaptive ? 1 : to.depth);
+  if (to.adaptive) {
+    RemeshOptions ro;
+    ro.tree = to;
+    ro.coordinates = false;
+    tree = remesh(mesh, ro).tree;
+  }
+  std::vector<Vec3> pts;
+  for (const auto& p : a.point_list) pts.push_back(parse_point(p));
+  auto read_stream = [&](std::istream& in, const std::string& name) {
+    std::string line;
+    std::size_t no = 0;
+    while (std::getline(in, line)) {
+      ++no;
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r,") == std::string::npos) continue;
+      try {
+        pts.push_back(parse_point(line));
+      } catch (const UsageError& e) {
+        throw InputError(name, "line " + std::to_string(no) + ": " + e.what());
+      }
+    }
+  };
+  if (!a.points.empty()) {
+    if (std::filesystem::is_directory(a.points)) throw InputError(a.points, "is a directory");
+    std::ifstream in(a.points);
+    if (!in) throw InputError(a.points, "cannot open file");
+    read_stream(in, a.points);
+  } else if (a.point_list.empty()) {
+    read_stream(std::cin, "<stdin>");
+  }
+  std::cout << "tree: " << tree.describe() << "\n";
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto paths = locate(tree, pts[i]);
+    std::cout << "point " << i << " (" << fmt(pts[i]) << "): " << paths.size() << " leaf" << (paths.size() == 1 ? "" : "s")
+              << "\n";
+    for (const auto& path : paths) {
+      std::cout << "  leaf " << key_to_string(path.back().node) << " (key " << path.back().node << "):";
+      for (const auto& l : path) std::cout << " " << key_to_string(l.node) << "=" << to_string(l.where);
+      std::cout << "\n";
+    }
+  }
+  return 0;
+}
+
+int run_remesh(const RemeshArgs& a) {
+  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.exact_out, {}, "exact model");
+  check_output_path(a.stats, {}, "stats");
+  if (a.threads < 1) throw UsageError("--threads must be >= 1");
+  const Mesh mesh = read_mesh(a.input);
+  RemeshOptions o;
+  o.tree = tree_options(a.tree);
+  o.arithmetic = arithmetic_from_name(a.arith);
+  o.epsilon = a.epsilon;
+  o.threads = a.threads;
+  o.coordinates = !a.output.empty() || !a.exact_out.empty();
+  o.exact_coordinates = !a.exact_out.empty();
+  o.progress = progress_reporter("remesh");
+  const RemeshResult r = remesh(mesh, o);
+
+  if (!a.output.empty()) {
+    if (lower_ext(a.output) == ".ply") {
+      FaceProperties fp;
+      fp.node.assign(r.node.begin(), r.node.end());
+      fp.source = r.source;
+      fp.kase = r.kase;
+      std::vector<std::string> comments = tree_comments(r.tree);
+      comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
+      write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+    } else {
+      write_mesh(a.output, r.points, r.triangles);
+    }
+  }
+  if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  if (!a.stats.empty()) {
+    auto j = stats_to_json(r);
+    j["input"] = a.input;
+    write_json(a.stats, j);
+  }
+  const RemeshStats& s = r.stats;
+  std::cout << "remesh: " << s.input_triangles << " triangles / " << s.input_points << " points -> " << s.final_triangles
+            << " triangles / " << s.final_points << " points, " << s.leaves << " leaves (depth " << s.depth << "), "
+            << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << s.seconds_total << " s";
+  if (s.degenerate_input_triangles) std::cout << ", " << s.degenerate_input_triangles << " zero-area input triangles dropped";
+  std::cout << "\n";
+  return 0;
+}
+
+int run_verify(const VerifyArgs& a) {
+  const Mesh input = read_mesh(a.input);
+  VerifyReport rep;
+  if (lower_ext(a.model) == ".ply") {
+    const PlyModel ply = read_ply_model(a.model);
+    const Tree tree = tree_from_comments(a.model, ply.comments);
+    if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
+      throw InputError(a.model, "the PLY has no per-face node and source properties");
+    std::vector<RVec3> pts;
+    pts.reserve(ply.points.size());
+    for (const Vec3& p : ply.points) pts.push_back(to_rational(p));
+    std::vector<NodeKey> node(ply.faces.node.begin(), ply.faces.node.end());
+    ModelView v{&pts, &ply.triangles, &node, &ply.faces.source, ply.faces.kase.empty() ? nullptr : &ply.faces.kase};
+    rep = verify_model(v, tree, input, true);
+  } else {
+    const ExactModel m = read_exact_model(a.model);
+    if (m.input_points != input.points.size())
+      throw InputError(a.model, "made from a mesh with " + std::to_string(m.input_points) + " points, but " + a.input +
+                                    " has " + std::to_string(input.points.size()));
+    ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
+    rep = verify_model(v, m.tree(), input, false);
+  }
+  std::cout << rep.text();
+  return rep.ok() ? 0 : 1;
+}
+
+namespace {
+std::vector<int> parse_depths(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream s(text);
+  for (std::string part; std::getline(s, part, ',');) {
+    const auto dash = part.find('-');
+    try {
+      std::size_t used = 0;
+      if (dash == std::string::npos) {
+        out.push_back(std::stoi(part, &used));
+        if (used != part.size()) throw std::invalid_argument("x");
+      } else {
+        const int lo = std::stoi(part.substr(0, dash)), hi = std::stoi(part.substr(dash + 1));
+        for (int d = lo; d <= hi; ++d) out.push_back(d);
+      }
+    } catch (const std::exception&) {
+      throw UsageError("bad --depths '" + text + "' (expected e.g. 1-4 or 1,3,5)");
+    }
+  }
+  for (int d : out)
+    if (d < 1 || d > kMaxDepth) throw UsageError("depth " + std::to_string(d) + " out of range 1.." + std::to_string(kMaxDepth));
+  if (out.empty()) throw UsageError("no depth given");
+  return out;
+}
+}  // namespace
+
+int run_table(const TableArgs& a) {
+  const std::vector<int> depths = parse_depths(a.depths);
+  if (a.format != "markdown" && a.format != "csv" && a.format != "json")
+    throw UsageError("--format must be markdown, csv or json");
+  check_output_path(a.output, {}, "table");
+  const Mesh mesh = read_mesh(a.input);
+  std::vector<TableRow> rows;
+  for (int d : depths) {
+    RemeshOptions o;
+    TreeArgs t = a.tree;
+    t.depth = d;
+    o.tree = tree_options(t);
+    o.arithmetic = arithmetic_from_name(a.arith);
+    o.coordinates = false;
+    const RemeshResult r = remesh(mesh, o);
+    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  }
+  const std::string name = std::filesystem::path(a.input).filename().string();
+  std::string text;
+  if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
+  else if (a.format == "csv") text = table_csv(name, rows);
+  else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
+  if (a.output.empty()) {
+    std::cout << text;
+  } else {
+    AtomicFile f(a.output);
+    {
+      std::ofstream out(f.temp_path());
+      out << text;
+      if (!out) throw OutputError(a.output, "write failed");
+    }
+    f.commit();
+  }
+  return 0;
+}
+
+}  // namespace tetratree::cli

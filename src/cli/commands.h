@@ -1,0 +1,53 @@
+// The subcommands of the CLI: each takes its parsed arguments and returns the
+// exit status; library errors propagate to main().
+#pragma once
+#include <string>
+#include <vector>
+
+#include "tetratree/mesh.h"
+#include "tetratree/tree.h"
+
+namespace tetratree::cli {
+
+struct TreeArgs {
+  int depth = 1;
+  std::string roots = "cube";
+  std::string apex = "bbox";
+  int adaptive_max = 0;
+  int max_depth = 6;
+};
+
+struct InfoArgs {
+  std::string input, apex = "bbox";
+};
+struct LocateArgs {
+  std::string input, points;
+  std::vector<std::string> point_list;
+  TreeArgs tree;
+};
+struct RemeshArgs {
+  std::string input, output, stats, exact_out, arith = "filtered";
+  double epsilon = 0;
+  int threads = 1;
+  bool ascii = false, cross_check = false;
+  TreeArgs tree;
+};
+struct VerifyArgs {
+  std::string model, input;
+};
+struct TableArgs {
+  std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
+  TreeArgs tree;
+};
+
+Vec3 parse_point(const std::string& text);
+TreeOptions tree_options(const TreeArgs& a);
+std::function<void(double)> progress_reporter(const std::string& what);
+
+int run_info(const InfoArgs& a);
+int run_locate(const LocateArgs& a);
+int run_remesh(const RemeshArgs& a);
+int run_verify(const VerifyArgs& a);
+int run_table(const TableArgs& a);
+
+}  // namespace tetratree::cli

@@ -1,0 +1,151 @@
+// The tetratree command line: subcommands over the library. Every library
+// error becomes one line "tetratree: FILE: problem" on stderr and exit status
+// 1; bad usage exits with status 2 (CLI11's convention kept).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "tetratree/error.h"
+
+namespace tetratree::cli {
+
+Vec3 parse_point(const std::string& text) {
+  std::string t = text;
+  for (char& c : t)
+    if (c == ',') c = ' ';
+  std::istringstream s(t);
+  Vec3 p;
+  if (!(s >> p[0] >> p[1] >> p[2])) throw UsageError("bad point '" + text + "' (expected x,y,z)");
+  std::string rest;
+  if (s >> rest) throw UsageError("bad point '" + text + "' (expected x,y,z)");
+  for (double x : p)
+    if (!std::isfinite(x)) throw UsageError("point '" + text + "' is not finite");
+  return p;
+}
+
+void add_tree_options(CLI::App* app, TreeArgs& a) {
+  app->add_option("--depth,-d", a.depth, "uniform TT depth (1 = the roots are the leaves)")->capture_default_str();
+  app->add_option("--roots", a.roots, "root cones: cube (24) or octahedron (8)")->capture_default_str();
+  app->add_option("--apex", a.apex, "apex: bbox (centre of the bounding box), centroid, or x,y,z")->capture_default_str();
+  app->add_option("--adaptive", a.adaptive_max,
+                  "adaptive tree: subdivide a node while it holds more than N triangles (0 = uniform)");
+  app->add_option("--max-depth", a.max_depth, "adaptive tree: maximum depth")->capture_default_str();
+}
+
+TreeOptions tree_options(const TreeArgs& a) {
+  TreeOptions o;
+  o.roots = root_kind_from_name(a.roots);
+  if (a.apex == "bbox") {
+    o.apex_mode = ApexMode::bbox_centre;
+  } else if (a.apex == "centroid") {
+    o.apex_mode = ApexMode::centroid;
+  } else {
+    o.apex_mode = ApexMode::point;
+    o.apex_point = parse_point(a.apex);
+  }
+  o.depth = a.depth;
+  if (a.adaptive_max > 0) {
+    o.adaptive = true;
+    o.max_triangles = static_cast<std::size_t>(a.adaptive_max);
+    o.max_depth = a.max_depth;
+  }
+  if (!o.adaptive && (o.depth < 1 || o.depth > kMaxDepth))
+    throw UsageError("--depth must be in 1.." + std::to_string(kMaxDepth));
+  if (o.adaptive && (o.max_depth < 1 || o.max_depth > kMaxDepth))
+    throw UsageError("--max-depth must be in 1.." + std::to_string(kMaxDepth));
+  return o;
+}
+
+// Shows progress on a terminal once a run has lasted two seconds.
+std::function<void(double)> progress_reporter(const std::string& what) {
+  if (!::isatty(2)) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [start, what](double f) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (s < 2.0) return;
+    std::cerr << "\r" << what << ": " << static_cast<int>(100 * f) << "% (" << std::fixed << std::setprecision(1) << s
+              << " s)" << (f >= 1.0 ? "\n" : "") << std::flush;
+  };
+}
+
+}  // namespace tetratree::cli
+
+int main(int argc, char** argv) {
+  using namespace tetratree;
+  using namespace tetratree::cli;
+  CLI::App app{"tetratree: exact hierarchical geometric models of triangle meshes (tetra-trees + exact remeshing)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tetratree 0.1.0");
+
+  InfoArgs info;
+  auto* c_info = app.add_subcommand("info", "print a mesh's counts, bounding box, apex, closedness, manifoldness, genus");
+  c_info->add_option("input", info.input, "mesh (OFF, OBJ, PLY, STL)")->required();
+  c_info->add_option("--apex", info.apex, "apex to report: bbox, centroid or x,y,z")->capture_default_str();
+
+  LocateArgs loc;
+  auto* c_loc = app.add_subcommand("locate", "locate points exactly in the tetra-tree of a mesh");
+  c_loc->add_option("input", loc.input, "mesh whose tree is used (its apex)")->required();
+  c_loc->add_option("--points", loc.points, "file of points, one 'x y z' per line (default: standard input)");
+  c_loc->add_option("--point,-p", loc.point_list, "a point x,y,z (repeatable)");
+  add_tree_options(c_loc, loc.tree);
+
+  RemeshArgs rm;
+  auto* c_rm = app.add_subcommand("remesh", "make the exact model of a mesh: split every triangle at the leaf cones");
+  c_rm->add_option("input", rm.input, "mesh (OFF, OBJ, PLY, STL)")->required();
+  c_rm->add_option("-o,--output", rm.output, "output mesh: .ply (with per-face node, source, case), .off or .obj");
+  c_rm->add_option("--stats", rm.stats, "write statistics as JSON");
+  c_rm->add_option("--exact-out", rm.exact_out, "write the exact model (rational coordinates, .ttx)");
+  c_rm->add_option("--arith", rm.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
+  c_rm->add_option("--epsilon", rm.epsilon, "fast path: relative zero tolerance")->capture_default_str();
+  c_rm->add_option("--threads,-j", rm.threads, "worker threads (output identical for any count)")->capture_default_str();
+  c_rm->add_flag("--ascii", rm.ascii, "write the PLY in ASCII");
+  add_tree_options(c_rm, rm.tree);
+
+  VerifyArgs vf;
+  auto* c_vf = app.add_subcommand("verify", "prove the exact-model properties of a model with exact arithmetic");
+  c_vf->add_option("model", vf.model, "model: an exact output (.ttx) or a tetratree PLY")->required();
+  c_vf->add_option("--input", vf.input, "the input mesh the model was made from")->required();
+
+  TableArgs tb;
+  auto* c_tb = app.add_subcommand("table", "the paper's Figure 4 table: counts and case distribution per depth");
+  c_tb->add_option("input", tb.input, "mesh")->required();
+  c_tb->add_option("--depths", tb.depths, "depths, e.g. 1-4 or 1,3,5")->capture_default_str();
+  c_tb->add_option("--format", tb.format, "markdown, csv or json")->capture_default_str();
+  c_tb->add_option("-o,--output", tb.output, "write to a file instead of standard output");
+  c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
+  c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
+  c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (c_info->parsed()) return run_info(info);
+    if (c_loc->parsed()) return run_locate(loc);
+    if (c_rm->parsed()) return run_remesh(rm);
+    if (c_vf->parsed()) return run_verify(vf);
+    if (c_tb->parsed()) return run_table(tb);
+  } catch (const UsageError& e) {
+    std::cerr << "tetratree: " << e.what() << "\n";
+    return 2;
+  } catch (const Error& e) {
+    std::cerr << "tetratree: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "tetratree: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "tetratree: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

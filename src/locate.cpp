@@ -1,0 +1,39 @@
+#include "tetratree/locate.h"
+
+#include <functional>
+
+#include "tetratree/cone_coords.h"
+#include "tetratree/exact.h"
+
+namespace tetratree {
+
+std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p) {
+  const RVec3 pr = to_rational(p), o = to_rational(tree.apex());
+  const RVec3 q{pr[0] - o[0], pr[1] - o[1], pr[2] - o[2]};
+  std::vector<std::vector<LevelLocation>> out;
+  std::vector<LevelLocation> path;
+  auto signs = [](const Coords<Rational>& c) {
+    return std::array<int, 3>{CGAL::sign(c[0]), CGAL::sign(c[1]), CGAL::sign(c[2])};
+  };
+  std::function<void(NodeKey, const Coords<Rational>&)> walk = [&](NodeKey key, const Coords<Rational>& c) {
+    path.push_back({key, location_from_signs(signs(c))});
+    if (tree.is_leaf(key)) {
+      out.push_back(path);
+    } else {
+      const auto s = split_values(c);
+      for (int i = 0; i < 3; ++i)
+        if (CGAL::sign(s[i]) >= 0) walk(child_key(key, i), child_coords(c, i));
+      if (CGAL::sign(s[0]) <= 0 && CGAL::sign(s[1]) <= 0 && CGAL::sign(s[2]) <= 0)
+        walk(child_key(key, 3), child_coords(c, 3));
+    }
+    path.pop_back();
+  };
+  const auto& roots = root_cones(tree.roots());
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    const Coords<Rational> c = cone_coords<Rational>(roots[r], q);
+    if (location_from_signs(signs(c)).where != Location::outside) walk(root_key(static_cast<int>(r)), c);
+  }
+  return out;
+}
+
+}  // namespace tetratree

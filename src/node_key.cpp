@@ -1,0 +1,83 @@
+#include "tetratree/node_key.h"
+
+#include <sstream>
+
+#include "tetratree/error.h"
+
+namespace tetratree {
+
+namespace {
+int bit_width(std::uint64_t x) {
+  int n = 0;
+  while (x) {
+    ++n;
+    x >>= 1;
+  }
+  return n;
+}
+}  // namespace
+
+bool is_valid_key(NodeKey key) {
+  const int w = bit_width(key);
+  return w >= 6 && (w - 6) % 2 == 0 && (w - 6) / 2 + 1 <= kMaxDepth;
+}
+
+NodeKey root_key(int root) {
+  if (root < 0 || root >= 32) throw UsageError("root index out of range");
+  return 32u + static_cast<NodeKey>(root);
+}
+
+NodeKey child_key(NodeKey parent, int child) {
+  if (child < 0 || child > 3) throw UsageError("child index out of range");
+  if (key_depth(parent) >= kMaxDepth) throw UsageError("tree deeper than the maximum depth");
+  return parent * 4 + static_cast<NodeKey>(child);
+}
+
+int key_depth(NodeKey key) {
+  if (!is_valid_key(key)) throw UsageError("invalid node key " + std::to_string(key));
+  return (bit_width(key) - 6) / 2 + 1;
+}
+
+NodeKey parent_key(NodeKey key) {
+  if (key_depth(key) <= 1) throw UsageError("a root has no parent");
+  return key >> 2;
+}
+
+int key_root(NodeKey key) {
+  const int d = key_depth(key);
+  return static_cast<int>((key >> (2 * (d - 1))) - 32);
+}
+
+std::vector<int> key_path(NodeKey key) {
+  const int d = key_depth(key);
+  std::vector<int> path(d - 1);
+  for (int i = d - 2; i >= 0; --i) {
+    path[i] = static_cast<int>(key & 3u);
+    key >>= 2;
+  }
+  return path;
+}
+
+std::string key_to_string(NodeKey key) {
+  std::ostringstream s;
+  s << 'r' << key_root(key);
+  for (int c : key_path(key)) s << '.' << c;
+  return s.str();
+}
+
+NodeKey key_from_string(const std::string& text) {
+  if (text.size() < 2 || text[0] != 'r') throw UsageError("bad node key '" + text + "'");
+  std::istringstream s(text.substr(1));
+  int root = -1;
+  if (!(s >> root) || root < 0 || root >= 32) throw UsageError("bad node key '" + text + "'");
+  NodeKey k = root_key(root);
+  char dot;
+  while (s >> dot) {
+    int c = -1;
+    if (dot != '.' || !(s >> c) || c < 0 || c > 3) throw UsageError("bad node key '" + text + "'");
+    k = child_key(k, c);
+  }
+  return k;
+}
+
+}  // namespace tetratree

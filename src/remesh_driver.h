@@ -1,0 +1,361 @@
+// Runs the engine over a mesh for one arithmetic path: adaptive tree
+// construction, parallel split by triangle ranges, a deterministic merge
+// (vertex numbers by first appearance, whatever the thread count), the
+// T-junction pass for non-uniform trees, triangulation of the pieces, and
+// output coordinates. Instantiated once per path (src/remesh_<path>.cpp).
+#pragma once
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "remesh_engine.h"
+#include "tetratree/exact.h"
+
+namespace tetratree::detail {
+
+template <class Path>
+class Driver {
+ public:
+  using MakePath = std::function<Path()>;
+
+  Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
+
+  RemeshResult run() {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    RemeshResult res;
+    const Vec3 apex = compute_apex(mesh_, o_.tree);
+    if (o_.tree.adaptive) {
+      if (o_.tree.max_depth < 1 || o_.tree.max_depth > kMaxDepth)
+        throw UsageError("max depth must be in 1.." + std::to_string(kMaxDepth));
+      res.tree = build_adaptive(apex);
+    } else {
+      res.tree = Tree::uniform(o_.tree.roots, apex, o_.tree.depth);
+    }
+    const Tree& tree = res.tree;
+    ConeCache cache(tree.roots(), std::min(tree.max_depth(), 6));
+
+    // Split, in parallel over triangle ranges.
+    const std::size_t nt = mesh_.triangles.size();
+    const int threads = std::max(1, o_.threads);
+    const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(threads) * 16) + 1);
+    const std::size_t n_chunks = (nt + chunk_size - 1) / chunk_size;
+    std::vector<Chunk<Path>> chunks(n_chunks);
+    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<std::uint64_t> evals{0}, fallbacks{0};
+    std::mutex progress_mutex;
+    auto worker = [&]() {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, tree, path, cache);
+      for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
+        const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
+        for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), chunks[c]);
+        const std::size_t d = ++done;
+        if (o_.progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          o_.progress(static_cast<double>(d) / static_cast<double>(n_chunks));
+        }
+      }
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    };
+    run_threads(threads, worker);
+    const auto t1 = clock::now();
+
+    // Merge in chunk order: vertex numbers by first appearance.
+    const std::uint32_t n_in = static_cast<std::uint32_t>(mesh_.points.size());
+    std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> global;
+    std::vector<V<Path>> fresh;
+    std::vector<PieceRef> pieces;
+    std::vector<std::uint32_t> refs;
+    RemeshStats& st = res.stats;
+    for (auto& ch : chunks) {
+      std::vector<std::uint32_t> local(ch.fresh.size());
+      for (std::size_t i = 0; i < ch.fresh.size(); ++i) {
+        auto key = make_key(ch.fresh[i]);
+        auto it = global.find(key);
+        if (it == global.end()) {
+          it = global.emplace(std::move(key), n_in + static_cast<std::uint32_t>(fresh.size())).first;
+          fresh.push_back(ch.fresh[i]);
+        }
+        local[i] = it->second;
+      }
+      for (PieceRef p : ch.pieces) {
+        const std::uint32_t first = static_cast<std::uint32_t>(refs.size());
+        for (std::uint32_t k = 0; k < p.count; ++k) {
+          const std::uint32_t r = ch.refs[p.first + k];
+          refs.push_back(r < n_in ? r : local[r - n_in]);
+        }
+        p.first = first;
+        pieces.push_back(p);
+      }
+      for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
+      st.degenerate_input_triangles += ch.degenerate;
+      ch = Chunk<Path>();
+    }
+
+    // Coordinates (exact ones are needed by the T-junction pass too).
+    Path coord_path = make_();
+    const bool need_exact = (o_.coordinates && o_.exact_coordinates) || !tree.is_uniform();
+    std::vector<RVec3> exact_new;
+    if (need_exact) {
+      exact_new.resize(fresh.size());
+      parallel_for(threads, fresh.size(), [&](std::size_t i) { exact_new[i] = coord_path.exact_offset(fresh[i].p); });
+    }
+    if (!tree.is_uniform()) insert_t_junction_vertices(tree, n_in, fresh, exact_new, pieces, refs);
+
+    // Triangulate each piece: k − 2 triangles.
+    const auto t2 = clock::now();
+    const RVec3 apex_q = to_rational(apex);
+    auto exact_point = [&](std::uint32_t id) -> RVec3 {
+      if (id < n_in) return to_rational(mesh_.points[id]);
+      const RVec3& q = exact_new[id - n_in];
+      return {q[0] + apex_q[0], q[1] + apex_q[1], q[2] + apex_q[2]};
+    };
+    for (const PieceRef& p : pieces) {
+      const std::uint32_t* v = refs.data() + p.first;
+      const std::size_t before = res.triangles.size();
+      if (p.count == 3 || tree.is_uniform()) {
+        for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles.push_back({v[0], v[k], v[k + 1]});
+      } else {
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), exact_point, res.triangles);
+      }
+      for (std::size_t k = before; k < res.triangles.size(); ++k) {
+        res.node.push_back(p.leaf);
+        res.source.push_back(p.tri);
+        res.kase.push_back(static_cast<std::int32_t>(p.code));
+      }
+    }
+    res.input_points = n_in;
+    res.support.reserve(fresh.size());
+    for (const auto& x : fresh)
+      res.support.push_back({x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b});
+
+    if (o_.coordinates) {
+      res.points = mesh_.points;
+      res.points.resize(n_in + fresh.size());
+      parallel_for(threads, fresh.size(), [&](std::size_t i) { res.points[n_in + i] = coord_path.double_point(fresh[i].p); });
+      if (o_.exact_coordinates) {
+        res.exact_points.resize(n_in + fresh.size());
+        for (std::uint32_t i = 0; i < n_in; ++i) res.exact_points[i] = to_rational(mesh_.points[i]);
+        for (std::size_t i = 0; i < fresh.size(); ++i) res.exact_points[n_in + i] = exact_point(n_in + static_cast<std::uint32_t>(i));
+      }
+    }
+    const auto t3 = clock::now();
+
+    st.arithmetic = o_.arithmetic;
+    st.threads = threads;
+    st.input_triangles = nt;
+    st.input_points = n_in;
+    st.final_triangles = res.triangles.size();
+    st.final_points = n_in + fresh.size();
+    st.nodes = tree.node_count();
+    st.leaves = tree.leaf_count();
+    st.depth = tree.max_depth();
+    st.pieces = pieces.size();
+    st.sign_evaluations = evals;
+    st.exact_fallbacks = fallbacks;
+    st.seconds_split = std::chrono::duration<double>(t1 - t0).count();
+    st.seconds_assemble = std::chrono::duration<double>(t2 - t1).count();
+    st.seconds_coordinates = std::chrono::duration<double>(t3 - t2).count();
+    st.seconds_total = std::chrono::duration<double>(t3 - t0).count();
+    return res;
+  }
+
+ private:
+  static typename Path::Key make_key(const V<Path>& x) { return Path::key(x); }
+
+  template <class F>
+  static void run_threads(int threads, F&& f) {
+    if (threads <= 1) {
+      f();
+      return;
+    }
+    std::vector<std::thread> pool;
+    std::exception_ptr error;
+    std::mutex m;
+    for (int i = 0; i < threads; ++i)
+      pool.emplace_back([&]() {
+        try {
+          f();
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(m);
+          if (!error) error = std::current_exception();
+        }
+      });
+    for (auto& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+  }
+
+  template <class F>
+  static void parallel_for(int threads, std::size_t n, F&& f) {
+    std::atomic<std::size_t> next{0};
+    run_threads(threads, [&]() {
+      for (std::size_t i; (i = next.fetch_add(1)) < n;) f(i);
+    });
+  }
+
+  // Adaptive tree (DESIGN §1): subdivide a node while more than
+  // max_triangles input triangles have a positive-area piece in it and its
+  // depth is below max_depth.
+  Tree build_adaptive(const Vec3& apex) {
+    const RootKind roots = o_.tree.roots;
+    std::unordered_set<NodeKey> internal;
+    Tree probe = Tree::uniform(roots, apex, kMaxDepth);
+    ConeCache cache(roots, 1);
+    typename Path::Rounding guard;
+    (void)guard;
+    Path path = make_();
+    Engine<Path> engine(mesh_, probe, path, cache);
+    std::vector<std::uint32_t> all(mesh_.triangles.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+    std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
+        [&](NodeKey key, const std::vector<std::uint32_t>& list) {
+          std::vector<std::uint32_t> here;
+          for (std::uint32_t t : list)
+            if (engine.has_piece(t, key)) here.push_back(t);
+          if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
+          internal.insert(key);
+          for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
+        };
+    for (std::size_t r = 0; r < root_cones(roots).size(); ++r) visit(root_key(static_cast<int>(r)), all);
+    return Tree::from_internal(roots, apex, std::move(internal));
+  }
+
+  // Non-uniform trees: a large leaf's piece gets the vertices that smaller
+  // neighbours put on its boundary (their rays), so that no T-junction
+  // remains. Exact coordinates decide which side a vertex lies on.
+  void insert_t_junction_vertices(const Tree& tree, std::uint32_t n_in, const std::vector<V<Path>>& fresh,
+                                  const std::vector<RVec3>& q, std::vector<PieceRef>& pieces,
+                                  std::vector<std::uint32_t>& refs) {
+    // New vertices on each input edge, from every triangle.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> on_edge;
+    for (std::size_t i = 0; i < fresh.size(); ++i)
+      if (fresh[i].sup.kind == Support::edge)
+        on_edge[{fresh[i].sup.a, fresh[i].sup.b}].push_back(n_in + static_cast<std::uint32_t>(i));
+    std::vector<PieceRef> out_pieces;
+    std::vector<std::uint32_t> out_refs;
+    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
+    auto off = [&](std::uint32_t id) -> RVec3 {
+      if (id < n_in) {
+        const Vec3& p = mesh_.points[id];
+        const Vec3& o = tree.apex();
+        return {Rational(p[0]) - Rational(o[0]), Rational(p[1]) - Rational(o[1]), Rational(p[2]) - Rational(o[2])};
+      }
+      return q[id - n_in];
+    };
+    for (std::size_t i = 0; i < pieces.size();) {
+      std::size_t j = i;
+      while (j < pieces.size() && pieces[j].tri == pieces[i].tri) ++j;
+      // Candidates: every new vertex of this triangle's pieces and edges.
+      std::vector<std::uint32_t> cand;
+      for (std::size_t k = i; k < j; ++k)
+        for (std::uint32_t m = 0; m < pieces[k].count; ++m)
+          if (refs[pieces[k].first + m] >= n_in) cand.push_back(refs[pieces[k].first + m]);
+      const Tri& T = mesh_.triangles[pieces[i].tri];
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
+        auto it = on_edge.find({a, b});
+        if (it != on_edge.end()) cand.insert(cand.end(), it->second.begin(), it->second.end());
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+      std::vector<RVec3> cq;
+      for (std::uint32_t c : cand) cq.push_back(off(c));
+      for (std::size_t k = i; k < j; ++k) {
+        const PieceRef& p = pieces[k];
+        std::vector<std::uint32_t> poly(refs.begin() + p.first, refs.begin() + p.first + p.count);
+        const Cone L = tree.cone(p.leaf);
+        std::vector<std::vector<std::pair<Rational, std::uint32_t>>> extra(poly.size());
+        bool any = false;
+        std::vector<RVec3> pq;
+        for (std::uint32_t id : poly) pq.push_back(off(id));
+        for (std::size_t c = 0; c < cand.size(); ++c) {
+          if (std::find(poly.begin(), poly.end(), cand[c]) != poly.end()) continue;
+          bool inside = true;
+          for (int f = 0; f < 3 && inside; ++f) inside = dot(cq[c], L.plane[f]) >= 0;
+          if (!inside) continue;
+          for (std::size_t s = 0; s < poly.size(); ++s) {
+            const RVec3 &a = pq[s], &b = pq[(s + 1) % poly.size()];
+            const RVec3 ab = sub(b, a), ax = sub(cq[c], a), xb = sub(b, cq[c]);
+            const RVec3 cr = cross(ab, ax);
+            if (!(cr == zero)) continue;
+            if (dot(ax, xb) <= 0) continue;
+            extra[s].push_back({dot(ax, ab), cand[c]});
+            any = true;
+            break;
+          }
+        }
+        PieceRef np = p;
+        np.first = static_cast<std::uint32_t>(out_refs.size());
+        for (std::size_t s = 0; s < poly.size(); ++s) {
+          out_refs.push_back(poly[s]);
+          if (any) {
+            std::sort(extra[s].begin(), extra[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+            for (const auto& e : extra[s]) out_refs.push_back(e.second);
+          }
+        }
+        np.count = static_cast<std::uint32_t>(out_refs.size()) - np.first;
+        out_pieces.push_back(np);
+      }
+      i = j;
+    }
+    pieces.swap(out_pieces);
+    refs.swap(out_refs);
+  }
+
+  // Ear clipping of a convex polygon whose boundary may carry flat vertices:
+  // an ear is a strict corner; with only three corners left, one next to a
+  // flat vertex. Gives k − 2 non-degenerate triangles, T's orientation kept.
+  template <class GetPoint>
+  static void triangulate_with_flats(std::vector<std::uint32_t> poly, GetPoint&& at, std::vector<Tri>& out) {
+    std::vector<RVec3> pts;
+    for (std::uint32_t id : poly) pts.push_back(at(id));
+    std::vector<std::size_t> idx(poly.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
+    auto corner = [&](std::size_t k) {
+      const std::size_t n = idx.size();
+      const RVec3& a = pts[idx[(k + n - 1) % n]];
+      const RVec3& b = pts[idx[k]];
+      const RVec3& c = pts[idx[(k + 1) % n]];
+      return !(cross(sub(b, a), sub(c, b)) == zero);
+    };
+    while (idx.size() > 3) {
+      const std::size_t n = idx.size();
+      std::vector<bool> is_corner(n);
+      int corners = 0;
+      for (std::size_t k = 0; k < n; ++k) corners += (is_corner[k] = corner(k));
+      std::size_t pick = n;
+      for (std::size_t k = 0; k < n && pick == n; ++k) {
+        if (!is_corner[k]) continue;
+        if (corners >= 4 || !is_corner[(k + n - 1) % n] || !is_corner[(k + 1) % n]) pick = k;
+      }
+      TETRATREE_CHECK(pick < n, "no ear in a piece polygon");
+      out.push_back({poly[idx[(pick + n - 1) % n]], poly[idx[pick]], poly[idx[(pick + 1) % n]]});
+      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(pick));
+    }
+    out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
+  }
+
+  static RVec3 sub(const RVec3& a, const RVec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+  static RVec3 cross(const RVec3& a, const RVec3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  }
+  static Rational dot(const RVec3& a, const RVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+  static Rational dot(const RVec3& a, const IVec3& g) {
+    return a[0] * Rational(static_cast<double>(g[0])) + a[1] * Rational(static_cast<double>(g[1])) +
+           a[2] * Rational(static_cast<double>(g[2]));
+  }
+
+  const Mesh& mesh_;
+  const RemeshOptions& o_;
+  MakePath make_;
+};
+
+}  // namespace tetratree::detail

@@ -1,0 +1,29 @@
+// Helpers shared by the test files: where the meshes are, scratch files, and
+// running the CLI as a user would.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace tetratree::test {
+
+// Directory of the repository's own meshes (data/meshes).
+std::string repo_mesh_dir();
+// Directory of ../shared/meshes (env TETRATREE_SHARED_MESHES overrides); "" if absent.
+std::string shared_mesh_dir();
+// Every *.off of shared_mesh_dir() (or of repo_mesh_dir() when shared is absent), sorted.
+std::vector<std::string> all_test_meshes();
+// A fresh scratch directory for one test (removed at exit of the process is not
+// guaranteed; it lives under the build's temp dir).
+std::string scratch_dir(const std::string& name);
+// Writes `text` to scratch file `name` and returns its path.
+std::string write_scratch(const std::string& name, const std::string& text);
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+// Runs the tetratree CLI with the given arguments (no shell quoting issues:
+// each argument is quoted), capturing stdout and stderr.
+RunResult run_cli(const std::vector<std::string>& args);
+
+}  // namespace tetratree::test
