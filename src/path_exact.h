@@ -15,6 +15,7 @@ class ExactPath {
   struct Point {
     RVec3 q;  // P − O exactly
   };
+  static constexpr bool kApproximate = false;  // signs may be inconsistent
   using Rounding = NoRounding;
   struct Key {
     Support sup;

@@ -22,6 +22,7 @@ class FastPath {
     // computing it, and so does this path.
     std::array<IVec3, 2> on{};
   };
+  static constexpr bool kApproximate = true;  // signs may be inconsistent
   using Rounding = NoRounding;
   struct Key {
     Support sup;

@@ -40,6 +40,7 @@ class FilteredPath {
     IVec3 kdir{0, 0, 0};         // plane key: canonical normal; line key: canonical direction
     IBox box;                    // encloses P − O
   };
+  static constexpr bool kApproximate = false;  // signs may be inconsistent
   using Rounding = CGAL::Protect_FPU_rounding<true>;
   struct Key {
     Support sup;

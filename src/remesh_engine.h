@@ -326,18 +326,29 @@ class Engine {
       out = Poly<Path>();
       out.touch = true;
       out.lost = in.lost;
-      for (int i = 0; i < in.n; ++i)
-        if (s[i] == 0) out.push(in.v[i], in.e[i]);
-      if (out.n == 0) return ClipResult::empty;
+      // Start at a zero vertex whose successor is zero too (if any), so that
+      // out.e[0] is the support of the touching segment.
+      int first = -1;
+      for (int i = 0; i < in.n && first < 0; ++i)
+        if (s[i] == 0 && s[(i + 1) % in.n] == 0 && in.n > 1) first = i;
+      for (int i = 0; i < in.n && first < 0; ++i)
+        if (s[i] == 0) first = i;
+      if (first < 0) return ClipResult::empty;
+      for (int k = 0; k < in.n; ++k) {
+        const int i = (first + k) % in.n;
+        if (s[i] == 0) out.push(in.v[i], in.touch ? in.e[0] : in.e[first]);
+      }
+      TETRATREE_CHECK(out.n <= 2 || Path::kApproximate, "a convex polygon touches a plane in more than two vertices");
       return ClipResult::touch;
     }
     out = Poly<Path>();
     out.lost = in.lost;
     out.touch = in.touch;
     if (in.touch) {
-      // A point or a segment: keep its part on the positive side.
+      // A point or a segment: keep its part on the positive side. Every
+      // vertex of a touching segment carries the segment's support e[0].
       for (int i = 0; i < in.n; ++i)
-        if (s[i] >= 0) out.push(in.v[i], in.e[i]);
+        if (s[i] >= 0) out.push(in.v[i], in.e[0]);
       if (in.n == 2 && s[0] * s[1] < 0) {
         V<Path> x = make_cut(in.v[0], in.v[1], s[0], s[1], test, ctx, in.e[0]);
         out.push(x, in.e[0]);

@@ -79,3 +79,47 @@ RunResult run_cli(const std::vector<std::string>& args) {
 }
 
 }  // namespace tetratree::test
+
+namespace tetratree::test {
+
+VerifyReport verify_result(const RemeshResult& r, const Mesh& input) {
+  ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
+  return verify_model(v, r.tree, input, false);
+}
+
+Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles) {
+  Mesh m;
+  m.points = std::move(points);
+  m.triangles = std::move(triangles);
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) m.source_face.push_back(static_cast<std::uint32_t>(i));
+  m.file_faces = m.triangles.size();
+  return m;
+}
+
+RemeshResult run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base) {
+  RemeshOptions o;
+  o.tree = base;
+  o.tree.depth = depth;
+  o.arithmetic = a;
+  o.coordinates = true;
+  o.exact_coordinates = true;
+  return remesh(m, o);
+}
+
+std::string compare_models(const RemeshResult& a, const RemeshResult& b) {
+  if (a.exact_points.size() != b.exact_points.size())
+    return "vertex counts differ: " + std::to_string(a.exact_points.size()) + " vs " + std::to_string(b.exact_points.size());
+  for (std::size_t i = 0; i < a.exact_points.size(); ++i)
+    if (!(a.exact_points[i] == b.exact_points[i])) return "vertex " + std::to_string(i) + " differs";
+  if (a.triangles.size() != b.triangles.size())
+    return "triangle counts differ: " + std::to_string(a.triangles.size()) + " vs " + std::to_string(b.triangles.size());
+  for (std::size_t i = 0; i < a.triangles.size(); ++i) {
+    if (a.triangles[i] != b.triangles[i]) return "triangle " + std::to_string(i) + " differs";
+    if (a.node[i] != b.node[i] || a.source[i] != b.source[i] || a.kase[i] != b.kase[i])
+      return "provenance of triangle " + std::to_string(i) + " differs";
+  }
+  if (a.stats.cases != b.stats.cases) return "case distributions differ";
+  return "";
+}
+
+}  // namespace tetratree::test
