@@ -47,8 +47,12 @@ if(TETRATREE_BUILD_TESTS)
     TETRATREE_CLI="$<TARGET_FILE:tetratree>")
   target_link_libraries(tetratree_tests PRIVATE tetratree_lib GTest::gtest GTest::gtest_main)
   add_dependencies(tetratree_tests tetratree)
-  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "unit" ENVIRONMENT "TETRATREE_SHARED_MESHES=${CMAKE_SOURCE_DIR}/../shared/meshes")
+  # Tests whose name contains "Slow" (depth-4 reference figures, the oracle on
+  # every mesh) carry the label "slow": `ctest -LE slow` skips them.
+  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*"
+    PROPERTIES LABELS "unit" TIMEOUT 900)
+  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*"
+    PROPERTIES LABELS "slow" TIMEOUT 1800)
 endif()
 
 if(TETRATREE_BUILD_BENCHMARKS)

@@ -1,5 +1,7 @@
 #include "tetratree/locate.h"
 
+#include <CGAL/Interval_nt.h>
+
 #include <functional>
 
 #include "tetratree/cone_coords.h"
@@ -32,6 +34,34 @@ std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p) 
   for (std::size_t r = 0; r < roots.size(); ++r) {
     const Coords<Rational> c = cone_coords<Rational>(roots[r], q);
     if (location_from_signs(signs(c)).where != Location::outside) walk(root_key(static_cast<int>(r)), c);
+  }
+  return out;
+}
+
+std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q) {
+  std::vector<NodeKey> out;
+  std::function<void(NodeKey, const Coords<Rational>&)> walk = [&](NodeKey key, const Coords<Rational>& c) {
+    if (tree.is_leaf(key)) {
+      out.push_back(key);
+      return;
+    }
+    const auto s = split_values(c);
+    for (int i = 0; i < 3; ++i)
+      if (CGAL::sign(s[i]) >= 0) walk(child_key(key, i), child_coords(c, i));
+    if (CGAL::sign(s[0]) <= 0 && CGAL::sign(s[1]) <= 0 && CGAL::sign(s[2]) <= 0) walk(child_key(key, 3), child_coords(c, 3));
+  };
+  // Roots are filtered on an interval box of q first: most are certainly out.
+  CGAL::Protect_FPU_rounding<true> guard;
+  using I = CGAL::Interval_nt<false>;
+  const std::array<I, 3> box{I(CGAL::to_interval(q[0])), I(CGAL::to_interval(q[1])), I(CGAL::to_interval(q[2]))};
+  const auto& roots = root_cones(tree.roots());
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    const Coords<I> ci = cone_coords<I>(roots[r], box);
+    bool out_for_sure = false;
+    for (const I& x : ci) out_for_sure = out_for_sure || x.sup() < 0;
+    if (out_for_sure) continue;
+    const Coords<Rational> c = cone_coords<Rational>(roots[r], q);
+    if (CGAL::sign(c[0]) >= 0 && CGAL::sign(c[1]) >= 0 && CGAL::sign(c[2]) >= 0) walk(root_key(static_cast<int>(r)), c);
   }
   return out;
 }

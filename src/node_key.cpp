@@ -1,6 +1,7 @@
 #include "tetratree/node_key.h"
 
 #include <sstream>
+#include <string>
 
 #include "tetratree/error.h"
 
@@ -65,17 +66,26 @@ std::string key_to_string(NodeKey key) {
   return s.str();
 }
 
+// Accepts exactly the spelling key_to_string produces: "r<root>" then
+// ".<child>" per level, decimal without signs, spaces or leading zeros.
 NodeKey key_from_string(const std::string& text) {
-  if (text.size() < 2 || text[0] != 'r') throw UsageError("bad node key '" + text + "'");
-  std::istringstream s(text.substr(1));
-  int root = -1;
-  if (!(s >> root) || root < 0 || root >= 32) throw UsageError("bad node key '" + text + "'");
-  NodeKey k = root_key(root);
-  char dot;
-  while (s >> dot) {
-    int c = -1;
-    if (dot != '.' || !(s >> c) || c < 0 || c > 3) throw UsageError("bad node key '" + text + "'");
-    k = child_key(k, c);
+  const auto bad = [&]() { return UsageError("bad node key '" + text + "' (expected e.g. r5.0.3)"); };
+  if (text.size() < 2 || text[0] != 'r') throw bad();
+  std::size_t i = 1;
+  const auto number = [&](int max) {
+    const std::size_t start = i;
+    while (i < text.size() && text[i] >= '0' && text[i] <= '9') ++i;
+    const std::size_t len = i - start;
+    if (len == 0 || len > 2 || (len == 2 && text[start] == '0')) throw bad();
+    const int v = std::stoi(text.substr(start, len));
+    if (v > max) throw bad();
+    return v;
+  };
+  NodeKey k = root_key(number(31));
+  while (i < text.size()) {
+    if (text[i] != '.') throw bad();
+    ++i;
+    k = child_key(k, number(3));
   }
   return k;
 }

@@ -13,6 +13,7 @@
 
 #include "remesh_engine.h"
 #include "tetratree/exact.h"
+#include "tetratree/locate.h"
 
 namespace tetratree::detail {
 
@@ -120,7 +121,7 @@ class Driver {
     for (const PieceRef& p : pieces) {
       const std::uint32_t* v = refs.data() + p.first;
       const std::size_t before = res.triangles.size();
-      if (p.count == 3 || tree.is_uniform()) {
+      if (p.count == 3 || !p.flats) {
         for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles.push_back({v[0], v[k], v[k + 1]});
       } else {
         triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), exact_point, res.triangles);
@@ -265,42 +266,51 @@ class Driver {
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      std::vector<RVec3> cq;
-      for (std::uint32_t c : cand) cq.push_back(off(c));
-      for (std::size_t k = i; k < j; ++k) {
-        const PieceRef& p = pieces[k];
-        std::vector<std::uint32_t> poly(refs.begin() + p.first, refs.begin() + p.first + p.count);
-        const Cone L = tree.cone(p.leaf);
-        std::vector<std::vector<std::pair<Rational, std::uint32_t>>> extra(poly.size());
-        bool any = false;
-        std::vector<RVec3> pq;
-        for (std::uint32_t id : poly) pq.push_back(off(id));
-        for (std::size_t c = 0; c < cand.size(); ++c) {
-          if (std::find(poly.begin(), poly.end(), cand[c]) != poly.end()) continue;
-          bool inside = true;
-          for (int f = 0; f < 3 && inside; ++f) inside = dot(cq[c], L.plane[f]) >= 0;
-          if (!inside) continue;
-          for (std::size_t s = 0; s < poly.size(); ++s) {
-            const RVec3 &a = pq[s], &b = pq[(s + 1) % poly.size()];
-            const RVec3 ab = sub(b, a), ax = sub(cq[c], a), xb = sub(b, cq[c]);
-            const RVec3 cr = cross(ab, ax);
-            if (!(cr == zero)) continue;
-            if (dot(ax, xb) <= 0) continue;
-            extra[s].push_back({dot(ax, ab), cand[c]});
-            any = true;
+      // The leaves around each candidate, by exact point location: a vertex
+      // goes on the boundary of every piece of this triangle whose leaf holds it.
+      std::unordered_map<NodeKey, std::size_t> piece_of;
+      for (std::size_t k = i; k < j; ++k) piece_of[pieces[k].leaf] = k;
+      std::vector<std::vector<std::vector<std::pair<Rational, std::uint32_t>>>> extra(j - i);
+      std::vector<std::vector<RVec3>> piece_q(j - i);
+      for (std::uint32_t c : cand) {
+        const RVec3 x = off(c);
+        for (NodeKey leaf : leaves_holding(tree, x)) {
+          auto it = piece_of.find(leaf);
+          if (it == piece_of.end()) continue;
+          const std::size_t k = it->second - i;
+          const PieceRef& p = pieces[it->second];
+          const std::uint32_t* poly = refs.data() + p.first;
+          if (std::find(poly, poly + p.count, c) != poly + p.count) continue;
+          if (piece_q[k].empty()) {
+            for (std::uint32_t m = 0; m < p.count; ++m) piece_q[k].push_back(off(poly[m]));
+            extra[k].resize(p.count);
+          }
+          const auto& pq = piece_q[k];
+          for (std::size_t s = 0; s < p.count; ++s) {
+            const RVec3 &a = pq[s], &b = pq[(s + 1) % p.count];
+            const RVec3 ab = sub(b, a), ax = sub(x, a), xb = sub(b, x);
+            if (!(cross(ab, ax) == zero) || dot(ax, xb) <= 0) continue;
+            extra[k][s].push_back({dot(ax, ab), c});
             break;
           }
         }
+      }
+      for (std::size_t k = i; k < j; ++k) {
+        const PieceRef& p = pieces[k];
+        std::vector<std::uint32_t> poly(refs.begin() + p.first, refs.begin() + p.first + p.count);
+        auto& ex = extra[k - i];
+        const bool any = !ex.empty();
         PieceRef np = p;
         np.first = static_cast<std::uint32_t>(out_refs.size());
         for (std::size_t s = 0; s < poly.size(); ++s) {
           out_refs.push_back(poly[s]);
           if (any) {
-            std::sort(extra[s].begin(), extra[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-            for (const auto& e : extra[s]) out_refs.push_back(e.second);
+            std::sort(ex[s].begin(), ex[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+            for (const auto& e : ex[s]) out_refs.push_back(e.second);
           }
         }
         np.count = static_cast<std::uint32_t>(out_refs.size()) - np.first;
+        np.flats = np.count != p.count;
         out_pieces.push_back(np);
       }
       i = j;

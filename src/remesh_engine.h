@@ -109,6 +109,7 @@ struct PieceRef {
   NodeKey leaf;
   Case code;
   std::uint32_t first, count;
+  bool flats = false;  // carries flat vertices (T-junction pass): needs ear clipping
 };
 
 // The output of a run over a range of triangles.
@@ -434,7 +435,7 @@ class Engine {
     const Case code = classify(poly, L);
     ++out.cases[static_cast<int>(code)];
     PieceRef piece{tri_, leaf, code, static_cast<std::uint32_t>(out.refs.size()),
-                   static_cast<std::uint32_t>(poly.n)};
+                   static_cast<std::uint32_t>(poly.n), false};
     const std::uint32_t n_input = static_cast<std::uint32_t>(mesh_.points.size());
     for (int k = 0; k < poly.n; ++k) {
       const V<Path>& x = poly.v[k];

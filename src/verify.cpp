@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
@@ -173,10 +174,17 @@ VerifyReport verify_model(const ModelView& m, const Tree& tree, const Mesh& in, 
   // --- (1) in cone --------------------------------------------------------
   {
     Checker c(rep, "in_cone");
+    std::set<std::pair<std::uint32_t, NodeKey>> checked, outside;
     for (std::size_t f = 0; f < F.size(); ++f) {
-      const Cone& L = cone_of((*m.node)[f]);
+      const NodeKey leaf = (*m.node)[f];
+      const Cone& L = cone_of(leaf);
       bool out = false;
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k < 3; ++k) {
+        // Each (vertex, leaf) pair is checked once.
+        if (!checked.insert({F[f][k], leaf}).second) {
+          out = out || outside.count({F[f][k], leaf});
+          continue;
+        }
         for (int i = 0; i < 3; ++i) {
           const R d = dot(Q[F[f][k]], L.plane[i]);
           if (CGAL::sign(d) < 0) {
@@ -185,8 +193,10 @@ VerifyReport verify_model(const ModelView& m, const Tree& tree, const Mesh& in, 
             const double len = std::sqrt(static_cast<double>(g[0]) * g[0] + static_cast<double>(g[1]) * g[1] +
                                          static_cast<double>(g[2]) * g[2]);
             rep.max_outside_distance = std::max(rep.max_outside_distance, -CGAL::to_double(d) / len);
+            outside.insert({F[f][k], leaf});
           }
         }
+      }
       if (out) {
         ++rep.rounded_outside_triangles;
         c.fail("triangle ", f, " leaves the cone of leaf ", key_to_string((*m.node)[f]));
@@ -227,13 +237,16 @@ VerifyReport verify_model(const ModelView& m, const Tree& tree, const Mesh& in, 
       bool outside = false;
       R area(0);
       std::unordered_map<std::uint64_t, int> directed;
+      std::unordered_set<std::uint32_t> seen;
       for (std::uint32_t f : faces) {
         for (int k = 0; k < 3; ++k) {
-          const RVec3& p = P[F[f][k]];
+          ++directed[ekey(F[f][k], F[f][(k + 1) % 3])];
+          const std::uint32_t v = F[f][k];
+          if (v == T[0] || v == T[1] || v == T[2] || !seen.insert(v).second) continue;
+          const RVec3& p = P[v];
           if (CGAL::sign(dot(fr.n, sub(p, fr.a))) != 0) outside = true;
           for (int e = 0; e < 3; ++e)
             if (CGAL::sign(fr.orient(*corner[e], *corner[(e + 1) % 3], p)) == -fr.sign) outside = true;
-          ++directed[ekey(F[f][k], F[f][(k + 1) % 3])];
         }
         const R o = fr.orient(P[F[f][0]], P[F[f][1]], P[F[f][2]]);
         if (CGAL::sign(o) != fr.sign) c.fail("triangle ", f, " is flipped with respect to input triangle ", s);

@@ -5,6 +5,7 @@
 #pragma once
 #include <vector>
 
+#include "tetratree/exact.h"
 #include "tetratree/location.h"
 #include "tetratree/mesh.h"
 #include "tetratree/tree.h"
@@ -20,5 +21,9 @@ struct LevelLocation {
 // gets one path; on a face shared by two leaves, two; on a ray or at the apex,
 // every leaf around it. Cost: O(paths · depth) exact operations.
 std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p);
+
+// The leaves whose closed cone holds the point O + q (q exact), in depth-first
+// order. Same walk as locate(), without the paths.
+std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q);
 
 }  // namespace tetratree

@@ -67,7 +67,7 @@ class Tree {
   void for_each_leaf(const std::function<void(NodeKey)>& f) const;
 
   // Self-description recorded in output files, e.g.
-  // "roots=cube apex=<x> <y> <z> depth=3" (uniform) or "... adaptive leaves=N".
+  // "roots=cube apex=<x>,<y>,<z> depth=3" (uniform) or "... adaptive leaves=N".
   std::string describe() const;
 
  private:

@@ -59,6 +59,8 @@ std::string fmt(const Vec3& p) {
 }  // namespace
 
 int run_info(const InfoArgs& a) {
+  const bool given_apex = a.apex != "bbox" && a.apex != "centroid";
+  const Vec3 given = given_apex ? parse_point(a.apex) : Vec3{0, 0, 0};
   const Mesh mesh = read_mesh(a.input);
   const Topology t = topology(mesh.points, mesh.triangles);
   const auto box = bounding_box(mesh);
@@ -72,7 +74,7 @@ int run_info(const InfoArgs& a) {
             << "bounding box: (" << fmt(box[0]) << ") - (" << fmt(box[1]) << ")\n"
             << "apex (bbox centre): (" << fmt(compute_apex(mesh, bb)) << ")\n"
             << "apex (centroid): (" << fmt(compute_apex(mesh, cen)) << ")\n";
-  if (a.apex != "bbox" && a.apex != "centroid") std::cout << "apex (given): (" << fmt(parse_point(a.apex)) << ")\n";
+  if (given_apex) std::cout << "apex (given): (" << fmt(given) << ")\n";
   std::cout << "closed: " << (t.closed() ? "yes" : "no") << " (" << t.boundary_edges << " boundary edges, "
             << t.boundary_loops << " boundary loops)\n"
             << "manifold: " << (t.manifold() ? "yes" : "no") << " (" << t.non_manifold_edges << " non-manifold edges, "
@@ -123,7 +125,7 @@ int run_locate(const LocateArgs& a) {
   std::cout << "tree: " << tree.describe() << "\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto paths = locate(tree, pts[i]);
-    std::cout << "point " << i << " (" << fmt(pts[i]) << "): " << paths.size() << " leaf" << (paths.size() == 1 ? "" : "s")
+    std::cout << "point " << i << " (" << fmt(pts[i]) << "): " << paths.size() << (paths.size() == 1 ? " leaf" : " leaves")
               << "\n";
     for (const auto& path : paths) {
       std::cout << "  leaf " << key_to_string(path.back().node) << " (key " << path.back().node << "):";

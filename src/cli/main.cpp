@@ -125,8 +125,16 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, exit status 2, like every other usage error.
+    std::cerr << "tetratree: " << e.what() << " (see --help)\n";
+    return 2;
   }
   try {
     if (c_info->parsed()) return run_info(info);
