@@ -34,6 +34,7 @@ file(GLOB TETRATREE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.
 add_executable(tetratree ${TETRATREE_CLI_SOURCES})
 target_compile_options(tetratree PRIVATE ${TETRATREE_WARNINGS})
 target_link_libraries(tetratree PRIVATE tetratree_lib CLI11::CLI11)
+target_compile_definitions(tetratree PRIVATE TETRATREE_DATA_DIR="${CMAKE_SOURCE_DIR}/data/meshes")
 
 if(TETRATREE_BUILD_TESTS)
   enable_testing()

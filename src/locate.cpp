@@ -2,6 +2,7 @@
 
 #include <CGAL/Interval_nt.h>
 
+#include <cmath>
 #include <functional>
 
 #include "tetratree/cone_coords.h"
@@ -64,6 +65,48 @@ std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q) {
     if (CGAL::sign(c[0]) >= 0 && CGAL::sign(c[1]) >= 0 && CGAL::sign(c[2]) >= 0) walk(root_key(static_cast<int>(r)), c);
   }
   return out;
+}
+
+namespace {
+
+template <class NT, class SignOf>
+std::vector<LeafLocation> leaf_walk(const Tree& tree, const std::array<NT, 3>& q, SignOf sign_of) {
+  std::vector<LeafLocation> out;
+  std::function<void(NodeKey, const Coords<NT>&)> walk = [&](NodeKey key, const Coords<NT>& c) {
+    if (tree.is_leaf(key)) {
+      out.push_back({key, location_from_signs({sign_of(c[0], c), sign_of(c[1], c), sign_of(c[2], c)})});
+      return;
+    }
+    const auto s = split_values(c);
+    const int s0 = sign_of(s[0], c), s1 = sign_of(s[1], c), s2 = sign_of(s[2], c);
+    if (s0 >= 0) walk(child_key(key, 0), child_coords(c, 0));
+    if (s1 >= 0) walk(child_key(key, 1), child_coords(c, 1));
+    if (s2 >= 0) walk(child_key(key, 2), child_coords(c, 2));
+    if (s0 <= 0 && s1 <= 0 && s2 <= 0) walk(child_key(key, 3), child_coords(c, 3));
+  };
+  const auto& roots = root_cones(tree.roots());
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    const Coords<NT> c = cone_coords<NT>(roots[r], q);
+    if (sign_of(c[0], c) >= 0 && sign_of(c[1], c) >= 0 && sign_of(c[2], c) >= 0) walk(root_key(static_cast<int>(r)), c);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<LeafLocation> leaf_locations(const Tree& tree, const Vec3& p) {
+  const RVec3 pr = to_rational(p), o = to_rational(tree.apex());
+  const RVec3 q{pr[0] - o[0], pr[1] - o[1], pr[2] - o[2]};
+  return leaf_walk<Rational>(tree, q, [](const Rational& x, const Coords<Rational>&) { return CGAL::sign(x); });
+}
+
+std::vector<LeafLocation> leaf_locations_fast(const Tree& tree, const Vec3& p, double epsilon) {
+  const Vec3& o = tree.apex();
+  const std::array<double, 3> q{p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+  return leaf_walk<double>(tree, q, [epsilon](double x, const Coords<double>& c) {
+    const double tol = epsilon * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
+    return x > tol ? 1 : (x < -tol ? -1 : 0);
+  });
 }
 
 }  // namespace tetratree

@@ -26,4 +26,16 @@ std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p);
 // order. Same walk as locate(), without the paths.
 std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q);
 
+// Where a point lies at the leaf level: every leaf holding it, with the
+// location in that leaf. `leaf_locations` is exact; `leaf_locations_fast` is
+// the paper's method in double (q = P − O rounded, coordinates by the child
+// recurrence, |x| <= epsilon * (|α|+|β|+|γ|) counts as zero): fast, and wrong
+// in limit cases, which is what the cross-check measures.
+struct LeafLocation {
+  NodeKey leaf;
+  ConeLocation where;
+};
+std::vector<LeafLocation> leaf_locations(const Tree& tree, const Vec3& p);
+std::vector<LeafLocation> leaf_locations_fast(const Tree& tree, const Vec3& p, double epsilon = 0);
+
 }  // namespace tetratree

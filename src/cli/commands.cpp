@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "tetratree/cross_check.h"
 #include "tetratree/error.h"
 #include "tetratree/exact.h"
 #include "tetratree/exact_model.h"
@@ -14,6 +17,7 @@
 #include "tetratree/mesh_io.h"
 #include "tetratree/remesh.h"
 #include "tetratree/stats.h"
+#include "tetratree/study.h"
 #include "tetratree/topology.h"
 #include "tetratree/verify.h"
 
@@ -166,9 +170,16 @@ int run_remesh(const RemeshArgs& a) {
     }
   }
   if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  nlohmann::json cc_json;
+  if (a.cross_check) {
+    const CrossCheckReport cc = cross_check(mesh, o);
+    std::cout << cc.text();
+    cc_json = cc.to_json();
+  }
   if (!a.stats.empty()) {
     auto j = stats_to_json(r);
     j["input"] = a.input;
+    if (a.cross_check) j["cross_check"] = cc_json;
     write_json(a.stats, j);
   }
   const RemeshStats& s = r.stats;
@@ -266,6 +277,49 @@ int run_table(const TableArgs& a) {
     f.commit();
   }
   return 0;
+}
+
+namespace {
+void write_text(const std::string& path, const std::string& text) {
+  AtomicFile f(path);
+  {
+    std::ofstream out(f.temp_path());
+    out << text;
+    if (!out) throw OutputError(path, "write failed");
+  }
+  f.commit();
+}
+}  // namespace
+
+int run_study(const StudyArgs& a) {
+  if (a.format != "markdown" && a.format != "csv") throw UsageError("--format must be markdown or csv");
+  if (a.depth < 1 || a.depth > 6) throw UsageError("--depth must be in 1..6 for the study");
+  if (a.size < 1 || a.size > 100000) throw UsageError("--size must be in 1..100000");
+  check_output_path(a.output, {}, "table");
+  check_output_path(a.csv, {}, "csv");
+  StudyOptions o;
+  o.seed = a.seed;
+  o.depth = a.depth;
+  o.size = a.size;
+  o.epsilon = a.epsilon;
+  o.exact_oracle = !a.no_oracle;
+  o.meshes = a.meshes;
+  if (o.meshes.empty()) {
+    const std::filesystem::path data = std::filesystem::path(TETRATREE_DATA_DIR);
+    for (const char* m : {"sphere966.off", "mesh_with_border.off"})
+      if (std::filesystem::exists(data / m)) o.meshes.push_back((data / m).string());
+  }
+  for (const auto& m : o.meshes) (void)read_mesh(m);  // fail early on a bad mesh
+  if (::isatty(2)) o.progress = [](const std::string& f) { std::cerr << "study: " << f << "\n"; };
+  const auto rows = tetratree::run_study(o);
+  const std::string text = a.format == "csv" ? study_csv(rows) : study_markdown(rows);
+  if (a.output.empty()) std::cout << text;
+  else write_text(a.output, text);
+  if (!a.csv.empty()) write_text(a.csv, study_csv(rows));
+  std::size_t bad = 0;
+  for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
+  if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";
+  return bad ? 1 : 0;
 }
 
 }  // namespace tetratree::cli

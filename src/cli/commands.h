@@ -40,6 +40,16 @@ struct TableArgs {
   TreeArgs tree;
 };
 
+struct StudyArgs {
+  std::vector<std::string> meshes;
+  std::string format = "markdown", output, csv;
+  std::uint64_t seed = 1;
+  int depth = 3;
+  std::size_t size = 200;
+  double epsilon = 0;
+  bool no_oracle = false;
+};
+
 Vec3 parse_point(const std::string& text);
 TreeOptions tree_options(const TreeArgs& a);
 std::function<void(double)> progress_reporter(const std::string& what);
@@ -49,5 +59,6 @@ int run_locate(const LocateArgs& a);
 int run_remesh(const RemeshArgs& a);
 int run_verify(const VerifyArgs& a);
 int run_table(const TableArgs& a);
+int run_study(const StudyArgs& a);
 
 }  // namespace tetratree::cli

@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
   c_rm->add_option("--epsilon", rm.epsilon, "fast path: relative zero tolerance")->capture_default_str();
   c_rm->add_option("--threads,-j", rm.threads, "worker threads (output identical for any count)")->capture_default_str();
   c_rm->add_flag("--ascii", rm.ascii, "write the PLY in ASCII");
+  c_rm->add_flag("--cross-check", rm.cross_check,
+                 "also run the fast path and report every disagreement with the exact model (exit 0 even if some)");
   add_tree_options(c_rm, rm.tree);
 
   VerifyArgs vf;
@@ -122,6 +124,18 @@ int main(int argc, char** argv) {
   c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
+
+  StudyArgs st;
+  auto* c_st = app.add_subcommand("study", "robustness study: where the fast path goes wrong and exact arithmetic does not");
+  c_st->add_option("--meshes", st.meshes, "real meshes for the moved families (default: the repository's data/meshes)");
+  c_st->add_option("--format", st.format, "markdown or csv")->capture_default_str();
+  c_st->add_option("-o,--output", st.output, "write the table to a file");
+  c_st->add_option("--csv", st.csv, "also write the table as CSV to this file");
+  c_st->add_option("--seed", st.seed, "random seed of the synthetic families")->capture_default_str();
+  c_st->add_option("--depth", st.depth, "tree depth")->capture_default_str();
+  c_st->add_option("--size", st.size, "triangles per synthetic family")->capture_default_str();
+  c_st->add_option("--epsilon", st.epsilon, "fast path: relative zero tolerance")->capture_default_str();
+  c_st->add_flag("--no-oracle", st.no_oracle, "skip the exact-path run of each family");
 
   try {
     app.parse(argc, argv);
@@ -142,6 +156,7 @@ int main(int argc, char** argv) {
     if (c_rm->parsed()) return run_remesh(rm);
     if (c_vf->parsed()) return run_verify(vf);
     if (c_tb->parsed()) return run_table(tb);
+    if (c_st->parsed()) return run_study(st);
   } catch (const UsageError& e) {
     std::cerr << "tetratree: " << e.what() << "\n";
     return 2;
