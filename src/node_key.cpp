@@ -8,14 +8,7 @@
 namespace tetratree {
 
 namespace {
-int bit_width(std::uint64_t x) {
-  int n = 0;
-  while (x) {
-    ++n;
-    x >>= 1;
-  }
-  return n;
-}
+int bit_width(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
 }  // namespace
 
 bool is_valid_key(NodeKey key) {

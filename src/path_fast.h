@@ -15,12 +15,12 @@ namespace tetratree::detail {
 class FastPath {
  public:
   struct Point {
-    Vec3 q;              // P − O in double
-    Coords<double> c{};  // cone coordinates in the current cone
+    Vec3 q;            // P − O in double
+    Coords<double> c;  // cone coordinates in the current cone
     // Planes the point lies on by construction (canonical normals; zero if
     // none): the paper knows a split point's vanishing coordinate without
     // computing it, and so does this path.
-    std::array<IVec3, 2> on{};
+    std::array<IVec3, 2> on;
   };
   static constexpr bool kApproximate = true;  // signs may be inconsistent
   using Rounding = NoRounding;
@@ -54,7 +54,7 @@ class FastPath {
 
   Point input(std::uint32_t i) const {
     const Vec3& p = mesh_.points[i];
-    return {{p[0] - apex_[0], p[1] - apex_[1], p[2] - apex_[2]}, {}};
+    return {{p[0] - apex_[0], p[1] - apex_[1], p[2] - apex_[2]}, {0, 0, 0}, {IVec3{0, 0, 0}, IVec3{0, 0, 0}}};
   }
 
   void enter_root(Point& x, const Cone& root) const { x.c = cone_coords<double>(root, x.q); }
@@ -67,8 +67,7 @@ class FastPath {
   }
 
   int sign(const Point& x, const Test& t) const {
-    for (const IVec3& p : x.on)
-      if (p == t.g || p == neg(t.g)) return 0;
+    if (same_line(x.on[0], t.g) || same_line(x.on[1], t.g)) return 0;
     const double v = value(x, t);
     double tol = 0;
     if (eps_ > 0) {
@@ -84,8 +83,8 @@ class FastPath {
     const double vx = value(x.p, t), vy = value(y.p, t);
     const double s = vx / (vx - vy);
     Point r;
-    r.on[0] = canonical_direction(t.g);
-    if (sup.kind == Support::face) r.on[1] = canonical_direction(along_plane);
+    r.on[0] = lex_normalized(t.g);  // test forms are reduced
+    r.on[1] = sup.kind == Support::face ? lex_normalized(along_plane) : IVec3{0, 0, 0};
     for (int i = 0; i < 3; ++i) {
       r.q[i] = x.p.q[i] + s * (y.p.q[i] - x.p.q[i]);
       r.c[i] = x.p.c[i] + s * (y.p.c[i] - x.p.c[i]);

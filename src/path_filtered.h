@@ -31,14 +31,16 @@ class FilteredPath {
   enum class Def : std::uint8_t { input, edge_plane, line, apex };
   enum class KeyKind : std::uint8_t { input, plane, line, apex };
 
+  // Plain data, set in full by input() and cut() (no default initialisers:
+  // polygons hold arrays of these and must be cheap to create).
   struct Point {
-    Def def = Def::input;
-    KeyKind kk = KeyKind::input;
-    std::int8_t ssign = 0;  // line keys: sign of s in P − O = s · kdir
-    std::uint32_t u = 0, v = 0;  // input: u; edge_plane: edge (u, v), u < v; line: triangle u
-    IVec3 f{0, 0, 0};            // edge_plane: the plane's form; line: the direction
-    IVec3 kdir{0, 0, 0};         // plane key: canonical normal; line key: canonical direction
-    IBox box;                    // encloses P − O
+    Def def;
+    KeyKind kk;
+    std::int8_t ssign;  // line keys: sign of s in P − O = s · kdir
+    std::uint32_t u, v;  // input: u; edge_plane: edge (u, v), u < v; line: triangle u
+    IVec3 f;             // edge_plane: the plane's form; line: the direction
+    IVec3 kdir;          // plane key: canonical normal; line key: canonical direction
+    IBox box;            // encloses P − O
   };
   static constexpr bool kApproximate = false;  // signs may be inconsistent
   using Rounding = CGAL::Protect_FPU_rounding<true>;
@@ -97,7 +99,9 @@ class FilteredPath {
     Point p;
     p.def = Def::input;
     p.kk = KeyKind::input;
-    p.u = i;
+    p.ssign = 0;
+    p.u = p.v = i;
+    p.f = p.kdir = {0, 0, 0};
     p.box = boxes_[i];
     return p;
   }
@@ -110,6 +114,7 @@ class FilteredPath {
   Point cut(const V<FilteredPath>&, const V<FilteredPath>&, int, int, const Test& t, const CutCtx& ctx,
             const Support& sup, const IVec3& along_plane) {
     Point r;
+    r.ssign = 0;
     if (sup.kind == Support::edge) {
       r.def = Def::edge_plane;
       r.u = sup.a;
@@ -117,7 +122,7 @@ class FilteredPath {
       r.f = t.g;
       r.box = edge_plane_box(r.u, r.v, r.f);
       r.kk = KeyKind::plane;
-      r.kdir = canonical_direction(t.g);
+      r.kdir = lex_normalized(t.g);  // test forms are reduced
       // Zero pattern against the active planes: on a second plane means on a
       // line through O, on three independent planes means O itself.
       for (int i = 0; i < ctx.n_active; ++i) {
@@ -143,11 +148,12 @@ class FilteredPath {
     // Inside T: the polygon edge lies on `along_plane`, so the cut point is on
     // the line through O common to both planes, where it meets T's plane.
     r.def = Def::line;
-    r.u = sup.a;
+    r.u = r.v = sup.a;
     const IVec3 d = canonical_direction(tetratree::cross(along_plane, t.g));
     r.f = d;
     if (orient_ == 0) {
       r.kk = KeyKind::apex;
+      r.kdir = {0, 0, 0};
       r.def = Def::apex;
       r.box = {I(0), I(0), I(0)};
       return r;
@@ -207,9 +213,7 @@ class FilteredPath {
   std::uint64_t exact_fallbacks() const { return fallbacks_; }
 
  private:
-  static bool parallel(const IVec3& g, const IVec3& canonical) {
-    return g == canonical || neg(g) == canonical;
-  }
+  static bool parallel(const IVec3& g, const IVec3& canonical) { return same_line(g, canonical); }
   static int128 dot128(const IVec3& a, const IVec3& b) {
     return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] +
            static_cast<int128>(a[2]) * b[2];

@@ -43,8 +43,8 @@ struct NoRounding {};
 // Where a polygon vertex lies in T: an input vertex, inside an input edge
 // (a < b are vertex indices), or inside input triangle a.
 struct Support {
-  enum Kind : std::uint8_t { vertex, edge, face } kind = vertex;
-  std::uint32_t a = 0, b = 0;
+  enum Kind : std::uint8_t { vertex, edge, face } kind;
+  std::uint32_t a, b;
   bool operator==(const Support& o) const { return kind == o.kind && a == o.a && b == o.b; }
 };
 
@@ -73,8 +73,8 @@ struct CutCtx {
 // Edge of a polygon: on edge k of T (0..2; edge k joins T[k] and T[k+1]) or
 // inside T on plane `plane` (tedge == -1).
 struct EdgeSup {
-  std::int8_t tedge = -1;
-  IVec3 plane{0, 0, 0};
+  std::int8_t tedge;
+  IVec3 plane;
 };
 
 template <class Path>
@@ -85,6 +85,9 @@ struct V {
 
 constexpr int kPolyCapacity = 24;
 
+// A convex polygon of at most kPolyCapacity vertices, on the stack. Copies
+// move only the n vertices in use (polygons are copied at every level, and
+// construction and copying dominated the profile when whole arrays moved).
 template <class Path>
 struct Poly {
   std::array<V<Path>, kPolyCapacity> v;
@@ -92,6 +95,21 @@ struct Poly {
   int n = 0;
   bool touch = false;  // degenerate: T only touches the cone (1 or 2 vertices)
   bool lost = false;   // lies in a face plane and lost the tie-break there
+  Poly() {}
+  Poly(const Poly& o) { *this = o; }
+  Poly& operator=(const Poly& o) {
+    if (this == &o) return *this;
+    n = o.n;
+    touch = o.touch;
+    lost = o.lost;
+    std::copy(o.v.begin(), o.v.begin() + o.n, v.begin());
+    std::copy(o.e.begin(), o.e.begin() + o.n, e.begin());
+    return *this;
+  }
+  void reset() {
+    n = 0;
+    touch = lost = false;
+  }
   void push(const V<Path>& x, const EdgeSup& s) {
     TETRATREE_CHECK(n < kPolyCapacity, "polygon capacity exceeded");
     v[n] = x;
@@ -224,12 +242,10 @@ class Engine {
     if (path_.degenerate(t)) return false;
     path_.begin_triangle(t);
     const Tri& T = mesh_.triangles[t];
-    base_ = Poly<Path>();
+    base_.reset();
     for (int k = 0; k < 3; ++k) {
       V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k])};
-      EdgeSup s;
-      s.tedge = static_cast<std::int8_t>(k);
-      base_.push(x, s);
+      base_.push(x, EdgeSup{static_cast<std::int8_t>(k), {0, 0, 0}});
     }
     plane_signs_.resize(planes_.size());
     for (std::size_t j = 0; j < planes_.size(); ++j) {
@@ -324,7 +340,7 @@ class Engine {
     }
     if (pos == 0) {
       // Touching at the zero vertices only, or nothing.
-      out = Poly<Path>();
+      out.reset();
       out.touch = true;
       out.lost = in.lost;
       // Start at a zero vertex whose successor is zero too (if any), so that
@@ -342,7 +358,7 @@ class Engine {
       TETRATREE_CHECK(out.n <= 2 || Path::kApproximate, "a convex polygon touches a plane in more than two vertices");
       return ClipResult::touch;
     }
-    out = Poly<Path>();
+    out.reset();
     out.lost = in.lost;
     out.touch = in.touch;
     if (in.touch) {
@@ -356,9 +372,7 @@ class Engine {
       }
       return ClipResult::cut;
     }
-    EdgeSup closing;
-    closing.tedge = -1;
-    closing.plane = test.g;
+    const EdgeSup closing{-1, test.g};
     for (int i = 0; i < in.n; ++i) {
       const int j = (i + 1) % in.n;
       if (s[i] >= 0) out.push(in.v[i], (s[i] > 0 || s[j] >= 0) ? in.e[i] : closing);
