@@ -21,6 +21,7 @@
 
 #include "remesh_engine.h"
 #include "tetratree/exact.h"
+#include "tetratree/vec.h"
 
 namespace tetratree::detail {
 
@@ -69,29 +70,29 @@ class FilteredPath {
     tri_ = t;
     const Tri& T = mesh_.triangles[t];
     const IBox &a = boxes_[T[0]], &b = boxes_[T[1]], &c = boxes_[T[2]];
-    const IBox u = sub(b, a), w = sub(c, a);
-    nT_ = cross(u, w);
+    const IBox u = vec::sub(b, a), w = vec::sub(c, a);
+    nT_ = vec::cross(u, w);
     exact_nT_.reset();
     // Orientation of T seen from O: sign of nT · (A − O).
-    const auto o = CGAL::sign(dot(nT_, a));
+    const auto o = CGAL::sign(vec::dot(nT_, a));
     if (CGAL::is_certain(o)) {
       orient_ = CGAL::get_certain(o);
     } else {
       ++fallbacks_;
-      orient_ = CGAL::sign(dot(exact_normal(), exact_input(T[0])));
+      orient_ = CGAL::sign(vec::dot(exact_normal(), exact_input(T[0])));
     }
   }
 
   bool degenerate(std::uint32_t t) {
     const Tri& T = mesh_.triangles[t];
-    const IBox n = cross(sub(boxes_[T[1]], boxes_[T[0]]), sub(boxes_[T[2]], boxes_[T[0]]));
+    const IBox n = vec::cross(vec::sub(boxes_[T[1]], boxes_[T[0]]), vec::sub(boxes_[T[2]], boxes_[T[0]]));
     for (const I& x : n) {
       const auto s = CGAL::sign(x);
       if (CGAL::is_certain(s) && CGAL::get_certain(s) != CGAL::ZERO) return false;
     }
     ++fallbacks_;
     const RVec3 a = exact_input(T[0]);
-    const RVec3 n2 = cross(sub(exact_input(T[1]), a), sub(exact_input(T[2]), a));
+    const RVec3 n2 = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
     return n2[0] == 0 && n2[1] == 0 && n2[2] == 0;
   }
 
@@ -158,20 +159,20 @@ class FilteredPath {
       r.box = {I(0), I(0), I(0)};
       return r;
     }
-    const I nd = dot(nT_, d);
+    const I nd = vec::dot(nT_, d);
     int snd;
     const auto s = CGAL::sign(nd);
     if (CGAL::is_certain(s)) {
       snd = CGAL::get_certain(s);
     } else {
       ++fallbacks_;
-      snd = CGAL::sign(dot(exact_normal(), d));
+      snd = CGAL::sign(vec::dot(exact_normal(), d));
     }
     TETRATREE_CHECK(snd != 0, "cut line parallel to the triangle");
     r.kk = KeyKind::line;
     r.kdir = d;
     r.ssign = static_cast<std::int8_t>(orient_ * snd);
-    const I scale = dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
+    const I scale = vec::dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
     for (int i = 0; i < 3; ++i) r.box[i] = I(static_cast<double>(d[i])) * scale;
     return r;
   }
@@ -185,7 +186,7 @@ class FilteredPath {
       case Def::apex: return {Rational(0), Rational(0), Rational(0)};
       case Def::edge_plane: {
         const RVec3 qu = exact_input(x.u), qv = exact_input(x.v);
-        const Rational fu = dot(qu, x.f), fv = dot(qv, x.f);
+        const Rational fu = vec::dot(qu, x.f), fv = vec::dot(qv, x.f);
         const Rational den = fv - fu;
         RVec3 r;
         for (int i = 0; i < 3; ++i) r[i] = (qu[i] * fv - qv[i] * fu) / den;
@@ -194,8 +195,8 @@ class FilteredPath {
       case Def::line: {
         const Tri& T = mesh_.triangles[x.u];
         const RVec3 a = exact_input(T[0]);
-        const RVec3 n = cross(sub(exact_input(T[1]), a), sub(exact_input(T[2]), a));
-        const Rational s = dot(n, a) / dot(n, x.f);
+        const RVec3 n = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
+        const Rational s = vec::dot(n, a) / vec::dot(n, x.f);
         RVec3 r;
         for (int i = 0; i < 3; ++i) r[i] = s * Rational(static_cast<double>(x.f[i]));
         return r;
@@ -232,15 +233,15 @@ class FilteredPath {
         break;
       case KeyKind::input: break;
     }
-    const auto s = CGAL::sign(dot(x.box, g));
+    const auto s = CGAL::sign(vec::dot(x.box, g));
     if (CGAL::is_certain(s)) return CGAL::get_certain(s);
     ++fallbacks_;
-    return CGAL::sign(dot(exact_offset(x), g));
+    return CGAL::sign(vec::dot(exact_offset(x), g));
   }
 
   IBox edge_plane_box(std::uint32_t u, std::uint32_t v, const IVec3& f) const {
     const IBox &qu = boxes_[u], &qv = boxes_[v];
-    const I fu = dot(qu, f), fv = dot(qv, f);
+    const I fu = vec::dot(qu, f), fv = vec::dot(qv, f);
     const I den = fv - fu;
     IBox r;
     for (int i = 0; i < 3; ++i) r[i] = (qu[i] * fv - qv[i] * fu) / den;
@@ -255,27 +256,9 @@ class FilteredPath {
     if (!exact_nT_) {
       const Tri& T = mesh_.triangles[tri_];
       const RVec3 a = exact_input(T[0]);
-      exact_nT_ = cross(sub(exact_input(T[1]), a), sub(exact_input(T[2]), a));
+      exact_nT_ = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
     }
     return *exact_nT_;
-  }
-
-  template <class NT>
-  static std::array<NT, 3> sub(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {
-    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  }
-  template <class NT>
-  static std::array<NT, 3> cross(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
-  template <class NT>
-  static NT dot(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  }
-  template <class NT>
-  static NT dot(const std::array<NT, 3>& a, const IVec3& g) {
-    return a[0] * NT(static_cast<double>(g[0])) + a[1] * NT(static_cast<double>(g[1])) +
-           a[2] * NT(static_cast<double>(g[2]));
   }
 
   const Mesh& mesh_;

@@ -14,6 +14,7 @@
 #include "remesh_engine.h"
 #include "tetratree/exact.h"
 #include "tetratree/locate.h"
+#include "tetratree/vec.h"
 
 namespace tetratree::detail {
 
@@ -288,9 +289,9 @@ class Driver {
           const auto& pq = piece_q[k];
           for (std::size_t s = 0; s < p.count; ++s) {
             const RVec3 &a = pq[s], &b = pq[(s + 1) % p.count];
-            const RVec3 ab = sub(b, a), ax = sub(x, a), xb = sub(b, x);
-            if (!(cross(ab, ax) == zero) || dot(ax, xb) <= 0) continue;
-            extra[k][s].push_back({dot(ax, ab), c});
+            const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a), xb = vec::sub(b, x);
+            if (!(vec::cross(ab, ax) == zero) || vec::dot(ax, xb) <= 0) continue;
+            extra[k][s].push_back({vec::dot(ax, ab), c});
             break;
           }
         }
@@ -334,7 +335,7 @@ class Driver {
       const RVec3& a = pts[idx[(k + n - 1) % n]];
       const RVec3& b = pts[idx[k]];
       const RVec3& c = pts[idx[(k + 1) % n]];
-      return !(cross(sub(b, a), sub(c, b)) == zero);
+      return !(vec::cross(vec::sub(b, a), vec::sub(c, b)) == zero);
     };
     while (idx.size() > 3) {
       const std::size_t n = idx.size();
@@ -351,16 +352,6 @@ class Driver {
       idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(pick));
     }
     out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
-  }
-
-  static RVec3 sub(const RVec3& a, const RVec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-  static RVec3 cross(const RVec3& a, const RVec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
-  static Rational dot(const RVec3& a, const RVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-  static Rational dot(const RVec3& a, const IVec3& g) {
-    return a[0] * Rational(static_cast<double>(g[0])) + a[1] * Rational(static_cast<double>(g[1])) +
-           a[2] * Rational(static_cast<double>(g[2]));
   }
 
   const Mesh& mesh_;

@@ -10,6 +10,7 @@
 
 #include "tetratree/cases.h"
 #include "tetratree/topology.h"
+#include "tetratree/vec.h"
 
 namespace tetratree {
 
@@ -45,16 +46,10 @@ std::string VerifyReport::text() const {
 namespace {
 
 using R = Rational;
-
-RVec3 sub(const RVec3& a, const RVec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-RVec3 cross(const RVec3& a, const RVec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-R dot(const RVec3& a, const RVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-R dot(const RVec3& a, const IVec3& g) {
-  return a[0] * R(static_cast<double>(g[0])) + a[1] * R(static_cast<double>(g[1])) + a[2] * R(static_cast<double>(g[2]));
-}
-bool is_zero(const RVec3& v) { return CGAL::sign(v[0]) == 0 && CGAL::sign(v[1]) == 0 && CGAL::sign(v[2]) == 0; }
+using vec::cross;
+using vec::dot;
+using vec::is_zero;
+using vec::sub;
 
 std::uint64_t ekey(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
 std::uint64_t ukey(std::uint32_t a, std::uint32_t b) { return a < b ? ekey(a, b) : ekey(b, a); }

@@ -11,6 +11,7 @@
 #include "test_support.h"
 #include "tetratree/cases.h"
 #include "tetratree/exact.h"
+#include "tetratree/vec.h"
 
 using namespace tetratree;
 using namespace tetratree::test;
@@ -18,11 +19,9 @@ using namespace tetratree::test;
 namespace {
 
 using R = Rational;
-RVec3 sub(const RVec3& a, const RVec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-RVec3 cross(const RVec3& a, const RVec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-R dot(const RVec3& a, const RVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using vec::cross;
+using vec::dot;
+using vec::sub;
 RVec3 rv(const IVec3& g) { return {R(double(g[0])), R(double(g[1])), R(double(g[2]))}; }
 
 // Counts of DESIGN §3 from first principles: vertices in the open cone, rays

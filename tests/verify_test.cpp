@@ -18,6 +18,22 @@ struct Fixture {
     r = run(mesh, Arithmetic::filtered, 2);
   }
   VerifyReport check() const { return verify_result(r, mesh); }
+  std::uint32_t add_vertex(const RVec3& p) {
+    r.exact_points.push_back(p);
+    return static_cast<std::uint32_t>(r.exact_points.size() - 1);
+  }
+  std::uint32_t add_midpoint(std::uint32_t a, std::uint32_t b) {
+    RVec3 m;
+    for (int k = 0; k < 3; ++k) m[k] = (r.exact_points[a][k] + r.exact_points[b][k]) / Rational(2);
+    return add_vertex(m);
+  }
+  // A triangle with the provenance of output triangle `like`.
+  void add_triangle(const Tri& t, std::size_t like) {
+    r.triangles.push_back(t);
+    r.node.push_back(r.node[like]);
+    r.source.push_back(r.source[like]);
+    r.kase.push_back(r.kase[like]);
+  }
   // An output triangle whose (source, leaf) piece has several triangles.
   std::size_t split_triangle() const {
     for (std::size_t i = 0; i + 1 < r.triangles.size(); ++i)
@@ -62,15 +78,9 @@ TEST(Verify, NamesATJunction) {
   // triangle at a new vertex on one of its edges without telling the neighbour.
   const std::size_t i = f.split_triangle();
   const Tri t = f.r.triangles[i];
-  RVec3 mid;
-  for (int k = 0; k < 3; ++k) mid[k] = (f.r.exact_points[t[0]][k] + f.r.exact_points[t[1]][k]) / Rational(2);
-  const auto m = static_cast<std::uint32_t>(f.r.exact_points.size());
-  f.r.exact_points.push_back(mid);
+  const std::uint32_t m = f.add_midpoint(t[0], t[1]);
   f.r.triangles[i] = {t[0], m, t[2]};
-  f.r.triangles.push_back({m, t[1], t[2]});
-  f.r.node.push_back(f.r.node[i]);
-  f.r.source.push_back(f.r.source[i]);
-  f.r.kase.push_back(f.r.kase[i]);
+  f.add_triangle({m, t[1], t[2]}, i);
   const VerifyReport rep = f.check();
   EXPECT_FALSE(rep.ok());
   EXPECT_GT(rep.failures("tiling") + rep.failures("conforming"), 0u) << rep.text();
@@ -91,10 +101,7 @@ TEST(Verify, NamesAGap) {
 TEST(Verify, NamesADuplicatedPiece) {
   Fixture f;
   const std::size_t i = f.split_triangle();
-  f.r.triangles.push_back(f.r.triangles[i]);
-  f.r.node.push_back(f.r.node[i]);
-  f.r.source.push_back(f.r.source[i]);
-  f.r.kase.push_back(f.r.kase[i]);
+  f.add_triangle(f.r.triangles[i], i);
   const VerifyReport rep = f.check();
   EXPECT_GT(rep.failures("tiling"), 0u) << rep.text();
 }
@@ -104,14 +111,8 @@ TEST(Verify, NamesADegenerateTriangle) {
   const std::size_t i = f.split_triangle();
   const Tri t = f.r.triangles[i];
   // Collapse: a new vertex at the midpoint of an edge of the triangle.
-  RVec3 mid;
-  for (int k = 0; k < 3; ++k) mid[k] = (f.r.exact_points[t[0]][k] + f.r.exact_points[t[1]][k]) / Rational(2);
-  const auto m = static_cast<std::uint32_t>(f.r.exact_points.size());
-  f.r.exact_points.push_back(mid);
-  f.r.triangles.push_back({t[0], m, t[1]});
-  f.r.node.push_back(f.r.node[i]);
-  f.r.source.push_back(f.r.source[i]);
-  f.r.kase.push_back(f.r.kase[i]);
+  const std::uint32_t m = f.add_midpoint(t[0], t[1]);
+  f.add_triangle({t[0], m, t[1]}, i);
   const VerifyReport rep = f.check();
   EXPECT_GT(rep.failures("non_degenerate"), 0u) << rep.text();
 }
@@ -125,9 +126,7 @@ TEST(Verify, NamesADuplicatedVertex) {
     for (int j = 0; j < 3; ++j)
       if (f.r.triangles[i][j] >= f.r.input_points) k = j;
   --i;
-  const auto copy = static_cast<std::uint32_t>(f.r.exact_points.size());
-  f.r.exact_points.push_back(f.r.exact_points[f.r.triangles[i][k]]);
-  f.r.triangles[i][k] = copy;
+  f.r.triangles[i][k] = f.add_vertex(f.r.exact_points[f.r.triangles[i][k]]);
   const VerifyReport rep = f.check();
   EXPECT_GT(rep.failures("conforming") + rep.failures("tiling"), 0u) << rep.text();
 }
@@ -142,16 +141,10 @@ TEST(Verify, NamesANonMinimalPiece) {
   RVec3 c{Rational(0), Rational(0), Rational(0)};
   for (auto v : q)
     for (int k = 0; k < 3; ++k) c[k] += f.r.exact_points[v][k] / Rational(4);
-  const auto m = static_cast<std::uint32_t>(f.r.exact_points.size());
-  f.r.exact_points.push_back(c);
+  const std::uint32_t m = f.add_vertex(c);
   f.r.triangles[i] = {q[0], q[1], m};
   f.r.triangles[i + 1] = {q[1], q[2], m};
-  for (int e = 2; e < 4; ++e) {
-    f.r.triangles.push_back({q[e], q[(e + 1) % 4], m});
-    f.r.node.push_back(f.r.node[i]);
-    f.r.source.push_back(f.r.source[i]);
-    f.r.kase.push_back(f.r.kase[i]);
-  }
+  for (int e = 2; e < 4; ++e) f.add_triangle({q[e], q[(e + 1) % 4], m}, i);
   const VerifyReport rep = f.check();
   EXPECT_GT(rep.failures("minimal"), 0u) << rep.text();
 }
