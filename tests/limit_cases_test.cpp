@@ -7,6 +7,8 @@
 #include "test_support.h"
 #include "tetratree/limit_cases.h"
 
+#include <random>
+
 using namespace tetratree;
 using namespace tetratree::test;
 
@@ -94,5 +96,28 @@ TEST(LimitCases, NonManifoldSoupWithDuplicateVerticesKeepsItsTopology) {
     EXPECT_EQ(r.input_points, 7u);
     const VerifyReport rep = verify_result(r, m);
     EXPECT_TRUE(rep.ok()) << "depth " << d << "\n" << rep.text();
+  }
+}
+
+TEST(LimitCases, ExtremeMagnitudesAreExact) {
+  // Coordinates near the top and the bottom of the double range: intervals
+  // overflow or underflow, and the exact fallback must carry the run.
+  for (double scale : {1e300, 1e-300, 1e15}) {
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vec3> pts;
+    std::vector<Tri> tris;
+    for (std::uint32_t i = 0; i < 15; ++i) {
+      for (int k = 0; k < 3; ++k) pts.push_back({u(rng) * scale, u(rng) * scale, u(rng) * scale});
+      tris.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+    }
+    const Mesh m = make_mesh(pts, tris);
+    for (int d : {1, 3}) {
+      const RemeshResult r = run(m, Arithmetic::filtered, d);
+      EXPECT_EQ(r.stats.degenerate_input_triangles, 0u);
+      const VerifyReport rep = verify_result(r, m);
+      EXPECT_TRUE(rep.ok()) << "scale " << scale << " depth " << d << "\n" << rep.text();
+      EXPECT_EQ(compare_models(r, run(m, Arithmetic::exact, d)), "") << scale;
+    }
   }
 }
