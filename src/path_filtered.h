@@ -16,6 +16,7 @@
 #pragma once
 #include <CGAL/Interval_nt.h>
 
+#include <cmath>
 #include <functional>
 #include <optional>
 
@@ -236,7 +237,44 @@ class FilteredPath {
     const auto s = CGAL::sign(vec::dot(x.box, g));
     if (CGAL::is_certain(s)) return CGAL::get_certain(s);
     ++fallbacks_;
+    if (x.def == Def::input) {
+      // Input vertices (often exactly on a plane: symmetric or gridded
+      // meshes) get the exact sign by floating-point expansions, not GMP.
+      int sg;
+      if (expansion_sign(mesh_.points[x.u], apex_, g, sg)) return sg;
+    }
     return CGAL::sign(vec::dot(exact_offset(x), g));
+  }
+
+  // Exact sign of g·(p − O) as a sum of exact products (Shewchuk's
+  // two-product and grow-expansion, in round-to-nearest). False when a
+  // product could overflow or underflow: then the caller uses GMP.
+  static bool expansion_sign(const Vec3& p, const Vec3& o, const IVec3& g, int& sign) {
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    double e[24];
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double a = static_cast<double>(g[i]);
+      for (const double b : {p[i], -o[i]}) {
+        if (a == 0 || b == 0) continue;
+        const double hi = a * b;
+        if (!(std::fabs(hi) < 0x1p1000 && std::fabs(hi) > 0x1p-900)) return false;
+        const double lo = std::fma(a, b, -hi);
+        for (const double t : {lo, hi}) {
+          double q = t;
+          int m = 0;
+          for (int j = 0; j < n; ++j) {
+            const double sum = q + e[j], bv = sum - q, err = (q - (sum - bv)) + (e[j] - bv);
+            q = sum;
+            if (err != 0) e[m++] = err;
+          }
+          if (q != 0) e[m++] = q;
+          n = m;
+        }
+      }
+    }
+    sign = n == 0 ? 0 : (e[n - 1] > 0 ? 1 : -1);
+    return true;
   }
 
   IBox edge_plane_box(std::uint32_t u, std::uint32_t v, const IVec3& f) const {
