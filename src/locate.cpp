@@ -1,5 +1,6 @@
 #include "tetratree/locate.h"
 
+#include <CGAL/Gmpz.h>
 #include <CGAL/Interval_nt.h>
 
 #include <cmath>
@@ -40,8 +41,19 @@ std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p) 
 }
 
 std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q) {
+  // The walk runs on integers: q = N / W with a common denominator W > 0, and
+  // cone coordinates are linear, so their signs are those of the integer
+  // coordinates of N. Only additions below the roots, and no gcd.
+  CGAL::Gmpz w(1);
+  for (const Rational& x : q) mpz_lcm(w.mpz(), w.mpz(), mpq_denref(x.mpq()));
+  std::array<CGAL::Gmpz, 3> n;
+  for (int i = 0; i < 3; ++i) {
+    mpz_divexact(n[i].mpz(), w.mpz(), mpq_denref(q[i].mpq()));
+    mpz_mul(n[i].mpz(), n[i].mpz(), mpq_numref(q[i].mpq()));
+  }
+  using Z = CGAL::Gmpz;
   std::vector<NodeKey> out;
-  std::function<void(NodeKey, const Coords<Rational>&)> walk = [&](NodeKey key, const Coords<Rational>& c) {
+  std::function<void(NodeKey, const Coords<Z>&)> walk = [&](NodeKey key, const Coords<Z>& c) {
     if (tree.is_leaf(key)) {
       out.push_back(key);
       return;
@@ -61,7 +73,7 @@ std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q) {
     bool out_for_sure = false;
     for (const I& x : ci) out_for_sure = out_for_sure || x.sup() < 0;
     if (out_for_sure) continue;
-    const Coords<Rational> c = cone_coords<Rational>(roots[r], q);
+    const Coords<Z> c = cone_coords<Z>(roots[r], n);
     if (CGAL::sign(c[0]) >= 0 && CGAL::sign(c[1]) >= 0 && CGAL::sign(c[2]) >= 0) walk(root_key(static_cast<int>(r)), c);
   }
   return out;

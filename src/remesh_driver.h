@@ -79,6 +79,14 @@ class Driver {
     for (auto& ch : chunks) {
       std::vector<std::uint32_t> local(ch.fresh.size());
       for (std::size_t i = 0; i < ch.fresh.size(); ++i) {
+        // A vertex inside input triangle t is made only by t, in t's chunk,
+        // where it is already unique: only edge vertices (shared by the
+        // triangles of an edge, maybe in other chunks) need the global map.
+        if (ch.fresh[i].sup.kind == Support::face) {
+          local[i] = n_in + static_cast<std::uint32_t>(fresh.size());
+          fresh.push_back(ch.fresh[i]);
+          continue;
+        }
         auto key = make_key(ch.fresh[i]);
         auto it = global.find(key);
         if (it == global.end()) {
@@ -109,7 +117,7 @@ class Driver {
       exact_new.resize(fresh.size());
       parallel_for(threads, fresh.size(), [&](std::size_t i) { exact_new[i] = coord_path.exact_offset(fresh[i].p); });
     }
-    if (!tree.is_uniform()) insert_t_junction_vertices(tree, n_in, fresh, exact_new, pieces, refs);
+    if (!tree.is_uniform()) insert_t_junction_vertices(tree, n_in, threads, fresh, exact_new, pieces, refs);
 
     // Triangulate each piece: k − 2 triangles.
     const auto t2 = clock::now();
@@ -232,7 +240,7 @@ class Driver {
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller
   // neighbours put on its boundary (their rays), so that no T-junction
   // remains. Exact coordinates decide which side a vertex lies on.
-  void insert_t_junction_vertices(const Tree& tree, std::uint32_t n_in, const std::vector<V<Path>>& fresh,
+  void insert_t_junction_vertices(const Tree& tree, std::uint32_t n_in, int threads, const std::vector<V<Path>>& fresh,
                                   const std::vector<RVec3>& q, std::vector<PieceRef>& pieces,
                                   std::vector<std::uint32_t>& refs) {
     // New vertices on each input edge, from every triangle.
@@ -240,8 +248,6 @@ class Driver {
     for (std::size_t i = 0; i < fresh.size(); ++i)
       if (fresh[i].sup.kind == Support::edge)
         on_edge[{fresh[i].sup.a, fresh[i].sup.b}].push_back(n_in + static_cast<std::uint32_t>(i));
-    std::vector<PieceRef> out_pieces;
-    std::vector<std::uint32_t> out_refs;
     const RVec3 zero{Rational(0), Rational(0), Rational(0)};
     auto off = [&](std::uint32_t id) -> RVec3 {
       if (id < n_in) {
@@ -251,9 +257,21 @@ class Driver {
       }
       return q[id - n_in];
     };
+    // Triangles are independent: each group of pieces (one input triangle)
+    // is done in parallel into its own output, concatenated in order.
+    std::vector<std::pair<std::size_t, std::size_t>> groups;
     for (std::size_t i = 0; i < pieces.size();) {
       std::size_t j = i;
       while (j < pieces.size() && pieces[j].tri == pieces[i].tri) ++j;
+      groups.push_back({i, j});
+      i = j;
+    }
+    std::vector<std::vector<PieceRef>> group_pieces(groups.size());
+    std::vector<std::vector<std::uint32_t>> group_refs(groups.size());
+    parallel_for(threads, groups.size(), [&](std::size_t g) {
+      const std::size_t i = groups[g].first, j = groups[g].second;
+      std::vector<PieceRef>& out_pieces = group_pieces[g];
+      std::vector<std::uint32_t>& out_refs = group_refs[g];
       // Candidates: every new vertex of this triangle's pieces and edges.
       std::vector<std::uint32_t> cand;
       for (std::size_t k = i; k < j; ++k)
@@ -314,10 +332,17 @@ class Driver {
         np.flats = np.count != p.count;
         out_pieces.push_back(np);
       }
-      i = j;
+    });
+    pieces.clear();
+    refs.clear();
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const std::uint32_t base = static_cast<std::uint32_t>(refs.size());
+      for (PieceRef p : group_pieces[g]) {
+        p.first += base;
+        pieces.push_back(p);
+      }
+      refs.insert(refs.end(), group_refs[g].begin(), group_refs[g].end());
     }
-    pieces.swap(out_pieces);
-    refs.swap(out_refs);
   }
 
   // Ear clipping of a convex polygon whose boundary may carry flat vertices:
