@@ -107,6 +107,14 @@ TEST(Remesh, ThreadCountDoesNotChangeTheOutput) {
     EXPECT_EQ(compare_models(one, three), "") << arithmetic_name(a);
     EXPECT_EQ(one.points, three.points);
   }
+  // Adaptive trees: the parallel T-junction pass too.
+  RemeshOptions o;
+  o.tree.adaptive = true;
+  o.tree.max_triangles = 16;
+  o.tree.max_depth = 5;
+  const RemeshResult one = remesh(mesh, o);
+  o.threads = 2;
+  EXPECT_EQ(compare_models(one, remesh(mesh, o)), "");
 }
 
 TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
