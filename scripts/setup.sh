@@ -16,4 +16,5 @@ if [ -n "$missing" ]; then
   apt-get install -y -qq --no-install-recommends $missing
 fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j"$(nproc)"
+# The CLI and the tests; scripts/benchmark.sh builds the benchmark targets itself.
+cmake --build build -j"$(nproc)" --target tetratree tetratree_tests

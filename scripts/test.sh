@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -d build ] || bash scripts/setup.sh
-cmake --build build -j"$(nproc)"
+# The CLI and the tests; scripts/benchmark.sh builds the benchmark targets itself.
+cmake --build build -j"$(nproc)" --target tetratree tetratree_tests
 ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"
