@@ -65,4 +65,13 @@ if(TETRATREE_BUILD_BENCHMARKS)
       target_link_libraries(tetratree_bench PRIVATE tetratree_lib benchmark::benchmark benchmark::benchmark_main)
     endif()
   endif()
+  # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):
+  # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide.
+  foreach(tool baseline_epeck baseline_pmp subdivide)
+    if(EXISTS ${CMAKE_SOURCE_DIR}/benchmarks/${tool}.cpp)
+      add_executable(tetratree_${tool} ${CMAKE_SOURCE_DIR}/benchmarks/${tool}.cpp)
+      target_compile_options(tetratree_${tool} PRIVATE ${TETRATREE_WARNINGS})
+      target_link_libraries(tetratree_${tool} PRIVATE tetratree_lib)
+    endif()
+  endforeach()
 endif()

@@ -145,6 +145,10 @@ struct TreeSpec {
   int depth = 1;               // uniform
   std::size_t max_triangles = 64;
   int max_depth = 6;
+  // Clip against all three faces of every child, also the two that children
+  // 0..2 share with their parent (the literal Sutherland–Hodgman per child
+  // cone; points on those faces then test zero, exactly).
+  bool all_planes = false;
 };
 
 // Node-by-node exact clipping of a whole mesh; calls leaf(key, pieces) for
@@ -210,8 +214,9 @@ class EpeckClipper {
       const auto planes = cone_planes(O_, child);
       // Children 0..2 share two faces with the parent (already satisfied):
       // only the face opposite ray c is new. The centre child has three new faces.
-      const Plane* first = c < 3 ? &planes[static_cast<std::size_t>(c)] : planes.data();
-      const int n = c < 3 ? 1 : 3;
+      const bool one = c < 3 && !spec_.all_planes;
+      const Plane* first = one ? &planes[static_cast<std::size_t>(c)] : planes.data();
+      const int n = one ? 1 : 3;
       std::vector<Piece> sub;
       Piece out;
       for (const Piece& p : pieces)

@@ -49,6 +49,7 @@ Args parse(int argc, char** argv) {
     else if (s == "--adaptive") a.spec.adaptive = true, a.spec.max_triangles = std::stoul(value());
     else if (s == "--max-depth") a.spec.max_depth = std::stoi(value());
     else if (s == "--stats") a.stats = value();
+    else if (s == "--all-planes") a.spec.all_planes = true;
     else if (s == "-o" || s == "--output") a.output = value();
     else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
     else if (a.input.empty()) a.input = s;

@@ -9,17 +9,21 @@
 // plane), so each new vertex knows its support (input edge or triangle).
 //
 // The Path concept (see path_*.h):
-//   using Point; using Key (hashable, ==);
+//   using Point; using Key; using KeyHash;     vertex geometry and identity
+//   using Rounding                             guard held while the path runs
+//   static constexpr bool kApproximate         signs may be inconsistent (fast)
 //   void begin_triangle(uint32_t t)            per-triangle state
 //   bool degenerate(uint32_t t)                zero-area input triangle
 //   Point input(uint32_t vertex)
 //   void enter_root(Point&, const Cone&)       coordinates in a root cone
 //   void descend(Point&, int child)            coordinates in a child cone
 //   int sign(const Point&, const Test&)        -1, 0, +1
-//   Point cut(const V& x, const V& y, int sx, int sy, const Test&, const CutCtx&, const Support&)
-//   Key key(const V&)                          identity of a new vertex
+//   Point cut(x, y, sx, sy, test, ctx, support, along_plane)
+//                                              the point of segment xy on test's plane
+//   static Key key(const V&)                   identity of a new vertex
 //   RVec3 exact_offset(const Point&)           P − O exactly (exact output)
 //   Vec3 double_point(const Point&)            P in double (PLY output)
+//   sign_evaluations(), exact_fallbacks()      filter counters
 #pragma once
 #include <algorithm>
 #include <array>
