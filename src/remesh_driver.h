@@ -127,20 +127,31 @@ class Driver {
       const RVec3& q = exact_new[id - n_in];
       return {q[0] + apex_q[0], q[1] + apex_q[1], q[2] + apex_q[2]};
     };
-    for (const PieceRef& p : pieces) {
+    // Piece i's k − 2 triangles start at offset[i]: filled in parallel.
+    std::vector<std::size_t> offset(pieces.size() + 1, 0);
+    for (std::size_t i = 0; i < pieces.size(); ++i) offset[i + 1] = offset[i] + pieces[i].count - 2;
+    res.triangles.resize(offset.back());
+    res.node.resize(offset.back());
+    res.source.resize(offset.back());
+    res.kase.resize(offset.back());
+    parallel_for(threads, pieces.size(), [&](std::size_t i) {
+      const PieceRef& p = pieces[i];
       const std::uint32_t* v = refs.data() + p.first;
-      const std::size_t before = res.triangles.size();
+      const std::size_t at = offset[i];
       if (p.count == 3 || !p.flats) {
-        for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles.push_back({v[0], v[k], v[k + 1]});
+        for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
       } else {
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), exact_point, res.triangles);
+        std::vector<Tri> tris;
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), exact_point, tris);
+        TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
+        std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
-      for (std::size_t k = before; k < res.triangles.size(); ++k) {
-        res.node.push_back(p.leaf);
-        res.source.push_back(p.tri);
-        res.kase.push_back(static_cast<std::int32_t>(p.code));
+      for (std::size_t k = at; k < offset[i + 1]; ++k) {
+        res.node[k] = p.leaf;
+        res.source[k] = p.tri;
+        res.kase[k] = static_cast<std::int32_t>(p.code);
       }
-    }
+    });
     res.input_points = n_in;
     res.support.reserve(fresh.size());
     for (const auto& x : fresh)
@@ -203,10 +214,13 @@ class Driver {
   }
 
   template <class F>
+  // f(i) for i in [0, n), in blocks handed out to the threads.
   static void parallel_for(int threads, std::size_t n, F&& f) {
+    const std::size_t block = std::max<std::size_t>(1, std::min<std::size_t>(1024, n / (16 * static_cast<std::size_t>(threads)) + 1));
     std::atomic<std::size_t> next{0};
     run_threads(threads, [&]() {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) f(i);
+      for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
+        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(i);
     });
   }
 
@@ -215,25 +229,31 @@ class Driver {
   // depth is below max_depth.
   Tree build_adaptive(const Vec3& apex) {
     const RootKind roots = o_.tree.roots;
-    std::unordered_set<NodeKey> internal;
+    const std::size_t n_roots = root_cones(roots).size();
     Tree probe = Tree::uniform(roots, apex, kMaxDepth);
     ConeCache cache(roots, 1);
-    typename Path::Rounding guard;
-    (void)guard;
-    Path path = make_();
-    Engine<Path> engine(mesh_, probe, path, cache);
     std::vector<std::uint32_t> all(mesh_.triangles.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-    std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
-        [&](NodeKey key, const std::vector<std::uint32_t>& list) {
-          std::vector<std::uint32_t> here;
-          for (std::uint32_t t : list)
-            if (engine.has_piece(t, key)) here.push_back(t);
-          if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
-          internal.insert(key);
-          for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
-        };
-    for (std::size_t r = 0; r < root_cones(roots).size(); ++r) visit(root_key(static_cast<int>(r)), all);
+    // Roots are independent subtrees: built in parallel, one engine each.
+    std::vector<std::vector<NodeKey>> internal_of(n_roots);
+    parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, probe, path, cache);
+      std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
+          [&](NodeKey key, const std::vector<std::uint32_t>& list) {
+            std::vector<std::uint32_t> here;
+            for (std::uint32_t t : list)
+              if (engine.has_piece(t, key)) here.push_back(t);
+            if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
+            internal_of[r].push_back(key);
+            for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
+          };
+      visit(root_key(static_cast<int>(r)), all);
+    });
+    std::unordered_set<NodeKey> internal;
+    for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
     return Tree::from_internal(roots, apex, std::move(internal));
   }
 

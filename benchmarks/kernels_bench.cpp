@@ -1,0 +1,216 @@
+// Kernel benchmarks (Google Benchmark): point location and remeshing for the
+// three arithmetic paths of DESIGN §4.
+//
+// BM_Locate{Fast,Filtered,Exact}/<depth>/<on_face>
+//   Descends one point at a time through a uniform tree (cube roots, apex O at
+//   the origin) to its leaf with the library's cone coordinates
+//   (cone_coords.h: cone_coords at the root, then split_values / child_coords
+//   per level, no determinant below the root) in double, in
+//   CGAL::Interval_nt<false> (under Protect_FPU_rounding; the whole descent is
+//   redone in CGAL::Gmpq when a sign is uncertain) and in CGAL::Gmpq. Ties go
+//   to the first cone that holds the point (roots in order, then child 0, 1,
+//   2, centre). Points: 4096 uniform in [-1, 1]^3 (on_face = 0), or on a face
+//   of a random leaf of the benchmarked depth up to the rounding of their
+//   coordinates (on_face = 1: within an ulp of a face, the case the filter
+//   exists for). Counters: points/s,
+//   fallback_rate (share of points redone in Gmpq) and, for fast,
+//   leaf_differs (share of points whose double leaf is not the Gmpq one).
+//
+// BM_Remesh{Fast,Filtered,Exact}
+//   tetratree::remesh of data/meshes/sphere966.off at uniform depth 4 with
+//   options.coordinates = false (counts and statistics only). Counters: input
+//   triangles/s, output triangles, sign evaluations, exact fallbacks and
+//   filter-failure rate (RemeshStats). Set TETRATREE_BENCH_MESH to use another
+//   mesh.
+#include <CGAL/FPU.h>
+#include <CGAL/Gmpq.h>
+#include <CGAL/Interval_nt.h>
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tetratree/cone.h"
+#include "tetratree/cone_coords.h"
+#include "tetratree/mesh_io.h"
+#include "tetratree/node_key.h"
+#include "tetratree/remesh.h"
+
+namespace {
+
+using tetratree::Cone;
+using tetratree::NodeKey;
+using tetratree::Vec3;
+using I = CGAL::Interval_nt<false>;
+using Q = CGAL::Gmpq;
+
+// Sign with "unknown" for intervals that contain zero but are not zero.
+enum class S { neg, zero, pos, unknown };
+S sgn(double x) { return x > 0 ? S::pos : (x < 0 ? S::neg : S::zero); }
+S sgn(const Q& x) { const int s = CGAL::sign(x); return s > 0 ? S::pos : (s < 0 ? S::neg : S::zero); }
+S sgn(const I& x) {
+  const auto s = CGAL::sign(x);
+  if (!CGAL::is_certain(s)) return S::unknown;
+  const int v = CGAL::get_certain(s);
+  return v > 0 ? S::pos : (v < 0 ? S::neg : S::zero);
+}
+bool nonneg(S s) { return s == S::pos || s == S::zero; }
+
+// Leaf of the closed tree holding q (first by the tie order above), or 0 when
+// a sign was uncertain (intervals only).
+template <class NT>
+NodeKey locate(const Vec3& p, int depth) {
+  const std::array<NT, 3> q{NT(p[0]), NT(p[1]), NT(p[2])};
+  const auto& roots = tetratree::root_cones(tetratree::RootKind::cube);
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    tetratree::Coords<NT> c = tetratree::cone_coords(roots[r], q);
+    bool in = true;
+    for (int i = 0; i < 3 && in; ++i) {
+      const S s = sgn(c[i]);
+      if (s == S::unknown) return 0;
+      in = nonneg(s);
+    }
+    if (!in) continue;
+    NodeKey key = tetratree::root_key(static_cast<int>(r));
+    for (int d = 1; d < depth; ++d) {
+      const auto sv = tetratree::split_values(c);
+      int child = 3;
+      for (int i = 0; i < 3 && child == 3; ++i) {
+        const S s = sgn(sv[i]);
+        if (s == S::unknown) return 0;
+        if (nonneg(s)) child = i;
+      }
+      c = tetratree::child_coords(c, child);
+      key = tetratree::child_key(key, child);
+    }
+    return key;
+  }
+  return 0;  // not reached for finite points (the roots cover space)
+}
+
+const Cone& cone_of(NodeKey key, std::vector<std::pair<NodeKey, Cone>>& cache) {
+  for (auto& kc : cache)
+    if (kc.first == key) return kc.second;
+  Cone c = tetratree::root_cones(tetratree::RootKind::cube)[static_cast<std::size_t>(tetratree::key_root(key))];
+  for (int i : tetratree::key_path(key)) c = tetratree::child_cone(c, i);
+  cache.push_back({key, c});
+  return cache.back().second;
+}
+
+std::vector<Vec3> make_points(int depth, bool on_face) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> root(0, 23), child(0, 3), face(0, 2);
+  std::vector<Vec3> pts;
+  std::vector<std::pair<NodeKey, Cone>> cache;
+  for (int i = 0; i < 4096; ++i) {
+    if (!on_face) {
+      pts.push_back({u(rng), u(rng), u(rng)});
+      continue;
+    }
+    // On face f of a random leaf, up to rounding: s·ray[f+1] + t·ray[f+2]
+    // with full-precision s, t, rounded to double (so within an ulp of the
+    // face, sometimes exactly on it).
+    NodeKey k = tetratree::root_key(root(rng));
+    for (int d = 1; d < depth; ++d) k = tetratree::child_key(k, child(rng));
+    const Cone c = cone_of(k, cache);
+    const int f = face(rng);
+    const double s = 0.5 * (u(rng) + 1.0), t = 0.5 * (u(rng) + 1.0);
+    const Vec3 &a = c.ray[(f + 1) % 3], &b = c.ray[(f + 2) % 3];
+    pts.push_back({s * a[0] + t * b[0], s * a[1] + t * b[1], s * a[2] + t * b[2]});
+  }
+  return pts;
+}
+
+void BM_LocateFast(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto pts = make_points(depth, state.range(1) != 0);
+  std::size_t wrong = 0;
+  for (const auto& p : pts) wrong += locate<double>(p, depth) != locate<Q>(p, depth);
+  for (auto _ : state)
+    for (const auto& p : pts) benchmark::DoNotOptimize(locate<double>(p, depth));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pts.size()));
+  state.counters["leaf_differs"] = benchmark::Counter(static_cast<double>(wrong) / static_cast<double>(pts.size()));
+}
+
+void BM_LocateFiltered(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto pts = make_points(depth, state.range(1) != 0);
+  std::size_t fallbacks = 0, located = 0;
+  for (auto _ : state) {
+    CGAL::Protect_FPU_rounding<true> guard;
+    for (const auto& p : pts) {
+      NodeKey k = locate<I>(p, depth);
+      if (k == 0) {
+        ++fallbacks;
+        k = locate<Q>(p, depth);
+      }
+      benchmark::DoNotOptimize(k);
+      ++located;
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(located));
+  state.counters["fallback_rate"] = benchmark::Counter(static_cast<double>(fallbacks) / static_cast<double>(located));
+}
+
+void BM_LocateExact(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto pts = make_points(depth, state.range(1) != 0);
+  for (auto _ : state)
+    for (const auto& p : pts) benchmark::DoNotOptimize(locate<Q>(p, depth));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pts.size()));
+}
+
+void locate_args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"depth", "on_face"});
+  for (int on_face : {0, 1})
+    for (int d = 4; d <= 8; d += 2) b->Args({d, on_face});
+  b->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_LocateFast)->Apply(locate_args);
+BENCHMARK(BM_LocateFiltered)->Apply(locate_args);
+BENCHMARK(BM_LocateExact)->Apply(locate_args);
+
+const tetratree::Mesh& bench_mesh() {
+  static const tetratree::Mesh mesh = [] {
+    const char* env = std::getenv("TETRATREE_BENCH_MESH");
+    std::string path = env ? env : std::string(__FILE__);
+    if (!env) path = path.substr(0, path.find_last_of('/')) + "/../data/meshes/sphere966.off";
+    return tetratree::read_mesh(path);
+  }();
+  return mesh;
+}
+
+void remesh_bench(benchmark::State& state, tetratree::Arithmetic arith) {
+  const tetratree::Mesh& mesh = bench_mesh();
+  tetratree::RemeshOptions o;
+  o.tree.depth = static_cast<int>(state.range(0));
+  o.arithmetic = arith;
+  o.coordinates = false;
+  tetratree::RemeshStats st;
+  for (auto _ : state) {
+    const tetratree::RemeshResult r = tetratree::remesh(mesh, o);
+    st = r.stats;
+    benchmark::DoNotOptimize(st.final_triangles);
+  }
+  state.counters["in_tri/s"] = benchmark::Counter(static_cast<double>(st.input_triangles),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["out_tri"] = static_cast<double>(st.final_triangles);
+  state.counters["sign_evals"] = static_cast<double>(st.sign_evaluations);
+  state.counters["exact_fallbacks"] = static_cast<double>(st.exact_fallbacks);
+  state.counters["fallback_rate"] =
+      st.sign_evaluations ? static_cast<double>(st.exact_fallbacks) / static_cast<double>(st.sign_evaluations) : 0.0;
+}
+
+void BM_RemeshFast(benchmark::State& state) { remesh_bench(state, tetratree::Arithmetic::fast); }
+void BM_RemeshFiltered(benchmark::State& state) { remesh_bench(state, tetratree::Arithmetic::filtered); }
+void BM_RemeshExact(benchmark::State& state) { remesh_bench(state, tetratree::Arithmetic::exact); }
+
+BENCHMARK(BM_RemeshFast)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshFiltered)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshExact)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+
+}  // namespace

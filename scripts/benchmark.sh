@@ -1,0 +1,266 @@
+#!/usr/bin/env bash
+# The benchmarks in one command (see benchmarks/README.md):
+#
+#   scripts/benchmark.sh [--quick] [--only SECTIONS] [--build DIR] [--out DIR] [MESH_DIR]
+#
+# Builds what it needs, then runs, in order, the sections
+#   kernels   Google Benchmark kernels (benchmarks/kernels_bench.cpp)
+#   endtoend  every mesh of MESH_DIR (default ../shared/meshes, else
+#             data/meshes) at uniform depths 1-4 and adaptive 64 / max depth 6:
+#             tetratree remesh --arith fast|filtered|exact, baseline (a)
+#             tetratree_baseline_epeck and baseline (b) tetratree_baseline_pmp
+#             (small meshes only), wall time and peak memory by /usr/bin/time
+#   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
+#   parallel  --threads 1 vs 2 on the largest meshes
+# and writes benchmarks/results/{kernels,endtoend,scaling,parallel,summary}.md,
+# the matching .csv files, scaling.png and raw/runs.csv (one line per run).
+#
+# Options:
+#   --quick            about 2 minutes: three small meshes, one repetition,
+#                      scaling up to 207k triangles
+#   --only LIST        comma-separated sections (default: all four)
+#   --build DIR        build directory (default: $TETRATREE_BUILD_DIR, ./build,
+#                      or ../build when it is configured for this source tree)
+#   --out DIR          results directory (default benchmarks/results)
+#   --reps N           repetitions of the fast/filtered runs, best kept (default 3)
+#   --pmp-max N        baseline (b) only on meshes with at most N triangles (6000)
+#   --pmp-budget S     baseline (b) per-run budget in seconds (120); a mesh's
+#                      deeper settings are skipped once one took more than 60 s
+#   --no-exact         skip the exact path (the slowest runs of the end-to-end table)
+#   --scaling-mesh F   mesh to subdivide (default MESH_DIR/fandisk.off)
+#   --scaling-levels N subdivision levels (default 4; 2 with --quick)
+#   --keep-work        keep the temporary directory (logs, stats JSON, meshes)
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$ROOT"
+
+QUICK=0
+SECTIONS="kernels,endtoend,scaling,parallel"
+BUILD="${TETRATREE_BUILD_DIR:-}"
+OUT="$ROOT/benchmarks/results"
+REPS=""
+PMP_MAX=6000
+PMP_BUDGET=120
+PMP_SKIP_AFTER=60
+NO_EXACT=0
+SCALING_MESH=""
+SCALING_LEVELS=""
+MESHDIR=""
+KEEP=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) QUICK=1 ;;
+    --only) SECTIONS="$2"; shift ;;
+    --build) BUILD="$2"; shift ;;
+    --out) OUT="$2"; shift ;;
+    --reps) REPS="$2"; shift ;;
+    --pmp-max) PMP_MAX="$2"; shift ;;
+    --pmp-budget) PMP_BUDGET="$2"; shift ;;
+    --no-exact) NO_EXACT=1 ;;
+    --keep-work) KEEP=1 ;;
+    --scaling-mesh) SCALING_MESH="$2"; shift ;;
+    --scaling-levels) SCALING_LEVELS="$2"; shift ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "benchmark.sh: unknown option $1" >&2; exit 2 ;;
+    *) MESHDIR="$1" ;;
+  esac
+  shift
+done
+if [ -z "$MESHDIR" ]; then
+  if [ -d "$ROOT/../shared/meshes" ]; then MESHDIR="$ROOT/../shared/meshes"; else MESHDIR="$ROOT/data/meshes"; fi
+fi
+MESHDIR="$(cd "$MESHDIR" && pwd)"
+[ -n "$REPS" ] || REPS=$([ $QUICK = 1 ] && echo 1 || echo 3)
+[ -n "$SCALING_LEVELS" ] || SCALING_LEVELS=$([ $QUICK = 1 ] && echo 2 || echo 4)
+[ -n "$SCALING_MESH" ] || SCALING_MESH="$MESHDIR/fandisk.off"
+[ -f "$SCALING_MESH" ] || SCALING_MESH="$(ls -S "$MESHDIR"/*.off | tail -1)"
+has() { case ",$SECTIONS," in *",$1,"*) return 0 ;; *) return 1 ;; esac; }
+
+log() { echo "[benchmark $(date +%H:%M:%S)] $*" >&2; }
+
+# --- tools -------------------------------------------------------------------
+if [ ! -x /usr/bin/time ]; then
+  log "installing GNU time (package time)"
+  if [ "$(id -u)" = 0 ]; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq time >/dev/null
+  else
+    sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq time >/dev/null
+  fi
+fi
+command -v python3 >/dev/null || { echo "benchmark.sh: python3 is required" >&2; exit 1; }
+
+if [ -z "$BUILD" ]; then
+  if [ -f "$ROOT/build/CMakeCache.txt" ]; then BUILD="$ROOT/build"
+  elif [ -f "$ROOT/../build/CMakeCache.txt" ] &&
+       grep -qx "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOT" "$ROOT/../build/CMakeCache.txt"; then BUILD="$ROOT/../build"
+  else BUILD="$ROOT/build"
+  fi
+fi
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  log "configuring $BUILD (Release)"
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+BUILD="$(cd "$BUILD" && pwd)"
+TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide"
+has kernels && TARGETS="$TARGETS tetratree_bench"
+log "building $TARGETS in $BUILD"
+(cd "$BUILD" && cmake . >/dev/null && make -j"$(nproc)" $TARGETS 2>&1 | grep -E "error|warning: |Error" || true)
+mkdir -p "$OUT/raw"
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/tetratree-bench.XXXXXX")"
+if [ $KEEP = 1 ]; then trap 'echo "benchmark.sh: work files kept in $WORK" >&2' EXIT; else trap 'rm -rf "$WORK"' EXIT; fi
+mkdir -p "$WORK/stats" "$WORK/log" "$WORK/bin"
+# Run private copies of the binaries: a rebuild of the build directory during
+# the run (by someone else) must not mix two versions in one set of tables.
+for t in $TARGETS; do
+  [ -x "$BUILD/$t" ] || { echo "benchmark.sh: $BUILD/$t was not built (for tetratree_bench: Google Benchmark missing?)" >&2; exit 1; }
+  cp "$BUILD/$t" "$WORK/bin/"
+done
+BIN="$WORK/bin"
+TT="$BIN/tetratree"
+RUNS="$WORK/runs.csv"
+echo "section,mesh,setting,tool,arith,threads,rep,status,wall_s,maxrss_kb,cpu_pct,load1,stats" > "$RUNS"
+
+# Machine and source description for the reports.
+{
+  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "host: $(uname -srm), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+  echo "memory: $(awk '/MemTotal/ {printf "%.1f GiB", $2/1048576}' /proc/meminfo)"
+  echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "source: $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$ROOT" diff --quiet -- src include CMakeLists.txt 2>/dev/null || echo ' (with uncommitted changes in src/, include/ or CMakeLists.txt)') at build time"
+  echo "build: $BUILD ($(grep -m1 CMAKE_BUILD_TYPE: "$BUILD/CMakeCache.txt" | cut -d= -f2))"
+  echo "command: scripts/benchmark.sh $([ $QUICK = 1 ] && echo --quick) (sections $SECTIONS, reps $REPS)"
+} > "$WORK/machine.txt"
+
+# measure SECTION MESH SETTING TOOL ARITH THREADS REP TIMEOUT -- COMMAND...
+# Runs COMMAND (which gets "--stats FILE" appended) under /usr/bin/time and
+# appends one line to runs.csv (with the CPU share of the run and the 1-minute
+# load average before it, to spot runs disturbed by other work on the machine).
+# Never fails the script.
+measure() {
+  local section=$1 mesh=$2 setting=$3 tool=$4 arith=$5 threads=$6 rep=$7 limit=$8
+  shift 9
+  local tag="${section}_${mesh}_${setting}_${tool}_${arith}_t${threads}_r${rep}"
+  local stats="$WORK/stats/$tag.json" tf="$WORK/time.txt" status=0
+  rm -f "$stats"
+  local load1
+  load1=$(cut -d' ' -f1 /proc/loadavg)
+  /usr/bin/time -f "%e %M %P" -o "$tf" timeout "$limit" "$@" --stats "$stats" > "$WORK/log/$tag.log" 2>&1 || status=$?
+  local wall mem cpu
+  read -r wall mem cpu < <(tail -1 "$tf")
+  echo "$section,$mesh,$setting,$tool,$arith,$threads,$rep,$status,$wall,$mem,${cpu%\%},$load1,$stats" >> "$RUNS"
+  echo "$wall"
+}
+setting_args() {
+  case "$1" in
+    adaptive) echo "--adaptive 64 --max-depth 6" ;;
+    d*) echo "--depth ${1#d}" ;;
+  esac
+}
+# Faces in an OFF header (the triangle count for the meshes used here).
+tri_count() {
+  python3 -c 'import sys
+t = []
+for line in open(sys.argv[1]):
+    line = line.split("#")[0].split()
+    t += [w for w in line if w != "OFF"]
+    if len(t) >= 2: break
+print(t[1])' "$1"
+}
+
+# --- kernels -----------------------------------------------------------------
+if has kernels; then
+  log "kernels (Google Benchmark)"
+  MIN_TIME=$([ $QUICK = 1 ] && echo 0.05 || echo 0.5)
+  "$BIN/tetratree_bench" --benchmark_min_time=$MIN_TIME --benchmark_out="$OUT/kernels.json" \
+    --benchmark_out_format=json > "$OUT/kernels.txt" 2>&1 || log "tetratree_bench failed (see $OUT/kernels.txt)"
+fi
+
+# --- end to end --------------------------------------------------------------
+if has endtoend; then
+  MESHES=$(ls -Sr "$MESHDIR"/*.off)
+  [ $QUICK = 1 ] && MESHES=$(echo "$MESHES" | head -3)
+  SETTINGS="d1 d2 d3 d4 adaptive"
+  for m in $MESHES; do
+    name=$(basename "$m" .off)
+    ntri=$(tri_count "$m")
+    pmp_skip=0
+    for s in $SETTINGS; do
+      args=$(setting_args "$s")
+      log "endtoend $name $s"
+      for r in $(seq 1 "$REPS"); do
+        for a in fast filtered; do
+          measure endtoend "$name" "$s" tetratree "$a" 1 "$r" 600 -- "$TT" remesh "$m" $args --arith "$a" >/dev/null
+        done
+      done
+      [ $NO_EXACT = 1 ] || measure endtoend "$name" "$s" tetratree exact 1 1 900 -- "$TT" remesh "$m" $args --arith exact >/dev/null
+      measure endtoend "$name" "$s" baseline_a exact 1 1 900 -- "$BIN/tetratree_baseline_epeck" "$m" $args >/dev/null
+      if [ "${ntri:-0}" -le "$PMP_MAX" ] && [ $pmp_skip = 0 ]; then
+        w=$(measure endtoend "$name" "$s" baseline_b exact 1 1 $((PMP_BUDGET + 120)) -- \
+              "$BIN/tetratree_baseline_pmp" "$m" $args --budget "$PMP_BUDGET")
+        # Adaptive runs are not a "next depth": keep them even after a slow d4.
+        [ "$s" != adaptive ] && awk -v w="$w" -v l="$PMP_SKIP_AFTER" 'BEGIN {exit !(w > l)}' && pmp_skip=1
+      fi
+    done
+  done
+fi
+
+# --- scaling -----------------------------------------------------------------
+SCALED=()
+if has scaling || has parallel; then
+  base=$(basename "$SCALING_MESH" .off)
+  SCALED+=("$SCALING_MESH")
+  for l in $(seq 1 "$SCALING_LEVELS"); do
+    f="$WORK/${base}_x$l.off"
+    log "subdividing $base x$l"
+    "$BIN/tetratree_subdivide" "$SCALING_MESH" "$f" "$l" >/dev/null
+    SCALED+=("$f")
+  done
+fi
+if has scaling; then
+  for f in "${SCALED[@]}"; do
+    name=$(basename "$f" .off)
+    for d in 2 4 6; do
+      log "scaling $name d$d"
+      for a in fast filtered; do
+        measure scaling "$name" "d$d" tetratree "$a" 1 1 900 -- "$TT" remesh "$f" --depth "$d" --arith "$a" >/dev/null
+      done
+    done
+  done
+  # The largest once with output coordinates and a PLY written (-o).
+  f="${SCALED[-1]}"
+  name=$(basename "$f" .off)
+  log "scaling $name d6 with -o"
+  measure scaling "$name" d6 tetratree_out filtered 1 1 900 -- "$TT" remesh "$f" --depth 6 --arith filtered -o "$WORK/out.ply" >/dev/null
+  rm -f "$WORK/out.ply"
+fi
+
+# --- parallel ----------------------------------------------------------------
+if has parallel; then
+  PAR=("${SCALED[@]: -2}")
+  [ -f "$MESHDIR/man.off" ] && [ $QUICK = 0 ] && PAR+=("$MESHDIR/man.off")
+  for f in "${PAR[@]}"; do
+    name=$(basename "$f" .off)
+    SETS="d4 d6"
+    [ "$name" = man ] && SETS="d4 d6 adaptive"
+    for s in $SETS; do
+      args=$(setting_args "$s")
+      log "parallel $name $s"
+      for r in $(seq 1 "$REPS"); do
+        for t in 1 2; do
+          measure parallel "$name" "$s" tetratree filtered "$t" "$r" 900 -- "$TT" remesh "$f" $args --arith filtered --threads "$t" >/dev/null
+        done
+      done
+    done
+  done
+fi
+
+echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$WORK/machine.txt"
+cp "$WORK/machine.txt" "$OUT/raw/machine.txt"
+log "writing reports to $OUT"
+python3 "$ROOT/benchmarks/benchmark_report.py" --runs "$RUNS" --out "$OUT" --machine "$WORK/machine.txt" \
+  --sections "$SECTIONS"
+if has scaling && [ -f "$OUT/scaling.dat" ]; then
+  gnuplot -e "datafile='$OUT/scaling.dat'; outfile='$OUT/scaling.png'" "$ROOT/scripts/benchmark_plot.gp" ||
+    log "gnuplot failed"
+fi
+log "done: $OUT"
