@@ -26,36 +26,17 @@ namespace {
 
 using namespace tetratree_bench;
 
-struct Args {
-  std::string input, stats, output;
-  TreeSpec spec;
+struct Args : BaselineArgs {
+  std::string output;
 };
-
-[[noreturn]] void usage(const std::string& msg) {
-  std::cerr << "tetratree_baseline_epeck: " << msg
-            << "\nusage: tetratree_baseline_epeck MESH (--depth D | --adaptive N [--max-depth M]) [--stats S.json] [-o OUT.off]\n";
-  std::exit(2);
-}
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage("missing value after " + s);
-      return argv[++i];
-    };
-    if (s == "--depth" || s == "-d") a.spec.depth = std::stoi(value());
-    else if (s == "--adaptive") a.spec.adaptive = true, a.spec.max_triangles = std::stoul(value());
-    else if (s == "--max-depth") a.spec.max_depth = std::stoi(value());
-    else if (s == "--stats") a.stats = value();
-    else if (s == "--all-planes") a.spec.all_planes = true;
-    else if (s == "-o" || s == "--output") a.output = value();
-    else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
-    else if (a.input.empty()) a.input = s;
-    else usage("more than one input");
-  }
-  if (a.input.empty()) usage("no input mesh");
+  static_cast<BaselineArgs&>(a) = parse_baseline_args(argc, argv, "tetratree_baseline_epeck", "MESH (--depth D | --adaptive N [--max-depth M]) [--stats S.json] [-o OUT.off]", [&](const std::string& s, auto&& value) {
+    if (s != "-o" && s != "--output") return false;
+    a.output = value();
+    return true;
+  });
   return a;
 }
 

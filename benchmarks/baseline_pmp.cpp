@@ -39,37 +39,17 @@ namespace {
 using namespace tetratree_bench;
 using SM = CGAL::Surface_mesh<P3>;
 
-struct Args {
-  std::string input, stats;
-  TreeSpec spec;
+struct Args : BaselineArgs {
   double budget = 0;  // 0: none
 };
 
-[[noreturn]] void usage(const std::string& msg) {
-  std::cerr << "tetratree_baseline_pmp: " << msg
-            << "\nusage: tetratree_baseline_pmp MESH (--depth D | --adaptive N [--max-depth M]) [--stats S.json] [--budget SECONDS]\n";
-  std::exit(2);
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage("missing value after " + s);
-      return argv[++i];
-    };
-    if (s == "--depth" || s == "-d") a.spec.depth = std::stoi(value());
-    else if (s == "--adaptive") a.spec.adaptive = true, a.spec.max_triangles = std::stoul(value());
-    else if (s == "--max-depth") a.spec.max_depth = std::stoi(value());
-    else if (s == "--stats") a.stats = value();
-    else if (s == "--all-planes") a.spec.all_planes = true;
-    else if (s == "--budget") a.budget = std::stod(value());
-    else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
-    else if (a.input.empty()) a.input = s;
-    else usage("more than one input");
-  }
-  if (a.input.empty()) usage("no input mesh");
+  static_cast<BaselineArgs&>(a) = parse_baseline_args(argc, argv, "tetratree_baseline_pmp", "MESH (--depth D | --adaptive N [--max-depth M]) [--stats S.json] [--budget SECONDS]", [&](const std::string& s, auto&& value) {
+    if (s != "--budget") return false;
+    a.budget = std::stod(value());
+    return true;
+  });
   return a;
 }
 
