@@ -76,14 +76,26 @@ class Driver {
     std::vector<PieceRef> pieces;
     std::vector<std::uint32_t> refs;
     RemeshStats& st = res.stats;
-    for (auto& ch : chunks) {
-      std::vector<std::uint32_t> local(ch.fresh.size());
+    // Vertex numbers, serially in chunk order (this is what makes the output
+    // independent of the thread count) ...
+    std::size_t fresh_total = 0, edge_total = 0;
+    for (const auto& ch : chunks) {
+      fresh_total += ch.fresh.size();
+      for (const auto& x : ch.fresh) edge_total += x.sup.kind == Support::edge;
+    }
+    fresh.reserve(fresh_total);
+    global.reserve(edge_total / 2 + 1);  // most edge vertices are made twice
+    std::vector<std::vector<std::uint32_t>> local(chunks.size());
+    std::vector<std::size_t> piece_at(chunks.size() + 1, 0), ref_at(chunks.size() + 1, 0);
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      Chunk<Path>& ch = chunks[c];
+      local[c].resize(ch.fresh.size());
       for (std::size_t i = 0; i < ch.fresh.size(); ++i) {
         // A vertex inside input triangle t is made only by t, in t's chunk,
         // where it is already unique: only edge vertices (shared by the
         // triangles of an edge, maybe in other chunks) need the global map.
         if (ch.fresh[i].sup.kind == Support::face) {
-          local[i] = n_in + static_cast<std::uint32_t>(fresh.size());
+          local[c][i] = n_in + static_cast<std::uint32_t>(fresh.size());
           fresh.push_back(ch.fresh[i]);
           continue;
         }
@@ -93,21 +105,31 @@ class Driver {
           it = global.emplace(std::move(key), n_in + static_cast<std::uint32_t>(fresh.size())).first;
           fresh.push_back(ch.fresh[i]);
         }
-        local[i] = it->second;
+        local[c][i] = it->second;
       }
-      for (PieceRef p : ch.pieces) {
-        const std::uint32_t first = static_cast<std::uint32_t>(refs.size());
-        for (std::uint32_t k = 0; k < p.count; ++k) {
-          const std::uint32_t r = ch.refs[p.first + k];
-          refs.push_back(r < n_in ? r : local[r - n_in]);
-        }
-        p.first = first;
-        pieces.push_back(p);
-      }
+      piece_at[c + 1] = piece_at[c] + ch.pieces.size();
+      ref_at[c + 1] = ref_at[c] + ch.refs.size();
       for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
       st.degenerate_input_triangles += ch.degenerate;
-      ch = Chunk<Path>();
     }
+    // ... then the pieces renumbered in parallel, each chunk at its offset.
+    pieces.resize(piece_at.back());
+    refs.resize(ref_at.back());
+    parallel_for(threads, chunks.size(), [&](std::size_t c) {
+      Chunk<Path>& ch = chunks[c];
+      std::size_t at = ref_at[c];
+      for (std::size_t j = 0; j < ch.pieces.size(); ++j) {
+        PieceRef p = ch.pieces[j];
+        const std::uint32_t first = static_cast<std::uint32_t>(at);
+        for (std::uint32_t k = 0; k < p.count; ++k) {
+          const std::uint32_t r = ch.refs[p.first + k];
+          refs[at++] = r < n_in ? r : local[c][r - n_in];
+        }
+        p.first = first;
+        pieces[piece_at[c] + j] = p;
+      }
+      ch = Chunk<Path>();
+    });
 
     // Coordinates (exact ones are needed by the T-junction pass too).
     Path coord_path = make_();
