@@ -5,6 +5,8 @@
 
 #include <cctype>
 
+#include "tetratree/vec.h"
+
 namespace tetratree {
 
 std::string rational_to_string(const Rational& r) {
@@ -41,6 +43,11 @@ bool rational_from_string(const std::string& s, Rational& out) {
   out = Rational(q);
   mpq_clear(q);
   return true;
+}
+
+bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const RVec3 ra = to_rational(a);
+  return vec::is_zero(vec::cross(vec::sub(to_rational(b), ra), vec::sub(to_rational(c), ra)));
 }
 
 double rational_to_double(const Rational& r) {

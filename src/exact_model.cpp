@@ -16,37 +16,31 @@ Tree ExactModel::tree() const {
 void write_exact_model(const std::string& path, const RemeshResult& r) {
   if (r.exact_points.size() != r.input_points + r.support.size())
     throw UsageError("no exact coordinates to write (run with exact coordinates)");
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path(), std::ios::binary);
-    if (!out) throw OutputError(path, "cannot create file");
-    out << "tetratree-exact 1\n";
-    out << "# " << r.tree.describe() << "\n";
-    out << "roots " << root_kind_name(r.tree.roots()) << "\n";
-    const RVec3 apex = to_rational(r.tree.apex());
-    out << "apex " << rational_to_string(apex[0]) << ' ' << rational_to_string(apex[1]) << ' '
-        << rational_to_string(apex[2]) << "\n";
-    if (r.tree.is_uniform()) {
-      out << "depth " << r.tree.uniform_depth() << "\n";
-    } else {
-      const auto leaves = r.tree.leaves();
-      out << "leaves " << leaves.size();
-      for (NodeKey k : leaves) out << ' ' << k;
-      out << "\n";
-    }
-    out << "input_points " << r.input_points << "\n";
-    out << "vertices " << r.exact_points.size() << "\n";
-    for (const RVec3& p : r.exact_points)
-      out << rational_to_string(p[0]) << ' ' << rational_to_string(p[1]) << ' ' << rational_to_string(p[2]) << "\n";
-    out << "triangles " << r.triangles.size() << "\n";
-    for (std::size_t i = 0; i < r.triangles.size(); ++i)
-      out << r.triangles[i][0] << ' ' << r.triangles[i][1] << ' ' << r.triangles[i][2] << ' ' << r.node[i] << ' '
-          << r.source[i] << ' ' << r.kase[i] << "\n";
-    out << "end\n";
-    out.flush();
-    if (!out) throw OutputError(path, "write failed");
+  std::ostringstream out;
+  out << "tetratree-exact 1\n";
+  out << "# " << r.tree.describe() << "\n";
+  out << "roots " << root_kind_name(r.tree.roots()) << "\n";
+  const RVec3 apex = to_rational(r.tree.apex());
+  out << "apex " << rational_to_string(apex[0]) << ' ' << rational_to_string(apex[1]) << ' '
+      << rational_to_string(apex[2]) << "\n";
+  if (r.tree.is_uniform()) {
+    out << "depth " << r.tree.uniform_depth() << "\n";
+  } else {
+    const auto leaves = r.tree.leaves();
+    out << "leaves " << leaves.size();
+    for (NodeKey k : leaves) out << ' ' << k;
+    out << "\n";
   }
-  file.commit();
+  out << "input_points " << r.input_points << "\n";
+  out << "vertices " << r.exact_points.size() << "\n";
+  for (const RVec3& p : r.exact_points)
+    out << rational_to_string(p[0]) << ' ' << rational_to_string(p[1]) << ' ' << rational_to_string(p[2]) << "\n";
+  out << "triangles " << r.triangles.size() << "\n";
+  for (std::size_t i = 0; i < r.triangles.size(); ++i)
+    out << r.triangles[i][0] << ' ' << r.triangles[i][1] << ' ' << r.triangles[i][2] << ' ' << r.node[i] << ' '
+        << r.source[i] << ' ' << r.kase[i] << "\n";
+  out << "end\n";
+  write_text_file(path, out.str());
 }
 
 namespace {

@@ -28,12 +28,7 @@ class Builder {
     return {o_.apex[0] + s * r[0], o_.apex[1] + s * r[1], o_.apex[2] + s * r[2]};
   }
   Vec3 on_ray(const Cone& c) { return along(c.ray[pick(3)], dyadic()); }
-  Vec3 on_face(const Cone& c) {
-    const int i = static_cast<int>(pick(3));
-    const Vec3 &a = c.ray[(i + 1) % 3], &b = c.ray[(i + 2) % 3];
-    const double s = dyadic(), t = dyadic();
-    return {o_.apex[0] + s * a[0] + t * b[0], o_.apex[1] + s * a[1] + t * b[1], o_.apex[2] + s * a[2] + t * b[2]};
-  }
+  Vec3 on_face(const Cone& c) { return on_face(c, static_cast<int>(pick(3))); }
   Vec3 on_face(const Cone& c, int i) {
     const Vec3 &a = c.ray[(i + 1) % 3], &b = c.ray[(i + 2) % 3];
     const double s = dyadic(), t = dyadic();

@@ -11,32 +11,59 @@
 
 namespace tetratree {
 
-std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p) {
-  const RVec3 pr = to_rational(p), o = to_rational(tree.apex());
-  const RVec3 q{pr[0] - o[0], pr[1] - o[1], pr[2] - o[2]};
-  std::vector<std::vector<LevelLocation>> out;
-  std::vector<LevelLocation> path;
-  auto signs = [](const Coords<Rational>& c) {
-    return std::array<int, 3>{CGAL::sign(c[0]), CGAL::sign(c[1]), CGAL::sign(c[2])};
-  };
-  std::function<void(NodeKey, const Coords<Rational>&)> walk = [&](NodeKey key, const Coords<Rational>& c) {
-    path.push_back({key, location_from_signs(signs(c))});
-    if (tree.is_leaf(key)) {
-      out.push_back(path);
-    } else {
+namespace {
+
+// The one walk behind every query: depth first over the nodes whose closed
+// cone holds O + q, child selection by the parent's coordinates (DESIGN §1).
+// `sign_of(x, coords)` is the number type's sign (exact, or the fast path's
+// tolerance); `skip_root(r)` may rule roots out before any coordinate is
+// taken. visit(key, location, is_leaf) is called on entering a node, and
+// leave() on leaving it.
+template <class NT, class SignOf, class SkipRoot, class Visit, class Leave>
+void walk_holding(const Tree& tree, const std::array<NT, 3>& q, SignOf sign_of, SkipRoot skip_root, Visit visit,
+                  Leave leave) {
+  std::function<void(NodeKey, const Coords<NT>&)> walk = [&](NodeKey key, const Coords<NT>& c) {
+    const bool leaf = tree.is_leaf(key);
+    visit(key, location_from_signs({sign_of(c[0], c), sign_of(c[1], c), sign_of(c[2], c)}), leaf);
+    if (!leaf) {
       const auto s = split_values(c);
-      for (int i = 0; i < 3; ++i)
-        if (CGAL::sign(s[i]) >= 0) walk(child_key(key, i), child_coords(c, i));
-      if (CGAL::sign(s[0]) <= 0 && CGAL::sign(s[1]) <= 0 && CGAL::sign(s[2]) <= 0)
-        walk(child_key(key, 3), child_coords(c, 3));
+      const int s0 = sign_of(s[0], c), s1 = sign_of(s[1], c), s2 = sign_of(s[2], c);
+      if (s0 >= 0) walk(child_key(key, 0), child_coords(c, 0));
+      if (s1 >= 0) walk(child_key(key, 1), child_coords(c, 1));
+      if (s2 >= 0) walk(child_key(key, 2), child_coords(c, 2));
+      if (s0 <= 0 && s1 <= 0 && s2 <= 0) walk(child_key(key, 3), child_coords(c, 3));
     }
-    path.pop_back();
+    leave();
   };
   const auto& roots = root_cones(tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r) {
-    const Coords<Rational> c = cone_coords<Rational>(roots[r], q);
-    if (location_from_signs(signs(c)).where != Location::outside) walk(root_key(static_cast<int>(r)), c);
+    if (skip_root(r)) continue;
+    const Coords<NT> c = cone_coords<NT>(roots[r], q);
+    if (sign_of(c[0], c) >= 0 && sign_of(c[1], c) >= 0 && sign_of(c[2], c) >= 0) walk(root_key(static_cast<int>(r)), c);
   }
+}
+
+RVec3 exact_offset(const Tree& tree, const Vec3& p) {
+  const RVec3 pr = to_rational(p), o = to_rational(tree.apex());
+  return {pr[0] - o[0], pr[1] - o[1], pr[2] - o[2]};
+}
+
+auto exact_sign = [](const auto& x, const auto&) { return CGAL::sign(x); };
+auto no_skip = [](std::size_t) { return false; };
+auto nothing = []() {};
+
+}  // namespace
+
+std::vector<std::vector<LevelLocation>> locate(const Tree& tree, const Vec3& p) {
+  std::vector<std::vector<LevelLocation>> out;
+  std::vector<LevelLocation> path;
+  walk_holding<Rational>(
+      tree, exact_offset(tree, p), exact_sign, no_skip,
+      [&](NodeKey key, ConeLocation where, bool leaf) {
+        path.push_back({key, where});
+        if (leaf) out.push_back(path);
+      },
+      [&]() { path.pop_back(); });
   return out;
 }
 
@@ -51,74 +78,53 @@ std::vector<NodeKey> leaves_holding(const Tree& tree, const RVec3& q) {
     mpz_divexact(n[i].mpz(), w.mpz(), mpq_denref(q[i].mpq()));
     mpz_mul(n[i].mpz(), n[i].mpz(), mpq_numref(q[i].mpq()));
   }
-  using Z = CGAL::Gmpz;
-  std::vector<NodeKey> out;
-  std::function<void(NodeKey, const Coords<Z>&)> walk = [&](NodeKey key, const Coords<Z>& c) {
-    if (tree.is_leaf(key)) {
-      out.push_back(key);
-      return;
-    }
-    const auto s = split_values(c);
-    for (int i = 0; i < 3; ++i)
-      if (CGAL::sign(s[i]) >= 0) walk(child_key(key, i), child_coords(c, i));
-    if (CGAL::sign(s[0]) <= 0 && CGAL::sign(s[1]) <= 0 && CGAL::sign(s[2]) <= 0) walk(child_key(key, 3), child_coords(c, 3));
-  };
   // Roots are filtered on an interval box of q first: most are certainly out.
   CGAL::Protect_FPU_rounding<true> guard;
   using I = CGAL::Interval_nt<false>;
   const std::array<I, 3> box{I(CGAL::to_interval(q[0])), I(CGAL::to_interval(q[1])), I(CGAL::to_interval(q[2]))};
   const auto& roots = root_cones(tree.roots());
-  for (std::size_t r = 0; r < roots.size(); ++r) {
-    const Coords<I> ci = cone_coords<I>(roots[r], box);
-    bool out_for_sure = false;
-    for (const I& x : ci) out_for_sure = out_for_sure || x.sup() < 0;
-    if (out_for_sure) continue;
-    const Coords<Z> c = cone_coords<Z>(roots[r], n);
-    if (CGAL::sign(c[0]) >= 0 && CGAL::sign(c[1]) >= 0 && CGAL::sign(c[2]) >= 0) walk(root_key(static_cast<int>(r)), c);
-  }
-  return out;
-}
-
-namespace {
-
-template <class NT, class SignOf>
-std::vector<LeafLocation> leaf_walk(const Tree& tree, const std::array<NT, 3>& q, SignOf sign_of) {
-  std::vector<LeafLocation> out;
-  std::function<void(NodeKey, const Coords<NT>&)> walk = [&](NodeKey key, const Coords<NT>& c) {
-    if (tree.is_leaf(key)) {
-      out.push_back({key, location_from_signs({sign_of(c[0], c), sign_of(c[1], c), sign_of(c[2], c)})});
-      return;
-    }
-    const auto s = split_values(c);
-    const int s0 = sign_of(s[0], c), s1 = sign_of(s[1], c), s2 = sign_of(s[2], c);
-    if (s0 >= 0) walk(child_key(key, 0), child_coords(c, 0));
-    if (s1 >= 0) walk(child_key(key, 1), child_coords(c, 1));
-    if (s2 >= 0) walk(child_key(key, 2), child_coords(c, 2));
-    if (s0 <= 0 && s1 <= 0 && s2 <= 0) walk(child_key(key, 3), child_coords(c, 3));
+  auto certainly_out = [&](std::size_t r) {
+    for (const I& x : cone_coords<I>(roots[r], box))
+      if (x.sup() < 0) return true;
+    return false;
   };
-  const auto& roots = root_cones(tree.roots());
-  for (std::size_t r = 0; r < roots.size(); ++r) {
-    const Coords<NT> c = cone_coords<NT>(roots[r], q);
-    if (sign_of(c[0], c) >= 0 && sign_of(c[1], c) >= 0 && sign_of(c[2], c) >= 0) walk(root_key(static_cast<int>(r)), c);
-  }
+  std::vector<NodeKey> out;
+  walk_holding<CGAL::Gmpz>(
+      tree, n, exact_sign, certainly_out,
+      [&](NodeKey key, ConeLocation, bool leaf) {
+        if (leaf) out.push_back(key);
+      },
+      nothing);
   return out;
 }
-
-}  // namespace
 
 std::vector<LeafLocation> leaf_locations(const Tree& tree, const Vec3& p) {
-  const RVec3 pr = to_rational(p), o = to_rational(tree.apex());
-  const RVec3 q{pr[0] - o[0], pr[1] - o[1], pr[2] - o[2]};
-  return leaf_walk<Rational>(tree, q, [](const Rational& x, const Coords<Rational>&) { return CGAL::sign(x); });
+  std::vector<LeafLocation> out;
+  walk_holding<Rational>(
+      tree, exact_offset(tree, p), exact_sign, no_skip,
+      [&](NodeKey key, ConeLocation where, bool leaf) {
+        if (leaf) out.push_back({key, where});
+      },
+      nothing);
+  return out;
 }
 
 std::vector<LeafLocation> leaf_locations_fast(const Tree& tree, const Vec3& p, double epsilon) {
   const Vec3& o = tree.apex();
   const std::array<double, 3> q{p[0] - o[0], p[1] - o[1], p[2] - o[2]};
-  return leaf_walk<double>(tree, q, [epsilon](double x, const Coords<double>& c) {
-    const double tol = epsilon * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
-    return x > tol ? 1 : (x < -tol ? -1 : 0);
-  });
+  std::vector<LeafLocation> out;
+  walk_holding<double>(
+      tree, q,
+      [epsilon](double x, const Coords<double>& c) {
+        const double tol = epsilon * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
+        return x > tol ? 1 : (x < -tol ? -1 : 0);
+      },
+      no_skip,
+      [&](NodeKey key, ConeLocation where, bool leaf) {
+        if (leaf) out.push_back({key, where});
+      },
+      nothing);
+  return out;
 }
 
 }  // namespace tetratree

@@ -922,6 +922,8 @@ void write_atomically(const std::string& path, const std::string& content) {
 
 }  // namespace
 
+void write_text_file(const std::string& path, const std::string& text) { write_atomically(path, text); }
+
 // ---------------------------------------------------------------------------
 // Public functions.
 

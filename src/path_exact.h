@@ -36,11 +36,7 @@ class ExactPath {
 
   bool degenerate(std::uint32_t t) const {
     const Tri& T = mesh_.triangles[t];
-    const RVec3 a = to_rational(mesh_.points[T[0]]), b = to_rational(mesh_.points[T[1]]),
-                c = to_rational(mesh_.points[T[2]]);
-    const Rational u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const Rational v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    return u[1] * v[2] == u[2] * v[1] && u[2] * v[0] == u[0] * v[2] && u[0] * v[1] == u[1] * v[0];
+    return zero_area(mesh_.points[T[0]], mesh_.points[T[1]], mesh_.points[T[2]]);
   }
 
   Point input(std::uint32_t i) const {

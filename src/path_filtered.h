@@ -92,9 +92,7 @@ class FilteredPath {
       if (CGAL::is_certain(s) && CGAL::get_certain(s) != CGAL::ZERO) return false;
     }
     ++fallbacks_;
-    const RVec3 a = exact_input(T[0]);
-    const RVec3 n2 = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
-    return n2[0] == 0 && n2[1] == 0 && n2[2] == 0;
+    return zero_area(mesh_.points[T[0]], mesh_.points[T[1]], mesh_.points[T[2]]);
   }
 
   Point input(std::uint32_t i) const {

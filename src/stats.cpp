@@ -49,14 +49,7 @@ nlohmann::json stats_to_json(const RemeshResult& r) {
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path());
-    if (!out) throw OutputError(path, "cannot create file");
-    out << j.dump(2) << "\n";
-    if (!out) throw OutputError(path, "write failed");
-  }
-  file.commit();
+  write_text_file(path, j.dump(2) + "\n");
 }
 
 std::string table_markdown(const std::string& mesh, std::size_t in_tris, std::size_t in_pts, const std::vector<TableRow>& rows) {

@@ -126,7 +126,7 @@ VerifyReport verify_model(const ModelView& m, const Tree& tree, const Mesh& in, 
   for (std::size_t i = 0; i < n_in; ++i) IP[i] = to_rational(in.points[i]);
   for (std::size_t t = 0; t < in.triangles.size(); ++t) {
     const Tri& T = in.triangles[t];
-    in_degenerate[t] = is_zero(cross(sub(IP[T[1]], IP[T[0]]), sub(IP[T[2]], IP[T[0]])));
+    in_degenerate[t] = zero_area(in.points[T[0]], in.points[T[1]], in.points[T[2]]);
   }
   for (std::size_t f = 0; f < F.size() && !fatal; ++f) {
     const Tri& t = F[f];

@@ -52,8 +52,9 @@ void check_reference(int d0, int d1) {
       EXPECT_EQ(r.stats.final_triangles, it->second[d].triangles) << name << " depth " << d;
       EXPECT_EQ(r.stats.final_points, it->second[d].points) << name << " depth " << d;
       // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
-      if (closed)
+      if (closed) {
         EXPECT_EQ(2 * (r.stats.final_points - mesh.points.size()), r.stats.final_triangles - mesh.triangles.size()) << name;
+      }
       const VerifyReport rep = verify_result(r, mesh);
       EXPECT_TRUE(rep.ok()) << name << " depth " << d << "\n" << rep.text();
     }

@@ -20,6 +20,8 @@ std::string rational_to_string(const Rational& r);
 bool rational_from_string(const std::string& s, Rational& out);
 // Nearest double (round to nearest, ties to even).
 double rational_to_double(const Rational& r);
+// Whether triangle abc has zero area, decided exactly.
+bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c);
 inline Vec3 to_double(const RVec3& v) {
   return {rational_to_double(v[0]), rational_to_double(v[1]), rational_to_double(v[2])};
 }

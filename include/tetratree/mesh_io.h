@@ -86,4 +86,7 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Writes text to a file atomically (AtomicFile); throws OutputError.
+void write_text_file(const std::string& path, const std::string& text);
+
 }  // namespace tetratree

@@ -46,11 +46,7 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
 
 std::size_t count_degenerate(const Mesh& m) {
   std::size_t n = 0;
-  for (const Tri& t : m.triangles) {
-    const RVec3 a = to_rational(m.points[t[0]]), b = to_rational(m.points[t[1]]), c = to_rational(m.points[t[2]]);
-    const Rational u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n += (u[1] * v[2] == u[2] * v[1] && u[2] * v[0] == u[0] * v[2] && u[0] * v[1] == u[1] * v[0]);
-  }
+  for (const Tri& t : m.triangles) n += zero_area(m.points[t[0]], m.points[t[1]], m.points[t[2]]);
   return n;
 }
 
@@ -265,31 +261,11 @@ int run_table(const TableArgs& a) {
   if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
   else if (a.format == "csv") text = table_csv(name, rows);
   else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
-  if (a.output.empty()) {
-    std::cout << text;
-  } else {
-    AtomicFile f(a.output);
-    {
-      std::ofstream out(f.temp_path());
-      out << text;
-      if (!out) throw OutputError(a.output, "write failed");
-    }
-    f.commit();
-  }
+  if (a.output.empty()) std::cout << text;
+  else write_text_file(a.output, text);
   return 0;
 }
 
-namespace {
-void write_text(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  {
-    std::ofstream out(f.temp_path());
-    out << text;
-    if (!out) throw OutputError(path, "write failed");
-  }
-  f.commit();
-}
-}  // namespace
 
 int run_study(const StudyArgs& a) {
   if (a.format != "markdown" && a.format != "csv") throw UsageError("--format must be markdown or csv");
@@ -314,8 +290,8 @@ int run_study(const StudyArgs& a) {
   const auto rows = tetratree::run_study(o);
   const std::string text = a.format == "csv" ? study_csv(rows) : study_markdown(rows);
   if (a.output.empty()) std::cout << text;
-  else write_text(a.output, text);
-  if (!a.csv.empty()) write_text(a.csv, study_csv(rows));
+  else write_text_file(a.output, text);
+  if (!a.csv.empty()) write_text_file(a.csv, study_csv(rows));
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";
