@@ -99,7 +99,7 @@ class Driver {
           fresh.push_back(ch.fresh[i]);
           continue;
         }
-        auto key = make_key(ch.fresh[i]);
+        auto key = Path::key(ch.fresh[i]);
         auto it = global.find(key);
         if (it == global.end()) {
           it = global.emplace(std::move(key), n_in + static_cast<std::uint32_t>(fresh.size())).first;
@@ -211,7 +211,6 @@ class Driver {
   }
 
  private:
-  static typename Path::Key make_key(const V<Path>& x) { return Path::key(x); }
 
   template <class F>
   static void run_threads(int threads, F&& f) {

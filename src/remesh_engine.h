@@ -153,7 +153,7 @@ class ConeCache {
     std::array<IVec3, 3> split;
     bool ready = false;
   };
-  ConeCache(RootKind roots, int depth) : roots_(roots), depth_(depth) {
+  ConeCache(RootKind roots, int depth) : depth_(depth) {
     entries_.resize(static_cast<std::size_t>(64) << (2 * (depth_ - 1)));
     for (std::size_t r = 0; r < root_cones(roots).size(); ++r) fill(root_key(static_cast<int>(r)), root_cones(roots)[r], 1);
   }
@@ -168,7 +168,6 @@ class ConeCache {
     if (d < depth_)
       for (int i = 0; i < 4; ++i) fill(child_key(k, i), child_cone(c, i), d + 1);
   }
-  RootKind roots_;
   int depth_;
   std::vector<Entry> entries_;
 };
