@@ -1,52 +1,84 @@
 cmake_minimum_required(VERSION 3.16)
-project(tetratree VERSION 0.1.0 LANGUAGES CXX)
+project(tetratree VERSION 0.2.0 LANGUAGES CXX)
 
-option(TETRATREE_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(TETRATREE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+# Top-level build or add_subdirectory(): every path below is relative to this
+# file (CMAKE_CURRENT_SOURCE_DIR), never to the including project.
+set(TETRATREE_TOP_LEVEL OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(TETRATREE_TOP_LEVEL ON)
+endif()
+option(TETRATREE_BUILD_CLI "Build the tetratree command-line tool" ON)
+option(TETRATREE_BUILD_TESTS "Build the GoogleTest suite" ${TETRATREE_TOP_LEVEL})
+option(TETRATREE_BUILD_BENCHMARKS "Build the Google Benchmark kernels and baselines" ${TETRATREE_TOP_LEVEL})
+option(TETRATREE_INSTALL "Install the library and its CMake package" ${TETRATREE_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
+if(TETRATREE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
-find_package(nlohmann_json REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
 
+set(TT_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # Signs are computed everywhere in this library: no fused multiply-add
 # contraction (it changes the rounding of a*b+c), no fast-math, and the rounding
 # mode must be respected for CGAL's interval arithmetic.
 set(TETRATREE_FP_FLAGS -ffp-contract=off -frounding-math -fno-fast-math)
 set(TETRATREE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
-file(GLOB TETRATREE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(tetratree_lib STATIC ${TETRATREE_LIB_SOURCES})
-target_include_directories(tetratree_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_compile_options(tetratree_lib PRIVATE ${TETRATREE_WARNINGS} PUBLIC ${TETRATREE_FP_FLAGS})
-target_link_libraries(tetratree_lib PUBLIC CGAL::CGAL Threads::Threads nlohmann_json::nlohmann_json)
-set_target_properties(tetratree_lib PROPERTIES OUTPUT_NAME tetratree)
+# --- the core library: tetratree::tetratree ----------------------------------
+# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify.
+set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify)
+set(TETRATREE_CORE_SOURCES)
+foreach(c ${TETRATREE_CORE_COMPONENTS})
+  file(GLOB s CONFIGURE_DEPENDS ${TT_DIR}/src/${c}/*.cpp)
+  list(APPEND TETRATREE_CORE_SOURCES ${s})
+endforeach()
+add_library(tetratree_core STATIC ${TETRATREE_CORE_SOURCES})
+add_library(tetratree::tetratree ALIAS tetratree_core)
+target_include_directories(tetratree_core PUBLIC
+  $<BUILD_INTERFACE:${TT_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_options(tetratree_core PRIVATE ${TETRATREE_WARNINGS} PUBLIC ${TETRATREE_FP_FLAGS})
+target_link_libraries(tetratree_core PUBLIC CGAL::CGAL Threads::Threads)
+set_target_properties(tetratree_core PROPERTIES OUTPUT_NAME tetratree EXPORT_NAME tetratree
+                                               POSITION_INDEPENDENT_CODE ON)
 
-file(GLOB TETRATREE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
-add_executable(tetratree ${TETRATREE_CLI_SOURCES})
-target_compile_options(tetratree PRIVATE ${TETRATREE_WARNINGS})
-target_link_libraries(tetratree PRIVATE tetratree_lib CLI11::CLI11)
-target_compile_definitions(tetratree PRIVATE TETRATREE_DATA_DIR="${CMAKE_SOURCE_DIR}/data/meshes")
+# --- the robustness study and limit-case generators: tetratree::study --------
+file(GLOB TETRATREE_STUDY_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/src/study/*.cpp)
+add_library(tetratree_study STATIC ${TETRATREE_STUDY_SOURCES})
+add_library(tetratree::study ALIAS tetratree_study)
+target_compile_options(tetratree_study PRIVATE ${TETRATREE_WARNINGS})
+target_link_libraries(tetratree_study PUBLIC tetratree_core)
+set_target_properties(tetratree_study PROPERTIES OUTPUT_NAME tetratree_study EXPORT_NAME study
+                                                POSITION_INDEPENDENT_CODE ON)
+
+# --- the command-line tool (JSON and CLI11 live here only) -------------------
+if(TETRATREE_BUILD_CLI OR TETRATREE_BUILD_TESTS)
+  find_package(nlohmann_json REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  file(GLOB TETRATREE_CLI_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/src/cli/*.cpp)
+  add_executable(tetratree ${TETRATREE_CLI_SOURCES})
+  target_compile_options(tetratree PRIVATE ${TETRATREE_WARNINGS})
+  target_link_libraries(tetratree PRIVATE tetratree_core tetratree_study nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_compile_definitions(tetratree PRIVATE TETRATREE_DATA_DIR="${TT_DIR}/data/meshes")
+endif()
 
 if(TETRATREE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB TETRATREE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
-  add_executable(tetratree_tests ${TETRATREE_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_support.cpp)
+  file(GLOB_RECURSE TETRATREE_TEST_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/tests/*_test.cpp)
+  add_executable(tetratree_tests ${TETRATREE_TEST_SOURCES} ${TT_DIR}/tests/test_support.cpp)
+  target_include_directories(tetratree_tests PRIVATE ${TT_DIR}/tests)
   target_compile_options(tetratree_tests PRIVATE ${TETRATREE_WARNINGS})
   target_compile_definitions(tetratree_tests PRIVATE
-    TETRATREE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TETRATREE_SOURCE_DIR="${TT_DIR}"
     TETRATREE_CLI="$<TARGET_FILE:tetratree>")
-  target_link_libraries(tetratree_tests PRIVATE tetratree_lib GTest::gtest GTest::gtest_main)
+  target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study GTest::gtest GTest::gtest_main)
   add_dependencies(tetratree_tests tetratree)
   # Tests whose name contains "Slow" (depth-4 reference figures, the oracle on
   # every mesh) carry the label "slow": `ctest -LE slow` skips them.
@@ -57,21 +89,44 @@ if(TETRATREE_BUILD_TESTS)
 endif()
 
 if(TETRATREE_BUILD_BENCHMARKS)
+  find_package(nlohmann_json REQUIRED)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    file(GLOB TETRATREE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*_bench.cpp)
+    file(GLOB TETRATREE_BENCH_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/benchmarks/*_bench.cpp)
     if(TETRATREE_BENCH_SOURCES)
       add_executable(tetratree_bench ${TETRATREE_BENCH_SOURCES})
-      target_link_libraries(tetratree_bench PRIVATE tetratree_lib benchmark::benchmark benchmark::benchmark_main)
+      target_link_libraries(tetratree_bench PRIVATE tetratree_core benchmark::benchmark benchmark::benchmark_main)
     endif()
   endif()
   # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):
   # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide.
   foreach(tool baseline_epeck baseline_pmp subdivide)
-    if(EXISTS ${CMAKE_SOURCE_DIR}/benchmarks/${tool}.cpp)
-      add_executable(tetratree_${tool} ${CMAKE_SOURCE_DIR}/benchmarks/${tool}.cpp)
+    if(EXISTS ${TT_DIR}/benchmarks/${tool}.cpp)
+      add_executable(tetratree_${tool} ${TT_DIR}/benchmarks/${tool}.cpp)
       target_compile_options(tetratree_${tool} PRIVATE ${TETRATREE_WARNINGS})
-      target_link_libraries(tetratree_${tool} PRIVATE tetratree_lib)
+      target_link_libraries(tetratree_${tool} PRIVATE tetratree_core nlohmann_json::nlohmann_json)
     endif()
   endforeach()
+endif()
+
+# --- install and the CMake package: find_package(tetratree) ------------------
+if(TETRATREE_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS tetratree_core tetratree_study EXPORT tetratreeTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY ${TT_DIR}/include/tetratree DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(TARGET tetratree AND TETRATREE_BUILD_CLI)
+    install(TARGETS tetratree RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  set(TETRATREE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tetratree)
+  install(EXPORT tetratreeTargets NAMESPACE tetratree:: DESTINATION ${TETRATREE_CMAKE_DIR})
+  configure_package_config_file(${TT_DIR}/cmake/tetratreeConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/tetratreeConfig.cmake INSTALL_DESTINATION ${TETRATREE_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tetratreeConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tetratreeConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/tetratreeConfigVersion.cmake DESTINATION ${TETRATREE_CMAKE_DIR})
 endif()

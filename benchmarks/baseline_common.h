@@ -42,10 +42,10 @@
 #include <unordered_set>
 #include <vector>
 
-#include "tetratree/cone.h"
-#include "tetratree/mesh.h"
-#include "tetratree/node_key.h"
-#include "tetratree/tree.h"
+#include "tetratree/tree/cone.h"
+#include "tetratree/mesh/mesh.h"
+#include "tetratree/tree/node_key.h"
+#include "tetratree/tree/tree.h"
 
 namespace tetratree_bench {
 

@@ -20,7 +20,7 @@
 
 #include "baseline_common.h"
 #include "tetratree/error.h"
-#include "tetratree/mesh_io.h"
+#include "tetratree/io/mesh_io.h"
 
 namespace {
 

@@ -30,7 +30,7 @@
 #include <string>
 
 #include "baseline_common.h"
-#include "tetratree/mesh_io.h"
+#include "tetratree/io/mesh_io.h"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 

@@ -32,11 +32,11 @@
 #include <string>
 #include <vector>
 
-#include "tetratree/cone.h"
-#include "tetratree/cone_coords.h"
-#include "tetratree/mesh_io.h"
-#include "tetratree/node_key.h"
-#include "tetratree/remesh.h"
+#include "tetratree/tree/cone.h"
+#include "tetratree/tree/cone_coords.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/tree/node_key.h"
+#include "tetratree/remesh/remesh.h"
 
 namespace {
 

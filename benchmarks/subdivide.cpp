@@ -11,7 +11,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "tetratree/mesh_io.h"
+#include "tetratree/io/mesh_io.h"
 
 namespace {
 

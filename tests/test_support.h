@@ -28,8 +28,8 @@ RunResult run_cli(const std::vector<std::string>& args);
 
 }  // namespace tetratree::test
 
-#include "tetratree/remesh.h"
-#include "tetratree/verify.h"
+#include "tetratree/remesh/remesh.h"
+#include "tetratree/verify/verify.h"
 
 namespace tetratree::test {
 

@@ -9,17 +9,17 @@
 #include <iostream>
 #include <sstream>
 
-#include "tetratree/cross_check.h"
+#include "tetratree/remesh/cross_check.h"
 #include "tetratree/error.h"
-#include "tetratree/exact.h"
-#include "tetratree/exact_model.h"
-#include "tetratree/locate.h"
-#include "tetratree/mesh_io.h"
-#include "tetratree/remesh.h"
-#include "tetratree/stats.h"
-#include "tetratree/study.h"
-#include "tetratree/topology.h"
-#include "tetratree/verify.h"
+#include "tetratree/numbers/exact.h"
+#include "tetratree/model/exact_model.h"
+#include "tetratree/tree/locate.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/remesh/remesh.h"
+#include "stats.h"
+#include "tetratree/study/study.h"
+#include "tetratree/mesh/topology.h"
+#include "tetratree/verify/verify.h"
 
 namespace tetratree::cli {
 
@@ -170,7 +170,7 @@ int run_remesh(const RemeshArgs& a) {
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
     std::cout << cc.text();
-    cc_json = cc.to_json();
+    cc_json = cross_check_to_json(cc);
   }
   if (!a.stats.empty()) {
     auto j = stats_to_json(r);

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "tetratree/mesh.h"
-#include "tetratree/tree.h"
+#include "tetratree/mesh/mesh.h"
+#include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
 

@@ -1,0 +1,29 @@
+// The exact number type of the oracle and of exact outputs, and conversions.
+// Kept in one header so that only the translation units that need GMP see it.
+#pragma once
+#include <CGAL/Gmpq.h>
+
+#include <array>
+#include <string>
+
+#include "tetratree/mesh/mesh.h"
+
+namespace tetratree {
+
+using Rational = CGAL::Gmpq;
+using RVec3 = std::array<Rational, 3>;
+
+inline RVec3 to_rational(const Vec3& v) { return {Rational(v[0]), Rational(v[1]), Rational(v[2])}; }
+// "p/q" in lowest terms, or "p" for integers.
+std::string rational_to_string(const Rational& r);
+// Parses "p/q", "p" (decimal integers, optional sign). Returns false on error.
+bool rational_from_string(const std::string& s, Rational& out);
+// Nearest double (round to nearest, ties to even).
+double rational_to_double(const Rational& r);
+// Whether triangle abc has zero area, decided exactly.
+bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c);
+inline Vec3 to_double(const RVec3& v) {
+  return {rational_to_double(v[0]), rational_to_double(v[1]), rational_to_double(v[2])};
+}
+
+}  // namespace tetratree

@@ -1,0 +1,117 @@
+#include "stats.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "tetratree/error.h"
+#include "tetratree/io/mesh_io.h"
+
+namespace tetratree {
+
+namespace {
+// Case codes that appear in tables: whole, 1..11, then the special ones.
+std::vector<int> table_codes() {
+  std::vector<int> c;
+  for (int i = 0; i < kCaseCodeCount; ++i)
+    if (is_case_code(i)) c.push_back(i);
+  return c;
+}
+}  // namespace
+
+nlohmann::json stats_to_json(const RemeshResult& r) {
+  const RemeshStats& s = r.stats;
+  nlohmann::json cases = nlohmann::json::object();
+  for (int code : table_codes()) cases[case_name(static_cast<Case>(code))] = s.cases[code];
+  nlohmann::json j = {
+      {"input_triangles", s.input_triangles},
+      {"input_points", s.input_points},
+      {"final_triangles", s.final_triangles},
+      {"final_points", s.final_points},
+      {"degenerate_input_triangles", s.degenerate_input_triangles},
+      {"nodes", s.nodes},
+      {"leaves", s.leaves},
+      {"depth", s.depth},
+      {"pieces", s.pieces},
+      {"tree", r.tree.describe()},
+      {"roots", root_kind_name(r.tree.roots())},
+      {"apex", {r.tree.apex()[0], r.tree.apex()[1], r.tree.apex()[2]}},
+      {"adaptive", !r.tree.is_uniform()},
+      {"arithmetic", arithmetic_name(s.arithmetic)},
+      {"threads", s.threads},
+      {"cases", cases},
+      {"filter", {{"sign_evaluations", s.sign_evaluations},
+                  {"exact_fallbacks", s.exact_fallbacks},
+                  {"fallback_rate", s.sign_evaluations ? static_cast<double>(s.exact_fallbacks) / static_cast<double>(s.sign_evaluations) : 0.0}}},
+      {"timings", {{"split", s.seconds_split}, {"assemble", s.seconds_assemble},
+                   {"coordinates", s.seconds_coordinates}, {"total", s.seconds_total}}},
+  };
+  return j;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  write_text_file(path, j.dump(2) + "\n");
+}
+
+std::string table_markdown(const std::string& mesh, std::size_t in_tris, std::size_t in_pts, const std::vector<TableRow>& rows) {
+  std::ostringstream s;
+  s << "mesh: " << mesh << " (" << in_tris << " triangles / " << in_pts << " points)\n\n";
+  s << "| TT depth | TT generated | final triangles | final points |";
+  const auto codes = table_codes();
+  for (int c : codes) s << " " << case_name(static_cast<Case>(c)) << " |";
+  s << "\n|---|---|---|---|";
+  for (std::size_t i = 0; i < codes.size(); ++i) s << "---|";
+  s << "\n";
+  for (const auto& r : rows) {
+    s << "| " << r.depth << " | " << r.nodes << " | " << r.final_triangles << " | " << r.final_points << " |";
+    for (int c : codes) s << " " << r.cases[c] << " |";
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string table_csv(const std::string& mesh, const std::vector<TableRow>& rows) {
+  std::ostringstream s;
+  s << "mesh,depth,tt_generated,final_triangles,final_points";
+  const auto codes = table_codes();
+  for (int c : codes) s << ",case_" << case_name(static_cast<Case>(c));
+  s << "\n";
+  for (const auto& r : rows) {
+    s << mesh << ',' << r.depth << ',' << r.nodes << ',' << r.final_triangles << ',' << r.final_points;
+    for (int c : codes) s << ',' << r.cases[c];
+    s << "\n";
+  }
+  return s.str();
+}
+
+nlohmann::json table_json(const std::string& mesh, std::size_t in_tris, std::size_t in_pts, const std::vector<TableRow>& rows) {
+  nlohmann::json j = {{"mesh", mesh}, {"input_triangles", in_tris}, {"input_points", in_pts}, {"rows", nlohmann::json::array()}};
+  for (const auto& r : rows) {
+    nlohmann::json cases = nlohmann::json::object();
+    for (int c : table_codes()) cases[case_name(static_cast<Case>(c))] = r.cases[c];
+    j["rows"].push_back({{"depth", r.depth}, {"tt_generated", r.nodes}, {"final_triangles", r.final_triangles},
+                         {"final_points", r.final_points}, {"cases", cases}});
+  }
+  return j;
+}
+
+nlohmann::json cross_check_to_json(const CrossCheckReport& r) {
+  nlohmann::json pts = nlohmann::json::object(), bad = nlohmann::json::object(), viol = nlohmann::json::object();
+  for (int c = 0; c < 4; ++c) {
+    pts[kLocationClassNames[c]] = r.points[c];
+    bad[kLocationClassNames[c]] = r.point_disagreements[c];
+  }
+  for (const auto& c : r.fast_verify.checks) viol[c.name] = c.failures;
+  return {{"exact", {{"final_triangles", r.exact_triangles}, {"final_points", r.exact_points}}},
+          {"fast", {{"final_triangles", r.fast_triangles}, {"final_points", r.fast_points}}},
+          {"points", pts},
+          {"point_disagreements", bad},
+          {"pairs", r.pairs},
+          {"case_disagreements", r.case_disagreements},
+          {"missing_in_fast", r.missing_in_fast},
+          {"extra_in_fast", r.extra_in_fast},
+          {"piece_count_disagreements", r.piece_count_disagreements},
+          {"fast_violations", viol},
+          {"exact_model_ok", r.exact_verify.ok()}};
+}
+
+}  // namespace tetratree

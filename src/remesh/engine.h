@@ -1,0 +1,533 @@
+// The remeshing algorithm, written once and instantiated for each arithmetic
+// path (path_fast.h, path_exact.h, path_filtered.h). Private to src/.
+//
+// Per input triangle T: T is clipped against each root cone it meets, and
+// each piece descends the tree, clipped by the split planes of every node it
+// crosses. Pieces stay convex polygons until their leaf (DESIGN §2.5). A clip
+// is Sutherland–Hodgman on signs supplied by the path; every polygon edge
+// records whether it lies on an edge of T or inside T (and then on which
+// plane), so each new vertex knows its support (input edge or triangle).
+//
+// The Path concept (see path_*.h):
+//   using Point; using Key; using KeyHash;     vertex geometry and identity
+//   using Rounding                             guard held while the path runs
+//   static constexpr bool kApproximate         signs may be inconsistent (fast)
+//   void begin_triangle(uint32_t t)            per-triangle state
+//   bool degenerate(uint32_t t)                zero-area input triangle
+//   Point input(uint32_t vertex)
+//   void enter_root(Point&, const Cone&)       coordinates in a root cone
+//   void descend(Point&, int child)            coordinates in a child cone
+//   int sign(const Point&, const Test&)        -1, 0, +1
+//   Point cut(x, y, sx, sy, test, ctx, support, along_plane)
+//                                              the point of segment xy on test's plane
+//   static Key key(const V&)                   identity of a new vertex
+//   RVec3 exact_offset(const Point&)           P − O exactly (exact output)
+//   Vec3 double_point(const Point&)            P in double (PLY output)
+//   sign_evaluations(), exact_fallbacks()      filter counters
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "tetratree/cases/cases.h"
+#include "tetratree/tree/cone.h"
+#include "tetratree/tree/cone_coords.h"
+#include "tetratree/error.h"
+#include "tetratree/mesh/mesh.h"
+#include "tetratree/remesh/remesh.h"
+#include "tetratree/tree/tree.h"
+
+namespace tetratree::detail {
+
+// Rounding-mode guard of paths that need none.
+struct NoRounding {};
+
+// Where a polygon vertex lies in T: an input vertex, inside an input edge
+// (a < b are vertex indices), or inside input triangle a.
+struct Support {
+  enum Kind : std::uint8_t { vertex, edge, face } kind;
+  std::uint32_t a, b;
+  bool operator==(const Support& o) const { return kind == o.kind && a == o.a && b == o.b; }
+};
+
+// A sign test: the sign of g·(P − O) with g an exact integer form; `l` is the
+// same linear function on the current cone coordinates (the paper's
+// barycentric reuse), valid when `on_coords`.
+struct Test {
+  IVec3 g{0, 0, 0};
+  std::array<int, 3> l{0, 0, 0};
+  bool on_coords = false;
+};
+
+inline Test negated(const Test& t) {
+  return {neg(t.g), {-t.l[0], -t.l[1], -t.l[2]}, t.on_coords};
+}
+
+// Context of a cut: the triangle and the planes active at this level (the
+// current cone's faces and split planes, or the root planes), against which a
+// new vertex's zero pattern is taken.
+struct CutCtx {
+  std::uint32_t tri = 0;
+  const IVec3* active = nullptr;
+  int n_active = 0;
+};
+
+// Edge of a polygon: on edge k of T (0..2; edge k joins T[k] and T[k+1]) or
+// inside T on plane `plane` (tedge == -1).
+struct EdgeSup {
+  std::int8_t tedge;
+  IVec3 plane;
+};
+
+template <class Path>
+struct V {
+  Support sup;
+  typename Path::Point p;
+};
+
+constexpr int kPolyCapacity = 24;
+
+// A convex polygon of at most kPolyCapacity vertices, on the stack. Copies
+// move only the n vertices in use (polygons are copied at every level, and
+// construction and copying dominated the profile when whole arrays moved).
+template <class Path>
+struct Poly {
+  std::array<V<Path>, kPolyCapacity> v;
+  std::array<EdgeSup, kPolyCapacity> e;
+  int n = 0;
+  bool touch = false;  // degenerate: T only touches the cone (1 or 2 vertices)
+  bool lost = false;   // lies in a face plane and lost the tie-break there
+  Poly() {}
+  Poly(const Poly& o) { *this = o; }
+  Poly& operator=(const Poly& o) {
+    if (this == &o) return *this;
+    n = o.n;
+    touch = o.touch;
+    lost = o.lost;
+    std::copy(o.v.begin(), o.v.begin() + o.n, v.begin());
+    std::copy(o.e.begin(), o.e.begin() + o.n, e.begin());
+    return *this;
+  }
+  void reset() {
+    n = 0;
+    touch = lost = false;
+  }
+  void push(const V<Path>& x, const EdgeSup& s) {
+    TETRATREE_CHECK(n < kPolyCapacity, "polygon capacity exceeded");
+    v[n] = x;
+    e[n] = s;
+    ++n;
+  }
+};
+
+enum class ClipResult { whole, cut, touch, empty, lost };
+
+// One piece at its leaf, with its vertices (input vertex index or new-vertex
+// local index, see Chunk) in T's orientation.
+struct PieceRef {
+  std::uint32_t tri;
+  NodeKey leaf;
+  Case code;
+  std::uint32_t first, count;
+  bool flats = false;  // carries flat vertices (T-junction pass): needs ear clipping
+};
+
+// The output of a run over a range of triangles.
+template <class Path>
+struct Chunk {
+  std::vector<PieceRef> pieces;
+  std::vector<std::uint32_t> refs;  // < n_input: input vertex; else n_input + local new index
+  std::vector<V<Path>> fresh;       // new vertices in first-appearance order
+  std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
+  std::array<std::uint64_t, kCaseCodeCount> cases{};
+  std::size_t degenerate = 0;
+};
+
+// Cached cones of a uniform-indexed tree up to a depth (keys are dense per depth).
+class ConeCache {
+ public:
+  struct Entry {
+    Cone cone;
+    std::array<IVec3, 3> split;
+    bool ready = false;
+  };
+  ConeCache(RootKind roots, int depth) : depth_(depth) {
+    entries_.resize(static_cast<std::size_t>(64) << (2 * (depth_ - 1)));
+    for (std::size_t r = 0; r < root_cones(roots).size(); ++r) fill(root_key(static_cast<int>(r)), root_cones(roots)[r], 1);
+  }
+  const Entry* find(NodeKey k) const { return k < entries_.size() ? &entries_[k] : nullptr; }
+
+ private:
+  void fill(NodeKey k, const Cone& c, int d) {
+    Entry& e = entries_[k];
+    e.cone = c;
+    e.split = split_forms(c);
+    e.ready = true;
+    if (d < depth_)
+      for (int i = 0; i < 4; ++i) fill(child_key(k, i), child_cone(c, i), d + 1);
+  }
+  int depth_;
+  std::vector<Entry> entries_;
+};
+
+template <class Path>
+class Engine {
+ public:
+  Engine(const Mesh& mesh, const Tree& tree, Path& path, const ConeCache& cache)
+      : mesh_(mesh), tree_(tree), path_(path), cache_(cache), roots_(root_cones(tree.roots())),
+        planes_(root_planes(tree.roots())) {
+    // Each root face lies in a root plane: remember which and with which sign,
+    // so the root prefilter evaluates each plane once per vertex.
+    for (const Cone& r : roots_) {
+      std::array<std::pair<int, int>, 3> m{};
+      for (int i = 0; i < 3; ++i) {
+        bool found = false;
+        for (std::size_t j = 0; j < planes_.size() && !found; ++j) {
+          if (r.plane[i] == planes_[j]) m[i] = {static_cast<int>(j), 1}, found = true;
+          else if (r.plane[i] == neg(planes_[j])) m[i] = {static_cast<int>(j), -1}, found = true;
+        }
+        TETRATREE_CHECK(found, "root face not in a root plane");
+      }
+      face_plane_.push_back(m);
+    }
+  }
+
+  // Clips triangle t through the tree and appends its pieces to `out`.
+  void run_triangle(std::uint32_t t, Chunk<Path>& out) {
+    out_ = &out;
+    if (!prepare(t)) {
+      ++out.degenerate;
+      return;
+    }
+    for (std::size_t r = 0; r < roots_.size(); ++r) {
+      Poly<Path> cur;
+      if (!clip_to_root(static_cast<int>(r), cur)) continue;
+      descend(cur, root_key(static_cast<int>(r)), roots_[r]);
+    }
+  }
+
+  // Whether triangle t has a positive-area piece in node `key` (not merely
+  // touching it, nor lost to the tie-break). Clips from the root down.
+  bool has_piece(std::uint32_t t, NodeKey key) {
+    if (!prepare(t)) return false;
+    Poly<Path> cur;
+    const int r = key_root(key);
+    if (!clip_to_root(r, cur)) return false;
+    Cone K = roots_[static_cast<std::size_t>(r)];
+    NodeKey k = root_key(r);
+    for (int c : key_path(key)) {
+      const std::array<IVec3, 3> split = split_forms(K);
+      Poly<Path> next;
+      if (!clip_to_child(cur, K, split, c, nullptr, next)) return false;
+      cur = next;
+      K = child_cone(K, c);
+      k = child_key(k, c);
+    }
+    return cur.n >= 3 && !cur.touch && !cur.lost;
+  }
+
+ private:
+  static Test face_test(const Cone& c, int i) {
+    Test t;
+    t.g = c.plane[i];
+    t.l = {0, 0, 0};
+    t.l[i] = 1;
+    t.on_coords = true;
+    return t;
+  }
+
+  // Sets up triangle t: its base polygon and the signs of its vertices for
+  // every root plane. False for a zero-area triangle.
+  bool prepare(std::uint32_t t) {
+    tri_ = t;
+    if (path_.degenerate(t)) return false;
+    path_.begin_triangle(t);
+    const Tri& T = mesh_.triangles[t];
+    base_.reset();
+    for (int k = 0; k < 3; ++k) {
+      V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k])};
+      base_.push(x, EdgeSup{static_cast<std::int8_t>(k), {0, 0, 0}});
+    }
+    plane_signs_.resize(planes_.size());
+    for (std::size_t j = 0; j < planes_.size(); ++j) {
+      Test test;
+      test.g = planes_[j];
+      for (int k = 0; k < 3; ++k) plane_signs_[j][k] = path_.sign(base_.v[k].p, test);
+    }
+    return true;
+  }
+
+  // T ∩ root r (possibly a touch or a lost coplanar piece). False if empty.
+  bool clip_to_root(int r, Poly<Path>& cur) {
+    const Cone& R = roots_[static_cast<std::size_t>(r)];
+    std::array<std::array<int, kPolyCapacity>, 3> fs;
+    for (int i = 0; i < 3; ++i) {
+      int pos = 0;
+      for (int k = 0; k < 3; ++k) {
+        fs[i][k] = plane_signs_[face_plane_[r][i].first][k] * face_plane_[r][i].second;
+        pos += fs[i][k] >= 0;
+      }
+      if (pos == 0) return false;
+    }
+    cur = base_;
+    for (int k = 0; k < 3; ++k) path_.enter_root(cur.v[k].p, R);
+    CutCtx ctx{tri_, planes_.data(), static_cast<int>(planes_.size())};
+    bool first = true;
+    for (int i = 0; i < 3; ++i) {
+      Poly<Path> next;
+      const ClipResult res = clip(cur, first ? fs[i].data() : nullptr, face_test(R, i), next, ctx);
+      if (res == ClipResult::empty) return false;
+      if (res != ClipResult::whole) {
+        cur = next;
+        first = false;
+      }
+    }
+    return true;
+  }
+
+  // poly (in cone K, split forms `split`) ∩ child c, in the child's
+  // coordinates. `s` holds the vertices' three split signs, if known.
+  bool clip_to_child(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split_g, int c,
+                     const std::array<std::array<int, kPolyCapacity>, 3>* s, Poly<Path>& out) {
+    std::array<IVec3, 6> active = {K.plane[0], K.plane[1], K.plane[2], split_g[0], split_g[1], split_g[2]};
+    CutCtx ctx{tri_, active.data(), 6};
+    if (c < 3) {
+      const ClipResult r = clip(poly, s ? (*s)[c].data() : nullptr, split_test(split_g, c), out, ctx);
+      if (r == ClipResult::empty) return false;
+      if (r == ClipResult::whole) out = poly;
+    } else {
+      out = poly;
+      for (int j = 0; j < 3; ++j) {
+        std::array<int, kPolyCapacity> ns;
+        if (j == 0 && s)
+          for (int k = 0; k < poly.n; ++k) ns[k] = -(*s)[0][k];
+        Poly<Path> next;
+        const ClipResult r = clip(out, (j == 0 && s) ? ns.data() : nullptr, negated(split_test(split_g, j)), next, ctx);
+        if (r == ClipResult::empty) return false;
+        if (r != ClipResult::whole) out = next;
+      }
+    }
+    for (int k = 0; k < out.n; ++k) path_.descend(out.v[k].p, c);
+    return true;
+  }
+
+  static Test split_test(const std::array<IVec3, 3>& split_g, int j) {
+    static const int ls[3][3] = {{1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+    Test t;
+    t.g = split_g[j];
+    t.l = {ls[j][0], ls[j][1], ls[j][2]};
+    t.on_coords = true;
+    return t;
+  }
+
+  // Clips `in` to {test >= 0}. `given` holds the vertices' signs if known.
+  ClipResult clip(const Poly<Path>& in, const int* given, const Test& test, Poly<Path>& out,
+                  const CutCtx& ctx) {
+    std::array<int, kPolyCapacity> s;
+    int pos = 0, neg = 0;
+    for (int i = 0; i < in.n; ++i) {
+      s[i] = given ? given[i] : path_.sign(in.v[i].p, test);
+      pos += s[i] > 0;
+      neg += s[i] < 0;
+    }
+    if (neg == 0) {
+      if (pos > 0 || in.touch) return ClipResult::whole;
+      // In the plane: DESIGN §2.6, the cone with the lexicographically
+      // positive inward normal keeps it.
+      if (lex_positive(test.g)) return ClipResult::whole;
+      out = in;
+      out.lost = true;
+      return ClipResult::lost;
+    }
+    if (pos == 0) {
+      // Touching at the zero vertices only, or nothing.
+      out.reset();
+      out.touch = true;
+      out.lost = in.lost;
+      // Start at a zero vertex whose successor is zero too (if any), so that
+      // out.e[0] is the support of the touching segment.
+      int first = -1;
+      for (int i = 0; i < in.n && first < 0; ++i)
+        if (s[i] == 0 && s[(i + 1) % in.n] == 0 && in.n > 1) first = i;
+      for (int i = 0; i < in.n && first < 0; ++i)
+        if (s[i] == 0) first = i;
+      if (first < 0) return ClipResult::empty;
+      for (int k = 0; k < in.n; ++k) {
+        const int i = (first + k) % in.n;
+        if (s[i] == 0) out.push(in.v[i], in.touch ? in.e[0] : in.e[first]);
+      }
+      TETRATREE_CHECK(out.n <= 2 || Path::kApproximate, "a convex polygon touches a plane in more than two vertices");
+      return ClipResult::touch;
+    }
+    out.reset();
+    out.lost = in.lost;
+    out.touch = in.touch;
+    if (in.touch) {
+      // A point or a segment: keep its part on the positive side. Every
+      // vertex of a touching segment carries the segment's support e[0].
+      for (int i = 0; i < in.n; ++i)
+        if (s[i] >= 0) out.push(in.v[i], in.e[0]);
+      if (in.n == 2 && s[0] * s[1] < 0) {
+        V<Path> x = make_cut(in.v[0], in.v[1], s[0], s[1], test, ctx, in.e[0]);
+        out.push(x, in.e[0]);
+      }
+      return ClipResult::cut;
+    }
+    const EdgeSup closing{-1, test.g};
+    for (int i = 0; i < in.n; ++i) {
+      const int j = (i + 1) % in.n;
+      if (s[i] >= 0) out.push(in.v[i], (s[i] > 0 || s[j] >= 0) ? in.e[i] : closing);
+      if ((s[i] > 0 && s[j] < 0) || (s[i] < 0 && s[j] > 0)) {
+        V<Path> x = make_cut(in.v[i], in.v[j], s[i], s[j], test, ctx, in.e[i]);
+        out.push(x, s[i] > 0 ? closing : in.e[i]);
+      }
+    }
+    // pos > 0 and neg > 0: at least one kept vertex and two crossings.
+    return ClipResult::cut;
+  }
+
+  V<Path> make_cut(const V<Path>& x, const V<Path>& y, int sx, int sy, const Test& test,
+                   const CutCtx& ctx, const EdgeSup& along) {
+    Support sup;
+    if (along.tedge >= 0) {
+      const Tri& T = mesh_.triangles[tri_];
+      const std::uint32_t a = T[along.tedge], b = T[(along.tedge + 1) % 3];
+      sup = {Support::edge, std::min(a, b), std::max(a, b)};
+    } else {
+      sup = {Support::face, tri_, 0};
+    }
+    V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane)};
+    return out;
+  }
+
+  const ConeCache::Entry& entry(NodeKey key, const Cone& cone, ConeCache::Entry& scratch) {
+    const ConeCache::Entry* e = cache_.find(key);
+    if (e && e->ready) return *e;
+    scratch.cone = cone;
+    scratch.split = split_forms(cone);
+    scratch.ready = true;
+    return scratch;
+  }
+
+  void descend(Poly<Path>& poly, NodeKey key, const Cone& cone_in) {
+    ConeCache::Entry scratch;
+    const ConeCache::Entry& E = entry(key, cone_in, scratch);
+    const Cone& K = E.cone;
+    if (tree_.is_leaf(key)) {
+      emit(poly, key, K);
+      return;
+    }
+    std::array<std::array<int, kPolyCapacity>, 3> s;
+    for (int j = 0; j < 3; ++j) {
+      const Test t = split_test(E.split, j);
+      for (int k = 0; k < poly.n; ++k) s[j][k] = path_.sign(poly.v[k].p, t);
+    }
+    for (int c = 0; c < 4; ++c) {
+      Poly<Path> child;
+      if (!clip_to_child(poly, K, E.split, c, &s, child)) continue;
+      descend(child, child_key(key, c), child_cone_of(key, K, c));
+    }
+  }
+
+  Cone child_cone_of(NodeKey key, const Cone& K, int c) const {
+    const ConeCache::Entry* e = cache_.find(child_key(key, c));
+    if (e && e->ready) return e->cone;
+    return child_cone(K, c);
+  }
+
+
+  // A piece at its leaf: classify (DESIGN §3) and record it.
+  void emit(const Poly<Path>& poly, NodeKey leaf, const Cone& L) {
+    Chunk<Path>& out = *out_;
+    if (poly.lost) {
+      ++out.cases[static_cast<int>(Case::rejected_coplanar)];
+      return;
+    }
+    if (poly.touch || poly.n < 3) {
+      ++out.cases[static_cast<int>(Case::rejected_touch)];
+      return;
+    }
+    const Case code = classify(poly, L);
+    ++out.cases[static_cast<int>(code)];
+    PieceRef piece{tri_, leaf, code, static_cast<std::uint32_t>(out.refs.size()),
+                   static_cast<std::uint32_t>(poly.n), false};
+    const std::uint32_t n_input = static_cast<std::uint32_t>(mesh_.points.size());
+    for (int k = 0; k < poly.n; ++k) {
+      const V<Path>& x = poly.v[k];
+      if (x.sup.kind == Support::vertex) {
+        out.refs.push_back(x.sup.a);
+        continue;
+      }
+      auto key = Path::key(x);
+      auto it = out.index.find(key);
+      if (it == out.index.end()) {
+        it = out.index.emplace(std::move(key), static_cast<std::uint32_t>(out.fresh.size())).first;
+        out.fresh.push_back(x);
+      }
+      out.refs.push_back(n_input + it->second);
+    }
+    out.pieces.push_back(piece);
+  }
+
+  Case classify(const Poly<Path>& poly, const Cone& L) {
+    int inputs = 0, n_in = 0, n_rays = 0;
+    bool vertex_contact = false, edge_on_ray = false, apex = false;
+    std::array<int, 3> zero_count{0, 0, 0};
+    unsigned faces = 0;
+    for (int k = 0; k < poly.n; ++k) {
+      const V<Path>& x = poly.v[k];
+      std::array<int, 3> sg;
+      int zeros = 0;
+      for (int i = 0; i < 3; ++i) {
+        sg[i] = path_.sign(x.p, face_test(L, i));
+        if (sg[i] == 0) ++zeros, ++zero_count[i];
+      }
+      if (zeros == 3) apex = true;
+      switch (x.sup.kind) {
+        case Support::vertex:
+          ++inputs;
+          if (zeros == 0) ++n_in;
+          else vertex_contact = true;
+          break;
+        case Support::edge:
+          if (zeros == 1) {
+            for (int i = 0; i < 3; ++i)
+              if (sg[i] == 0) faces |= 1u << i;
+          } else if (zeros == 2) {
+            edge_on_ray = true;
+          }
+          break;
+        case Support::face:
+          if (zeros == 2) ++n_rays;
+          break;
+      }
+    }
+    if (inputs == 3 && poly.n == 3) return Case::whole;
+    for (int i = 0; i < 3; ++i)
+      if (zero_count[i] == poly.n) return Case::coplanar;
+    if (apex) return Case::through_apex;
+    if (edge_on_ray) return Case::edge_on_ray;
+    if (vertex_contact) return Case::vertex_on_boundary;
+    CaseCounts counts;
+    counts.n_in = n_in;
+    counts.n_rays = n_rays;
+    counts.n_faces = __builtin_popcount(faces);
+    return generic_case(counts);
+  }
+
+  const Mesh& mesh_;
+  const Tree& tree_;
+  Path& path_;
+  const ConeCache& cache_;
+  const std::vector<Cone>& roots_;
+  const std::vector<IVec3>& planes_;
+  std::vector<std::array<std::pair<int, int>, 3>> face_plane_;
+  Chunk<Path>* out_ = nullptr;
+  std::uint32_t tri_ = 0;
+  Poly<Path> base_;
+  std::vector<std::array<int, 3>> plane_signs_;
+};
+
+}  // namespace tetratree::detail

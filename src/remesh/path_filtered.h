@@ -1,0 +1,311 @@
+// The filtered path: exact results at close to fast speed (DESIGN §4).
+//
+// A new vertex is kept symbolic, as the primitives that define it (STYLE,
+// indirect predicates): an input edge ∩ a plane through O, or a line through O
+// ∩ the input triangle's plane, or O itself, with a cached interval box of
+// P − O. A sign is first taken on the box (CGAL::Interval_nt, rounding mode
+// set by the caller) and recomputed exactly from the definition only when the
+// interval contains zero. Points known to lie on a line through O get their
+// signs from integer arithmetic alone.
+//
+// Vertex identity is combinatorial: (support, plane) for a point on one tree
+// plane only, (support, line direction) for a point on a line through O, or
+// (support, apex). The zero pattern is taken against every plane active where
+// the point is made, which is what makes the key unique (see README, "Vertex
+// identity"); the exact oracle, which compares coordinates, checks it in tests.
+#pragma once
+#include <CGAL/Interval_nt.h>
+
+#include <cmath>
+#include <functional>
+#include <optional>
+
+#include "engine.h"
+#include "tetratree/numbers/exact.h"
+#include "tetratree/numbers/vec.h"
+
+namespace tetratree::detail {
+
+class FilteredPath {
+ public:
+  using I = CGAL::Interval_nt<false>;
+  using IBox = std::array<I, 3>;
+  enum class Def : std::uint8_t { input, edge_plane, line, apex };
+  enum class KeyKind : std::uint8_t { input, plane, line, apex };
+
+  // Plain data, set in full by input() and cut() (no default initialisers:
+  // polygons hold arrays of these and must be cheap to create).
+  struct Point {
+    Def def;
+    KeyKind kk;
+    std::int8_t ssign;  // line keys: sign of s in P − O = s · kdir
+    std::uint32_t u, v;  // input: u; edge_plane: edge (u, v), u < v; line: triangle u
+    IVec3 f;             // edge_plane: the plane's form; line: the direction
+    IVec3 kdir;          // plane key: canonical normal; line key: canonical direction
+    IBox box;            // encloses P − O
+  };
+  static constexpr bool kApproximate = false;  // signs may be inconsistent
+  using Rounding = CGAL::Protect_FPU_rounding<true>;
+  struct Key {
+    Support sup;
+    KeyKind kk;
+    IVec3 dir;
+    bool operator==(const Key& o) const { return sup == o.sup && kk == o.kk && dir == o.dir; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = (static_cast<std::uint64_t>(k.sup.kind) << 62) ^ (static_cast<std::uint64_t>(k.sup.a) << 31) ^
+                        k.sup.b ^ (static_cast<std::uint64_t>(k.kk) << 58);
+      for (auto x : k.dir) h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(x);
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+
+  FilteredPath(const Mesh& mesh, const Vec3& apex) : mesh_(mesh), apex_(apex), apex_q_(to_rational(apex)) {
+    boxes_.reserve(mesh.points.size());
+    for (const Vec3& p : mesh.points)
+      boxes_.push_back({I(p[0]) - I(apex[0]), I(p[1]) - I(apex[1]), I(p[2]) - I(apex[2])});
+  }
+
+  void begin_triangle(std::uint32_t t) {
+    tri_ = t;
+    const Tri& T = mesh_.triangles[t];
+    const IBox &a = boxes_[T[0]], &b = boxes_[T[1]], &c = boxes_[T[2]];
+    const IBox u = vec::sub(b, a), w = vec::sub(c, a);
+    nT_ = vec::cross(u, w);
+    exact_nT_.reset();
+    // Orientation of T seen from O: sign of nT · (A − O).
+    const auto o = CGAL::sign(vec::dot(nT_, a));
+    if (CGAL::is_certain(o)) {
+      orient_ = CGAL::get_certain(o);
+    } else {
+      ++fallbacks_;
+      orient_ = CGAL::sign(vec::dot(exact_normal(), exact_input(T[0])));
+    }
+  }
+
+  bool degenerate(std::uint32_t t) {
+    const Tri& T = mesh_.triangles[t];
+    const IBox n = vec::cross(vec::sub(boxes_[T[1]], boxes_[T[0]]), vec::sub(boxes_[T[2]], boxes_[T[0]]));
+    for (const I& x : n) {
+      const auto s = CGAL::sign(x);
+      if (CGAL::is_certain(s) && CGAL::get_certain(s) != CGAL::ZERO) return false;
+    }
+    ++fallbacks_;
+    return zero_area(mesh_.points[T[0]], mesh_.points[T[1]], mesh_.points[T[2]]);
+  }
+
+  Point input(std::uint32_t i) const {
+    Point p;
+    p.def = Def::input;
+    p.kk = KeyKind::input;
+    p.ssign = 0;
+    p.u = p.v = i;
+    p.f = p.kdir = {0, 0, 0};
+    p.box = boxes_[i];
+    return p;
+  }
+
+  void enter_root(Point&, const Cone&) const {}
+  void descend(Point&, int) const {}
+
+  int sign(const Point& x, const Test& t) { return sign_form(x, t.g); }
+
+  Point cut(const V<FilteredPath>&, const V<FilteredPath>&, int, int, const Test& t, const CutCtx& ctx,
+            const Support& sup, const IVec3& along_plane) {
+    Point r;
+    r.ssign = 0;
+    if (sup.kind == Support::edge) {
+      r.def = Def::edge_plane;
+      r.u = sup.a;
+      r.v = sup.b;
+      r.f = t.g;
+      r.box = edge_plane_box(r.u, r.v, r.f);
+      r.kk = KeyKind::plane;
+      r.kdir = lex_normalized(t.g);  // test forms are reduced
+      // Zero pattern against the active planes: on a second plane means on a
+      // line through O, on three independent planes means O itself.
+      for (int i = 0; i < ctx.n_active; ++i) {
+        const IVec3& h = ctx.active[i];
+        if (parallel(h, r.kdir) || sign_form(r, h) != 0) continue;
+        const IVec3 d = canonical_direction(tetratree::cross(r.kdir, h));
+        bool apex = false;
+        for (int j = 0; j < ctx.n_active && !apex; ++j)
+          if (dot128(ctx.active[j], d) != 0 && sign_form(r, ctx.active[j]) == 0) apex = true;
+        if (apex) {
+          r.kk = KeyKind::apex;
+          r.kdir = {0, 0, 0};
+        } else {
+          const int s = sign_form(r, d);
+          r.kk = KeyKind::line;
+          r.kdir = d;
+          r.ssign = static_cast<std::int8_t>(s);
+        }
+        break;
+      }
+      return r;
+    }
+    // Inside T: the polygon edge lies on `along_plane`, so the cut point is on
+    // the line through O common to both planes, where it meets T's plane.
+    r.def = Def::line;
+    r.u = r.v = sup.a;
+    const IVec3 d = canonical_direction(tetratree::cross(along_plane, t.g));
+    r.f = d;
+    if (orient_ == 0) {
+      r.kk = KeyKind::apex;
+      r.kdir = {0, 0, 0};
+      r.def = Def::apex;
+      r.box = {I(0), I(0), I(0)};
+      return r;
+    }
+    const I nd = vec::dot(nT_, d);
+    int snd;
+    const auto s = CGAL::sign(nd);
+    if (CGAL::is_certain(s)) {
+      snd = CGAL::get_certain(s);
+    } else {
+      ++fallbacks_;
+      snd = CGAL::sign(vec::dot(exact_normal(), d));
+    }
+    TETRATREE_CHECK(snd != 0, "cut line parallel to the triangle");
+    r.kk = KeyKind::line;
+    r.kdir = d;
+    r.ssign = static_cast<std::int8_t>(orient_ * snd);
+    const I scale = vec::dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
+    for (int i = 0; i < 3; ++i) r.box[i] = I(static_cast<double>(d[i])) * scale;
+    return r;
+  }
+
+  static Key key(const V<FilteredPath>& x) { return {x.sup, x.p.kk, x.p.kdir}; }
+
+  // P − O exactly, from the definition.
+  RVec3 exact_offset(const Point& x) const {
+    switch (x.def) {
+      case Def::input: return exact_input(x.u);
+      case Def::apex: return {Rational(0), Rational(0), Rational(0)};
+      case Def::edge_plane: {
+        const RVec3 qu = exact_input(x.u), qv = exact_input(x.v);
+        const Rational fu = vec::dot(qu, x.f), fv = vec::dot(qv, x.f);
+        const Rational den = fv - fu;
+        RVec3 r;
+        for (int i = 0; i < 3; ++i) r[i] = (qu[i] * fv - qv[i] * fu) / den;
+        return r;
+      }
+      case Def::line: {
+        const Tri& T = mesh_.triangles[x.u];
+        const RVec3 a = exact_input(T[0]);
+        const RVec3 n = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
+        const Rational s = vec::dot(n, a) / vec::dot(n, x.f);
+        RVec3 r;
+        for (int i = 0; i < 3; ++i) r[i] = s * Rational(static_cast<double>(x.f[i]));
+        return r;
+      }
+    }
+    return {};
+  }
+
+  Vec3 double_point(const Point& x) const {
+    const RVec3 q = exact_offset(x);
+    return to_double(RVec3{q[0] + apex_q_[0], q[1] + apex_q_[1], q[2] + apex_q_[2]});
+  }
+
+  std::uint64_t sign_evaluations() const { return evals_; }
+  std::uint64_t exact_fallbacks() const { return fallbacks_; }
+
+ private:
+  static bool parallel(const IVec3& g, const IVec3& canonical) { return same_line(g, canonical); }
+  static int128 dot128(const IVec3& a, const IVec3& b) {
+    return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] +
+           static_cast<int128>(a[2]) * b[2];
+  }
+
+  int sign_form(const Point& x, const IVec3& g) {
+    ++evals_;
+    switch (x.kk) {
+      case KeyKind::apex: return 0;
+      case KeyKind::line: {
+        const int128 d = dot128(g, x.kdir);
+        return (d > 0 ? 1 : (d < 0 ? -1 : 0)) * x.ssign;
+      }
+      case KeyKind::plane:
+        if (parallel(g, x.kdir)) return 0;
+        break;
+      case KeyKind::input: break;
+    }
+    const auto s = CGAL::sign(vec::dot(x.box, g));
+    if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    ++fallbacks_;
+    if (x.def == Def::input) {
+      // Input vertices (often exactly on a plane: symmetric or gridded
+      // meshes) get the exact sign by floating-point expansions, not GMP.
+      int sg;
+      if (expansion_sign(mesh_.points[x.u], apex_, g, sg)) return sg;
+    }
+    return CGAL::sign(vec::dot(exact_offset(x), g));
+  }
+
+  // Exact sign of g·(p − O) as a sum of exact products (Shewchuk's
+  // two-product and grow-expansion, in round-to-nearest). False when a
+  // product could overflow or underflow: then the caller uses GMP.
+  static bool expansion_sign(const Vec3& p, const Vec3& o, const IVec3& g, int& sign) {
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    double e[24];
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double a = static_cast<double>(g[i]);
+      for (const double b : {p[i], -o[i]}) {
+        if (a == 0 || b == 0) continue;
+        const double hi = a * b;
+        if (!(std::fabs(hi) < 0x1p1000 && std::fabs(hi) > 0x1p-900)) return false;
+        const double lo = std::fma(a, b, -hi);
+        for (const double t : {lo, hi}) {
+          double q = t;
+          int m = 0;
+          for (int j = 0; j < n; ++j) {
+            const double sum = q + e[j], bv = sum - q, err = (q - (sum - bv)) + (e[j] - bv);
+            q = sum;
+            if (err != 0) e[m++] = err;
+          }
+          if (q != 0) e[m++] = q;
+          n = m;
+        }
+      }
+    }
+    sign = n == 0 ? 0 : (e[n - 1] > 0 ? 1 : -1);
+    return true;
+  }
+
+  IBox edge_plane_box(std::uint32_t u, std::uint32_t v, const IVec3& f) const {
+    const IBox &qu = boxes_[u], &qv = boxes_[v];
+    const I fu = vec::dot(qu, f), fv = vec::dot(qv, f);
+    const I den = fv - fu;
+    IBox r;
+    for (int i = 0; i < 3; ++i) r[i] = (qu[i] * fv - qv[i] * fu) / den;
+    return r;
+  }
+
+  RVec3 exact_input(std::uint32_t i) const {
+    const Vec3& p = mesh_.points[i];
+    return {Rational(p[0]) - apex_q_[0], Rational(p[1]) - apex_q_[1], Rational(p[2]) - apex_q_[2]};
+  }
+  const RVec3& exact_normal() {
+    if (!exact_nT_) {
+      const Tri& T = mesh_.triangles[tri_];
+      const RVec3 a = exact_input(T[0]);
+      exact_nT_ = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
+    }
+    return *exact_nT_;
+  }
+
+  const Mesh& mesh_;
+  Vec3 apex_;
+  RVec3 apex_q_;
+  std::vector<IBox> boxes_;
+  std::uint32_t tri_ = 0;
+  IBox nT_;
+  int orient_ = 0;
+  std::optional<RVec3> exact_nT_;
+  std::uint64_t evals_ = 0, fallbacks_ = 0;
+};
+
+}  // namespace tetratree::detail

@@ -1,0 +1,14 @@
+// The fast instantiation of the remeshing driver.
+#include "path_fast.h"
+#include "driver.h"
+#include "paths.h"
+
+namespace tetratree::detail {
+
+RemeshResult remesh_fast(const Mesh& mesh, const RemeshOptions& options) {
+  const Vec3 apex = compute_apex(mesh, options.tree);
+  Driver<FastPath> driver(mesh, options, [&]() { return FastPath(mesh, apex, options.epsilon); });
+  return driver.run();
+}
+
+}  // namespace tetratree::detail

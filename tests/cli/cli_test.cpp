@@ -1,0 +1,413 @@
+// Tests of the tetratree command line, run as a user runs it: `info` and
+// `locate` on every test mesh, every bad input for every subcommand that reads
+// a mesh (one-line message naming the file, non-zero exit, no output file, no
+// temporary left), bad options, and --help.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tetratree/numbers/exact.h"
+#include "tetratree/tree/locate.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/tree/tree.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace tetratree {
+namespace {
+
+using test::run_cli;
+using test::RunResult;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream s(text);
+  for (std::string l; std::getline(s, l);) out.push_back(l);
+  return out;
+}
+
+// The line of `text` starting with `prefix` ("" if none).
+std::string line_starting(const std::string& text, const std::string& prefix) {
+  for (const auto& l : lines_of(text))
+    if (l.rfind(prefix, 0) == 0) return l;
+  return "";
+}
+
+std::string describe(const RunResult& r) {
+  return "status " + std::to_string(r.status) + "\n--- stdout ---\n" + r.out.substr(0, 2000) + "\n--- stderr ---\n" +
+         r.err;
+}
+
+// Non-zero exit, and stderr exactly one non-empty line, holding `must_hold`.
+::testing::AssertionResult fails_with_one_line(const RunResult& r, const std::string& must_hold) {
+  if (r.status == 0) return ::testing::AssertionFailure() << "exit status 0\n" << describe(r);
+  if (r.status >= 128) return ::testing::AssertionFailure() << "killed by a signal\n" << describe(r);
+  if (r.err.empty() || r.err.back() != '\n' || std::count(r.err.begin(), r.err.end(), '\n') != 1 || r.err == "\n")
+    return ::testing::AssertionFailure() << "stderr is not exactly one line\n" << describe(r);
+  if (r.err.find(must_hold) == std::string::npos)
+    return ::testing::AssertionFailure() << "stderr does not contain '" << must_hold << "'\n" << describe(r);
+  return ::testing::AssertionSuccess();
+}
+
+std::string fmt17(double x) {
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
+std::string point_arg(const Vec3& p) { return fmt17(p[0]) + "," + fmt17(p[1]) + "," + fmt17(p[2]); }
+
+std::vector<std::string> dir_entries(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Expected figures of the test meshes (DESIGN §5 inputs); genus from the
+// Euler characteristic of those counts.
+struct MeshFacts {
+  std::size_t triangles, points;
+  bool closed;
+  int genus;
+};
+const std::map<std::string, MeshFacts> kFacts = {
+    {"elephant.off", {5558, 2775, true, 3}},        {"sphere966.off", {1848, 926, true, 0}},
+    {"fandisk.off", {12946, 6475, true, 0}},        {"knot1.off", {6400, 3200, true, 1}},
+    {"mesh_with_border.off", {1014, 548, false, 0}}, {"cube-meshed.off", {1728, 866, true, 0}},
+    {"camel.off", {19536, 9770, true, 0}},          {"mushroom.off", {4608, 2337, false, 0}},
+    {"man.off", {34986, 17495, true, 0}},           {"fandisk_large.off", {31682, 15843, true, 0}},
+};
+
+std::string sphere() { return test::repo_mesh_dir() + "/sphere966.off"; }
+
+// ---------------------------------------------------------------------------
+// info
+
+TEST(Cli, InfoOnEveryTestMesh) {
+  const auto meshes = test::all_test_meshes();
+  ASSERT_FALSE(meshes.empty());
+  for (const std::string& path : meshes) {
+    SCOPED_TRACE(path);
+    const RunResult r = run_cli({"info", path});
+    ASSERT_EQ(r.status, 0) << describe(r);
+    EXPECT_EQ(r.err, "");
+    for (const char* key : {"vertices:", "closed:", "manifold:", "genus:", "triangles:", "bounding box:"})
+      EXPECT_NE(line_starting(r.out, key), "") << "no line '" << key << "'\n" << r.out;
+    const auto it = kFacts.find(fs::path(path).filename().string());
+    if (it == kFacts.end()) continue;
+    const MeshFacts& f = it->second;
+    EXPECT_EQ(line_starting(r.out, "vertices: ").rfind("vertices: " + std::to_string(f.points) + " ", 0), 0u)
+        << r.out;
+    EXPECT_EQ(line_starting(r.out, "triangles: ").rfind("triangles: " + std::to_string(f.triangles) + " ", 0), 0u)
+        << r.out;
+    EXPECT_EQ(line_starting(r.out, "closed: ").rfind(f.closed ? "closed: yes" : "closed: no", 0), 0u) << r.out;
+    EXPECT_EQ(line_starting(r.out, "manifold: ").rfind("manifold: yes", 0), 0u) << r.out;
+    EXPECT_EQ(line_starting(r.out, "genus: "), "genus: " + std::to_string(f.genus)) << r.out;
+  }
+}
+
+TEST(Cli, InfoSphereIsClosedManifoldGenus0) {
+  const RunResult r = run_cli({"info", sphere()});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "vertices: "), "vertices: 926 (926 used, 0 duplicate)");
+  EXPECT_EQ(line_starting(r.out, "closed: "), "closed: yes (0 boundary edges, 0 boundary loops)");
+  EXPECT_EQ(line_starting(r.out, "manifold: "), "manifold: yes (0 non-manifold edges, 0 non-manifold vertices)");
+  EXPECT_EQ(line_starting(r.out, "genus: "), "genus: 0");
+  EXPECT_EQ(line_starting(r.out, "euler characteristic: "), "euler characteristic: 2");
+}
+
+TEST(Cli, InfoMeshWithBorderIsNotClosed) {
+  const RunResult r = run_cli({"info", test::repo_mesh_dir() + "/mesh_with_border.off"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const std::string closed = line_starting(r.out, "closed: ");
+  EXPECT_EQ(closed.rfind("closed: no (", 0), 0u) << r.out;
+  EXPECT_EQ(closed.find("(0 boundary edges"), std::string::npos) << closed;
+}
+
+TEST(Cli, InfoReportsApexes) {
+  const RunResult r = run_cli({"info", sphere(), "--apex", "1,2.5,-3"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "apex (bbox centre): "), "apex (bbox centre): (0, 0, 0)");
+  EXPECT_EQ(line_starting(r.out, "apex (given): "), "apex (given): (1, 2.5, -3)");
+  EXPECT_NE(line_starting(r.out, "apex (centroid): "), "");
+}
+
+// ---------------------------------------------------------------------------
+// locate
+
+// On every mesh, at depth 2, with the default apex (the bbox centre) and with
+// an explicit dyadic one: the apex is in every leaf, a point on a corner ray
+// in six, a point on a root face (z/x = 1/4: not a depth-2 vertex) in two, a
+// generic point in one; the output lines are those of the library's locate().
+// The ray and face counts need O + d exact in double: checked with rationals,
+// and for the bbox apex (an arbitrary double) only asserted when it holds.
+TEST(Cli, LocateOnEveryTestMesh) {
+  const auto meshes = test::all_test_meshes();
+  ASSERT_FALSE(meshes.empty());
+  for (const std::string& path : meshes) {
+    const Mesh mesh = read_mesh(path);
+    for (const std::string apex_arg : {"bbox", "0.5,-0.25,0.125"}) {
+      SCOPED_TRACE(path + " --apex " + apex_arg);
+      const Vec3 o = apex_arg == "bbox" ? compute_apex(mesh, TreeOptions{}) : Vec3{0.5, -0.25, 0.125};
+      const std::vector<Vec3> offsets = {{0, 0, 0}, {1, 1, 1}, {1, 1, 0.25}, {0.7, -0.2, 0.1}};
+      const std::vector<std::size_t> expect = {96, 6, 2, 1};
+      std::vector<Vec3> pts;
+      std::vector<bool> exact;
+      for (const Vec3& d : offsets) {
+        pts.push_back({o[0] + d[0], o[1] + d[1], o[2] + d[2]});
+        bool e = true;
+        for (int k = 0; k < 3; ++k) e = e && (Rational(pts.back()[k]) - Rational(o[k]) == Rational(d[k]));
+        exact.push_back(e || d[0] == 0.7);  // the generic point needs no exactness
+      }
+      if (apex_arg != "bbox") { EXPECT_TRUE(exact[1] && exact[2]); }
+      std::vector<std::string> args = {"locate", path, "--depth", "2", "--apex", apex_arg};
+      for (const Vec3& p : pts) {
+        args.push_back("--point");
+        args.push_back(point_arg(p));
+      }
+      const RunResult r = run_cli(args);
+      ASSERT_EQ(r.status, 0) << describe(r);
+      EXPECT_EQ(r.err, "");
+      const std::vector<std::string> out = lines_of(r.out);
+      ASSERT_FALSE(out.empty());
+      const Tree tree = Tree::uniform(RootKind::cube, o, 2);
+      EXPECT_EQ(out[0], "tree: " + tree.describe());
+      std::size_t at = 1;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const auto paths = locate(tree, pts[i]);
+        if (exact[i]) { EXPECT_EQ(paths.size(), expect[i]) << "point " << i; }
+        const std::regex head("point " + std::to_string(i) + " \\(.*\\): " + std::to_string(paths.size()) +
+                              " lea(f|ves|fs)");
+        ASSERT_LT(at, out.size());
+        EXPECT_TRUE(std::regex_match(out[at], head)) << out[at];
+        for (std::size_t k = 0; k < paths.size(); ++k) {
+          std::string l = "  leaf " + key_to_string(paths[k].back().node) + " (key " +
+                          std::to_string(paths[k].back().node) + "):";
+          for (const auto& lv : paths[k]) l += " " + key_to_string(lv.node) + "=" + to_string(lv.where);
+          ASSERT_LT(at + 1 + k, out.size());
+          EXPECT_EQ(out[at + 1 + k], l);
+        }
+        at += 1 + paths.size();
+      }
+      EXPECT_EQ(at, out.size()) << "extra output lines";
+    }
+  }
+}
+
+TEST(Cli, LocatePointOutputLines) {
+  // sphere966's bbox centre is the origin.
+  const RunResult r = run_cli({"locate", sphere(), "--depth", "2", "--point", "0,0,0", "--point", "1,3,5",
+                               "-p", "5,5,5", "--point", "4,4,1"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const auto out = lines_of(r.out);
+  ASSERT_GE(out.size(), 2u);
+  EXPECT_EQ(out[0], "tree: roots=cube apex=0,0,0 depth=2");
+  EXPECT_TRUE(std::regex_match(out[1], std::regex("point 0 \\(0, 0, 0\\): 96 lea(f|ves|fs)"))) << out[1];
+  // Every apex line: 2 levels, both "apex".
+  for (std::size_t i = 2; i < 98 && i < out.size(); ++i)
+    EXPECT_TRUE(std::regex_match(out[i], std::regex("  leaf r\\d+\\.\\d \\(key \\d+\\): r\\d+=apex r\\d+\\.\\d=apex")))
+        << out[i];
+  ASSERT_GE(out.size(), 100u);
+  // (1,3,5): inside a +z root and off its internal faces (note (1,2,3) is on one).
+  EXPECT_EQ(out[98], "point 1 (1, 3, 5): 1 leaf");
+  EXPECT_TRUE(std::regex_match(out[99], std::regex("  leaf (r\\d+\\.\\d) \\(key \\d+\\): r\\d+=inside \\1=inside")))
+      << out[99];
+  ASSERT_GE(out.size(), 107u);
+  EXPECT_TRUE(std::regex_match(out[100], std::regex("point 2 \\(5, 5, 5\\): 6 lea(f|ves|fs)"))) << out[100];
+  for (std::size_t i = 101; i < 107; ++i)
+    EXPECT_TRUE(std::regex_match(out[i], std::regex("  leaf r\\d+\\.\\d \\(key \\d+\\): r\\d+=ray\\d r\\d+\\.\\d=ray\\d")))
+        << out[i];
+  ASSERT_GE(out.size(), 108u);
+  // (4,4,1): on the plane x = y, inside the roots' shared face; z/x = 1/4 is
+  // not a depth-2 vertex of that edge, so still two leaves.
+  EXPECT_TRUE(std::regex_match(out[107], std::regex("point 3 \\(4, 4, 1\\): 2 lea(f|ves|fs)"))) << out[107];
+  EXPECT_EQ(out.size(), 110u) << r.out;
+}
+
+TEST(Cli, LocateReadsPointsFile) {
+  const std::string dir = test::scratch_dir("cli_locate_points");
+  const std::string pts = dir + "/pts.txt";
+  std::ofstream(pts) << "# a comment\n0 0 0\n\n1,2,3   # trailing comment\n";
+  const RunResult r = run_cli({"locate", sphere(), "--points", pts});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(line_starting(r.out, "point 0 (0, 0, 0): 24 "), "") << r.out;
+  EXPECT_EQ(line_starting(r.out, "point 1 (1, 2, 3): "), "point 1 (1, 2, 3): 1 leaf");
+  EXPECT_EQ(line_starting(r.out, "point 2"), "");
+  // A bad line: one-line error naming the points file and the line.
+  std::ofstream(pts) << "0 0 0\n1 2\n";
+  EXPECT_TRUE(fails_with_one_line(run_cli({"locate", sphere(), "--points", pts}), "pts.txt: line 2"));
+  EXPECT_TRUE(fails_with_one_line(run_cli({"locate", sphere(), "--points", dir + "/none.txt"}), "none.txt"));
+  EXPECT_TRUE(fails_with_one_line(run_cli({"locate", sphere(), "--point", "1,2,nan"}), "1,2,nan"));
+}
+
+TEST(Cli, LocateOctahedronRoots) {
+  const RunResult r = run_cli({"locate", sphere(), "--roots", "octahedron", "--depth", "3", "--point", "0,0,0",
+                               "--point", "0,0,7"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "tree: "), "tree: roots=octahedron apex=0,0,0 depth=3");
+  EXPECT_NE(line_starting(r.out, "point 0 (0, 0, 0): 128 "), "") << r.out;
+  EXPECT_NE(line_starting(r.out, "point 1 (0, 0, 7): 4 "), "") << r.out;
+}
+
+// ---------------------------------------------------------------------------
+// Bad inputs.
+
+struct BadInput {
+  std::string name;  // test label
+  std::string path;  // the input given on the command line
+};
+
+// Every bad input of DESIGN §6, each in its own file under `dir`.
+std::vector<BadInput> make_bad_inputs(const std::string& dir) {
+  std::vector<BadInput> v;
+  auto file = [&](const std::string& label, const std::string& name, const std::string& text) {
+    const std::string p = dir + "/" + name;
+    std::ofstream(p, std::ios::binary) << text;
+    v.push_back({label, p});
+  };
+  v.push_back({"missing file", dir + "/no_such_mesh.off"});
+  fs::create_directory(dir + "/a_directory.off");
+  v.push_back({"directory", dir + "/a_directory.off"});
+  file("empty file", "empty_mesh.off", "");
+  file("truncated OFF", "truncated_mesh.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n");
+  file("truncated OFF faces", "truncated_faces.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  file("unknown extension", "mesh_unknown.xyz", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  file("NaN coordinate", "nan_coordinate.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  file("infinite coordinate", "inf_coordinate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 inf 0\n3 0 1 2\n");
+  file("face index out of range", "index_range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
+  file("negative face index", "index_negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n");
+  file("face with 2 vertices", "two_vertex_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n");
+  file("not OFF", "garbage.off", "hello world\n");
+  file("obj index out of range", "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  file("truncated PLY", "truncated.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n");
+  return v;
+}
+
+TEST(Cli, BadInputsFailWithOneLineNamingTheFile) {
+  const std::string dir = test::scratch_dir("cli_bad_inputs");
+  const auto bad = make_bad_inputs(dir);
+  for (const BadInput& b : bad) {
+    SCOPED_TRACE(b.name);
+    const std::string name = fs::path(b.path).filename().string();
+    EXPECT_TRUE(fails_with_one_line(run_cli({"info", b.path}), name)) << "info";
+    EXPECT_TRUE(fails_with_one_line(run_cli({"locate", b.path, "--point", "0,0,0"}), name)) << "locate";
+    EXPECT_TRUE(fails_with_one_line(run_cli({"verify", sphere(), "--input", b.path}), name)) << "verify --input";
+  }
+}
+
+TEST(Cli, RemeshOfBadInputWritesNoFile) {
+  const std::string dir = test::scratch_dir("cli_bad_remesh");
+  const auto bad = make_bad_inputs(dir);
+  for (const BadInput& b : bad) {
+    SCOPED_TRACE(b.name);
+    const std::string out = test::scratch_dir("cli_bad_remesh_out");
+    const RunResult r = run_cli({"remesh", b.path, "-o", out + "/out.ply", "--stats", out + "/s.json", "--exact-out",
+                                 out + "/m.ttx", "--depth", "2"});
+    EXPECT_TRUE(fails_with_one_line(r, fs::path(b.path).filename().string()));
+    const auto left = dir_entries(out);
+    std::string names;
+    for (const auto& n : left) names += n + " ";
+    EXPECT_TRUE(left.empty()) << "left in the output directory: " << names;
+  }
+}
+
+// The same output options on a good mesh do write all three files, and
+// nothing else (the test above would pass vacuously otherwise).
+TEST(Cli, RemeshOfGoodInputWritesAllOutputsAndNoTemporary) {
+  const std::string out = test::scratch_dir("cli_good_remesh_out");
+  const RunResult r = run_cli({"remesh", sphere(), "-o", out + "/out.ply", "--stats", out + "/s.json", "--exact-out",
+                               out + "/m.ttx", "--depth", "2"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(dir_entries(out), (std::vector<std::string>{"m.ttx", "out.ply", "s.json"}));
+  EXPECT_NE(r.out.find("4784 triangles / 2394 points"), std::string::npos) << r.out;  // DESIGN §5, d=2
+}
+
+// ---------------------------------------------------------------------------
+// Bad options.
+
+TEST(Cli, BadOptionsFailWithOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--depth", "0"}, "depth"},
+      {{"--depth", "99"}, "depth"},
+      {{"--apex", "1,2"}, "1,2"},
+      {{"--apex", "1,2,3,4"}, "1,2,3,4"},
+      {{"--apex", "1,2,inf"}, "1,2,inf"},
+      {{"--roots", "foo"}, "foo"},
+  };
+  const std::string out = test::scratch_dir("cli_bad_options_out");
+  for (const auto& [opts, word] : cases) {
+    std::string label;
+    for (const auto& o : opts) label += o + " ";
+    SCOPED_TRACE(label);
+    std::vector<std::string> loc = {"locate", sphere(), "--point", "0,0,0"};
+    loc.insert(loc.end(), opts.begin(), opts.end());
+    EXPECT_TRUE(fails_with_one_line(run_cli(loc), word)) << "locate";
+    std::vector<std::string> rm = {"remesh", sphere(), "-o", out + "/out.ply", "--stats", out + "/s.json"};
+    rm.insert(rm.end(), opts.begin(), opts.end());
+    EXPECT_TRUE(fails_with_one_line(run_cli(rm), word)) << "remesh";
+    EXPECT_TRUE(dir_entries(out).empty());
+  }
+  std::vector<std::string> rm = {"remesh", sphere(), "-o", out + "/out.ply", "--arith", "foo"};
+  EXPECT_TRUE(fails_with_one_line(run_cli(rm), "foo")) << "remesh --arith foo";
+  EXPECT_TRUE(fails_with_one_line(run_cli({"info", sphere(), "--apex", "1,2"}), "1,2")) << "info --apex 1,2";
+  EXPECT_TRUE(fails_with_one_line(run_cli({"remesh", sphere(), "-o", out + "/out.xyz"}), "out.xyz"));
+  EXPECT_TRUE(fails_with_one_line(run_cli({"remesh", sphere(), "-o", out + "/no/dir/out.ply"}), "out.ply"));
+  EXPECT_TRUE(dir_entries(out).empty());
+}
+
+// Option values CLI11 itself rejects (not an integer, an unknown option, a
+// missing input) must follow the same rule: non-zero exit, ONE line on stderr.
+// CLI BUG (src/cli/main.cpp:129, `return app.exit(e);`): CLI11's handler
+// prints two lines ("Could not convert: --depth = x" then "Run with --help for
+// more information."), and exits 104/109/106 rather than the status 2 the
+// file's header comment promises. This test fails until fixed.
+TEST(Cli, OptionParseErrorsFailWithOneLine) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"remesh", sphere(), "--depth", "x"}, "--depth"},
+      {{"locate", sphere(), "--depth", "1.5"}, "--depth"},
+      {{"locate", sphere(), "--bogus"}, "--bogus"},
+      {{"info"}, "input"},
+  };
+  for (const auto& [args, word] : cases) {
+    std::string label;
+    for (const auto& a : args) label += a + " ";
+    SCOPED_TRACE(label);
+    const RunResult r = run_cli(args);
+    EXPECT_TRUE(fails_with_one_line(r, word));
+    EXPECT_EQ(r.status, 2) << describe(r);
+  }
+}
+
+TEST(Cli, HelpForEverySubcommandExitsZero) {
+  for (const std::string sub : {"info", "locate", "remesh", "verify", "table"}) {
+    SCOPED_TRACE(sub);
+    const RunResult r = run_cli({sub, "--help"});
+    EXPECT_EQ(r.status, 0) << describe(r);
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << describe(r);
+    EXPECT_NE(r.out.find(sub), std::string::npos);
+  }
+  const RunResult top = run_cli({"--help"});
+  EXPECT_EQ(top.status, 0) << describe(top);
+  for (const std::string sub : {"info", "locate", "remesh", "verify", "table"}) EXPECT_NE(top.out.find(sub), std::string::npos);
+}
+
+TEST(Cli, NoSubcommandIsAnError) {
+  const RunResult r = run_cli({});
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err, "");
+}
+
+}  // namespace
+}  // namespace tetratree

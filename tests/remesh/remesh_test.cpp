@@ -1,0 +1,203 @@
+// Exact-model remeshing on real meshes: the reference figures of DESIGN §5
+// reproduced exactly, every output proved by the exact verifier, and the
+// filtered path identical to the exact oracle.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "test_support.h"
+#include "tetratree/model/exact_model.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/remesh/remesh.h"
+#include "tetratree/mesh/topology.h"
+
+using namespace tetratree;
+using namespace tetratree::test;
+
+namespace {
+
+struct Figure {
+  std::size_t triangles, points;
+};
+
+// DESIGN §5: minimal conforming exact models, uniform depth 1..4, default apex and roots.
+const std::map<std::string, std::array<Figure, 5>> kReference = {
+    {"elephant.off", {{{5558, 2775}, {8150, 4071}, {10810, 5401}, {16348, 8170}, {28268, 14130}}}},
+    {"sphere966.off", {{{1848, 926}, {3072, 1538}, {4784, 2394}, {8576, 4290}, {16208, 8106}}}},
+    {"fandisk.off", {{{12946, 6475}, {16656, 8330}, {21050, 10527}, {29698, 14851}, {47820, 23912}}}},
+    {"knot1.off", {{{6400, 3200}, {9528, 4764}, {13652, 6826}, {21428, 10714}, {37576, 18788}}}},
+    {"mesh_with_border.off", {{{1014, 548}, {1622, 859}, {2400, 1255}, {3950, 2044}, {7232, 3713}}}},
+    {"cube-meshed.off", {{{1728, 866}, {1752, 878}, {1848, 926}, {2034, 1019}, {2418, 1211}}}},
+    {"camel.off", {{{19536, 9770}, {23674, 11839}, {28694, 14349}, {37214, 18609}, {55356, 27680}}}},
+    {"mushroom.off", {{{4608, 2337}, {6688, 3383}, {9310, 4702}, {14242, 7180}, {24494, 12330}}}},
+    {"man.off", {{{34986, 17495}, {40508, 20256}, {45940, 22972}, {57596, 28800}, {81264, 40634}}}},
+    {"fandisk_large.off", {{{31682, 15843}, {37384, 18694}, {44250, 22127}, {57396, 28700}, {84740, 42372}}}},
+};
+
+void check_reference(int d0, int d1) {
+  const auto meshes = all_test_meshes();
+  ASSERT_FALSE(meshes.empty());
+  for (const auto& path : meshes) {
+    const std::string name = std::filesystem::path(path).filename().string();
+    auto it = kReference.find(name);
+    if (it == kReference.end()) continue;
+    const Mesh mesh = read_mesh(path);
+    ASSERT_EQ(mesh.triangles.size(), it->second[0].triangles) << name;
+    ASSERT_EQ(mesh.points.size(), it->second[0].points) << name;
+    const Topology topo = topology(mesh.points, mesh.triangles);
+    const bool closed = topo.closed() && topo.manifold();
+    for (int d = d0; d <= d1; ++d) {
+      const RemeshResult r = run(mesh, Arithmetic::filtered, d);
+      EXPECT_EQ(r.stats.final_triangles, it->second[d].triangles) << name << " depth " << d;
+      EXPECT_EQ(r.stats.final_points, it->second[d].points) << name << " depth " << d;
+      // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
+      if (closed) {
+        EXPECT_EQ(2 * (r.stats.final_points - mesh.points.size()), r.stats.final_triangles - mesh.triangles.size()) << name;
+      }
+      const VerifyReport rep = verify_result(r, mesh);
+      EXPECT_TRUE(rep.ok()) << name << " depth " << d << "\n" << rep.text();
+    }
+  }
+}
+
+}  // namespace
+
+TEST(ReferenceFigures, Depths1To3AreReproducedAndVerified) { check_reference(1, 3); }
+
+TEST(ReferenceFiguresSlow, Depth4IsReproducedAndVerified) { check_reference(4, 4); }
+
+TEST(Remesh, NodeAndLeafCountsFollowTheTree) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  const std::uint64_t nodes[] = {24, 120, 504, 2040};
+  for (int d = 1; d <= 4; ++d) {
+    RemeshOptions o;
+    o.tree.depth = d;
+    o.coordinates = false;
+    const RemeshResult r = remesh(mesh, o);
+    EXPECT_EQ(r.stats.nodes, nodes[d - 1]);
+    EXPECT_EQ(r.stats.leaves, 24u << (2 * (d - 1)));
+  }
+}
+
+TEST(Remesh, EveryOutputTriangleRecordsItsLeafSourceAndCase) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
+  const RemeshResult r = run(mesh, Arithmetic::filtered, 3);
+  ASSERT_EQ(r.node.size(), r.triangles.size());
+  std::uint64_t pairs = 0;
+  for (int c = 0; c < kCaseCodeCount; ++c)
+    if (!is_rejected(static_cast<Case>(c))) pairs += r.stats.cases[c];
+  EXPECT_EQ(pairs, r.stats.pieces);
+  for (std::size_t i = 0; i < r.triangles.size(); ++i) {
+    EXPECT_TRUE(r.tree.is_leaf(r.node[i]));
+    EXPECT_LT(r.source[i], mesh.triangles.size());
+    EXPECT_TRUE(is_case_code(r.kase[i]));
+    EXPECT_FALSE(is_rejected(static_cast<Case>(r.kase[i])));
+  }
+}
+
+TEST(Remesh, ThreadCountDoesNotChangeTheOutput) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  for (Arithmetic a : {Arithmetic::filtered, Arithmetic::fast}) {
+    RemeshOptions o;
+    o.tree.depth = 4;
+    o.arithmetic = a;
+    const RemeshResult one = remesh(mesh, o);
+    o.threads = 3;
+    const RemeshResult three = remesh(mesh, o);
+    EXPECT_EQ(compare_models(one, three), "") << arithmetic_name(a);
+    EXPECT_EQ(one.points, three.points);
+  }
+  // Adaptive trees: the parallel T-junction pass too.
+  RemeshOptions o;
+  o.tree.adaptive = true;
+  o.tree.max_triangles = 16;
+  o.tree.max_depth = 5;
+  const RemeshResult one = remesh(mesh, o);
+  o.threads = 2;
+  EXPECT_EQ(compare_models(one, remesh(mesh, o)), "");
+}
+
+TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
+  for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
+    const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);
+    for (int d = 1; d <= 4; ++d) {
+      const RemeshResult f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
+      EXPECT_EQ(compare_models(f, e), "") << name << " depth " << d;
+    }
+  }
+}
+
+TEST(RemeshSlow, FilteredIsIdenticalToTheExactOracleOnEveryMeshAtDepths1To4) {
+  for (const auto& path : all_test_meshes()) {
+    const Mesh mesh = read_mesh(path);
+    for (int d = 1; d <= 4; ++d) {
+      const RemeshResult f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
+      EXPECT_EQ(compare_models(f, e), "") << path << " depth " << d;
+    }
+  }
+}
+
+TEST(Remesh, AdaptiveTreesAreVerified) {
+  for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
+    const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);
+    for (std::size_t n : {8u, 40u}) {
+      TreeOptions t;
+      t.adaptive = true;
+      t.max_triangles = n;
+      t.max_depth = 5;
+      const RemeshResult f = run(mesh, Arithmetic::filtered, 1, t);
+      EXPECT_FALSE(f.tree.is_uniform());
+      EXPECT_GT(f.tree.max_depth(), 2);
+      const VerifyReport rep = verify_result(f, mesh);
+      EXPECT_TRUE(rep.ok()) << name << " N=" << n << "\n" << rep.text();
+      // Mixed depths: a large leaf next to small ones gets their vertices.
+      const RemeshResult e = run(mesh, Arithmetic::exact, 1, t);
+      EXPECT_EQ(compare_models(f, e), "") << name << " N=" << n;
+    }
+  }
+}
+
+TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
+  TreeOptions t;
+  t.roots = RootKind::octahedron;
+  for (ApexMode m : {ApexMode::bbox_centre, ApexMode::centroid, ApexMode::point}) {
+    t.apex_mode = m;
+    t.apex_point = mesh.points[17];  // a mesh vertex: every cone meets it
+    for (int d = 1; d <= 3; ++d) {
+      const RemeshResult r = run(mesh, Arithmetic::filtered, d, t);
+      const VerifyReport rep = verify_result(r, mesh);
+      EXPECT_TRUE(rep.ok()) << "depth " << d << "\n" << rep.text();
+      EXPECT_EQ(compare_models(r, run(mesh, Arithmetic::exact, d, t)), "");
+    }
+  }
+}
+
+TEST(Remesh, ExactOutputRoundTripsThroughTheFile) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  const RemeshResult r = run(mesh, Arithmetic::filtered, 3);
+  const std::string file = scratch_dir("exact_rt") + "/m.ttx";
+  write_exact_model(file, r);
+  const ExactModel m = read_exact_model(file);
+  EXPECT_EQ(m.points, r.exact_points);
+  EXPECT_EQ(m.triangles, r.triangles);
+  EXPECT_EQ(m.source, r.source);
+  EXPECT_EQ(m.kase, r.kase);
+  EXPECT_EQ(m.tree().describe(), r.tree.describe());
+}
+
+TEST(Remesh, CliRemeshThenVerifySucceeds) {
+  const std::string dir = scratch_dir("cli_remesh");
+  const std::string in = repo_mesh_dir() + "/mesh_with_border.off";
+  auto r = run_cli({"remesh", in, "-o", dir + "/out.ply", "--depth", "3", "--stats", dir + "/s.json", "--exact-out", dir + "/m.ttx"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("-> 3950 triangles / 2044 points"), std::string::npos) << r.out;
+  auto v = run_cli({"verify", dir + "/m.ttx", "--input", in});
+  EXPECT_EQ(v.status, 0) << v.out;
+  EXPECT_NE(v.out.find("all properties hold"), std::string::npos);
+  // The PLY records its tree and reads back; its rounded coordinates are
+  // reported, not silently accepted.
+  auto p = run_cli({"verify", dir + "/out.ply", "--input", in});
+  EXPECT_NE(p.out.find("rounding:"), std::string::npos) << p.out;
+}

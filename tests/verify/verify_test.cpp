@@ -1,0 +1,183 @@
+// The verifier must catch violations: broken models built from a correct one
+// are each rejected with the right check named.
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+#include "tetratree/io/mesh_io.h"
+
+using namespace tetratree;
+using namespace tetratree::test;
+
+namespace {
+
+struct Fixture {
+  Mesh mesh;
+  RemeshResult r;
+  Fixture() {
+    mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
+    r = run(mesh, Arithmetic::filtered, 2);
+  }
+  VerifyReport check() const { return verify_result(r, mesh); }
+  std::uint32_t add_vertex(const RVec3& p) {
+    r.exact_points.push_back(p);
+    return static_cast<std::uint32_t>(r.exact_points.size() - 1);
+  }
+  std::uint32_t add_midpoint(std::uint32_t a, std::uint32_t b) {
+    RVec3 m;
+    for (int k = 0; k < 3; ++k) m[k] = (r.exact_points[a][k] + r.exact_points[b][k]) / Rational(2);
+    return add_vertex(m);
+  }
+  // A triangle with the provenance of output triangle `like`.
+  void add_triangle(const Tri& t, std::size_t like) {
+    r.triangles.push_back(t);
+    r.node.push_back(r.node[like]);
+    r.source.push_back(r.source[like]);
+    r.kase.push_back(r.kase[like]);
+  }
+  // An output triangle whose (source, leaf) piece has several triangles.
+  std::size_t split_triangle() const {
+    for (std::size_t i = 0; i + 1 < r.triangles.size(); ++i)
+      if (r.source[i] == r.source[i + 1] && r.node[i] == r.node[i + 1]) return i;
+    return 0;
+  }
+};
+
+}  // namespace
+
+TEST(Verify, AcceptsACorrectModel) {
+  Fixture f;
+  EXPECT_TRUE(f.check().ok()) << f.check().text();
+}
+
+TEST(Verify, NamesATriangleMovedAcrossAFace) {
+  Fixture f;
+  // Reassign a split triangle to another leaf: it leaves that leaf's cone.
+  const std::size_t i = f.split_triangle();
+  for (std::size_t j = 0; j < f.r.node.size(); ++j)
+    if (f.r.node[j] != f.r.node[i]) {
+      f.r.node[i] = f.r.node[j];
+      break;
+    }
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("in_cone"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesAMovedVertex) {
+  Fixture f;
+  // Push a new vertex slightly off its face: off the cone, a crack.
+  const std::size_t v = f.r.input_points + 3;
+  f.r.exact_points[v][0] += Rational(1, 1 << 20);
+  const VerifyReport rep = f.check();
+  EXPECT_FALSE(rep.ok());
+  EXPECT_GT(rep.failures("tiling"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesATJunction) {
+  Fixture f;
+  // Merge two triangles of one piece sharing an edge... instead: split one
+  // triangle at a new vertex on one of its edges without telling the neighbour.
+  const std::size_t i = f.split_triangle();
+  const Tri t = f.r.triangles[i];
+  const std::uint32_t m = f.add_midpoint(t[0], t[1]);
+  f.r.triangles[i] = {t[0], m, t[2]};
+  f.add_triangle({m, t[1], t[2]}, i);
+  const VerifyReport rep = f.check();
+  EXPECT_FALSE(rep.ok());
+  EXPECT_GT(rep.failures("tiling") + rep.failures("conforming"), 0u) << rep.text();
+  EXPECT_GT(rep.failures("minimal"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesAGap) {
+  Fixture f;
+  const std::size_t i = f.split_triangle();
+  f.r.triangles.erase(f.r.triangles.begin() + static_cast<std::ptrdiff_t>(i));
+  f.r.node.erase(f.r.node.begin() + static_cast<std::ptrdiff_t>(i));
+  f.r.source.erase(f.r.source.begin() + static_cast<std::ptrdiff_t>(i));
+  f.r.kase.erase(f.r.kase.begin() + static_cast<std::ptrdiff_t>(i));
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("tiling"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesADuplicatedPiece) {
+  Fixture f;
+  const std::size_t i = f.split_triangle();
+  f.add_triangle(f.r.triangles[i], i);
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("tiling"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesADegenerateTriangle) {
+  Fixture f;
+  const std::size_t i = f.split_triangle();
+  const Tri t = f.r.triangles[i];
+  // Collapse: a new vertex at the midpoint of an edge of the triangle.
+  const std::uint32_t m = f.add_midpoint(t[0], t[1]);
+  f.add_triangle({t[0], m, t[1]}, i);
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("non_degenerate"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesADuplicatedVertex) {
+  Fixture f;
+  // Give one triangle its own copy of a shared new vertex: a crack.
+  std::size_t i = 0;
+  int k = -1;
+  for (; i < f.r.triangles.size() && k < 0; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (f.r.triangles[i][j] >= f.r.input_points) k = j;
+  --i;
+  f.r.triangles[i][k] = f.add_vertex(f.r.exact_points[f.r.triangles[i][k]]);
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("conforming") + rep.failures("tiling"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesANonMinimalPiece) {
+  Fixture f;
+  // Retriangulate a quad piece through an extra Steiner point at its centroid.
+  const std::size_t i = f.split_triangle();
+  const Tri a = f.r.triangles[i], b = f.r.triangles[i + 1];
+  if (!(a[0] == b[0] && a[2] == b[1])) GTEST_SKIP() << "piece is not a fan quad";
+  const std::array<std::uint32_t, 4> q = {a[0], a[1], a[2], b[2]};
+  RVec3 c{Rational(0), Rational(0), Rational(0)};
+  for (auto v : q)
+    for (int k = 0; k < 3; ++k) c[k] += f.r.exact_points[v][k] / Rational(4);
+  const std::uint32_t m = f.add_vertex(c);
+  f.r.triangles[i] = {q[0], q[1], m};
+  f.r.triangles[i + 1] = {q[1], q[2], m};
+  for (int e = 2; e < 4; ++e) f.add_triangle({q[e], q[(e + 1) % 4], m}, i);
+  const VerifyReport rep = f.check();
+  EXPECT_GT(rep.failures("minimal"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesALostTieBreak) {
+  // A triangle in the plane x = y through the apex: its pieces must go to the
+  // side of the lexicographically positive inward normal.
+  const Mesh m = make_mesh({{1, 1, 0.25}, {-1, -1, 0.5}, {0.5, 0.5, -1}}, {{0, 1, 2}});
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  t.apex_point = {0, 0, 0};
+  RemeshResult r = run(m, Arithmetic::filtered, 1, t);
+  ASSERT_TRUE(verify_result(r, m).ok()) << verify_result(r, m).text();
+  // Move every piece to the cone on the other side of its face.
+  for (auto& leaf : r.node) {
+    const Cone c = r.tree.cone(leaf);
+    for (std::size_t k = 0; k < 24; ++k) {
+      const Cone o = r.tree.cone(root_key(static_cast<int>(k)));
+      bool opposite = false;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (o.plane[j] == neg(c.plane[i]) && !lex_positive(o.plane[j])) opposite = true;
+      if (opposite) {
+        // Only if the piece is in that cone too.
+        RemeshResult copy = r;
+        copy.node[&leaf - &r.node[0]] = root_key(static_cast<int>(k));
+        if (verify_result(copy, m).failures("in_cone") == 0) {
+          leaf = root_key(static_cast<int>(k));
+          break;
+        }
+      }
+    }
+  }
+  const VerifyReport rep = verify_result(r, m);
+  EXPECT_GT(rep.failures("tie_break"), 0u) << rep.text();
+}
