@@ -192,7 +192,7 @@ void remesh_bench(benchmark::State& state, tetratree::Arithmetic arith) {
   o.coordinates = false;
   tetratree::RemeshStats st;
   for (auto _ : state) {
-    const tetratree::RemeshResult r = tetratree::remesh(mesh, o);
+    const tetratree::Model r = tetratree::remesh(mesh, o);
     st = r.stats;
     benchmark::DoNotOptimize(st.final_triangles);
   }

@@ -82,7 +82,7 @@ RunResult run_cli(const std::vector<std::string>& args) {
 
 namespace tetratree::test {
 
-VerifyReport verify_result(const RemeshResult& r, const Mesh& input) {
+VerifyReport verify_result(const Model& r, const Mesh& input) {
   ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
   return verify_model(v, r.tree, input, false);
 }
@@ -96,7 +96,7 @@ Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles) {
   return m;
 }
 
-RemeshResult run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base) {
+Model run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base) {
   RemeshOptions o;
   o.tree = base;
   o.tree.depth = depth;
@@ -106,7 +106,7 @@ RemeshResult run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base
   return remesh(m, o);
 }
 
-std::string compare_models(const RemeshResult& a, const RemeshResult& b) {
+std::string compare_models(const Model& a, const Model& b) {
   if (a.exact_points.size() != b.exact_points.size())
     return "vertex counts differ: " + std::to_string(a.exact_points.size()) + " vs " + std::to_string(b.exact_points.size());
   for (std::size_t i = 0; i < a.exact_points.size(); ++i)

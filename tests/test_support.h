@@ -35,16 +35,16 @@ namespace tetratree::test {
 
 // Runs the exact verifier on a remeshing result (which must carry exact
 // coordinates) and returns its report.
-VerifyReport verify_result(const RemeshResult& r, const Mesh& input);
+VerifyReport verify_result(const Model& r, const Mesh& input);
 
 // A mesh from points and triangles (source_face = triangle index).
 Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles);
 
 // Remesh with the given arithmetic and tree options, with exact coordinates.
-RemeshResult run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base = TreeOptions());
+Model run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base = TreeOptions());
 
 // Two results are the same exact model: same vertices (exactly), triangles,
 // provenance and case codes. Returns "" or a description of the first difference.
-std::string compare_models(const RemeshResult& a, const RemeshResult& b);
+std::string compare_models(const Model& a, const Model& b);
 
 }  // namespace tetratree::test

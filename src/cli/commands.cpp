@@ -16,7 +16,7 @@
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
-#include "stats.h"
+#include "stats_json.h"
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/verify/verify.h"
@@ -150,7 +150,7 @@ int run_remesh(const RemeshArgs& a) {
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
   o.progress = progress_reporter("remesh");
-  const RemeshResult r = remesh(mesh, o);
+  const Model r = remesh(mesh, o);
 
   if (!a.output.empty()) {
     if (lower_ext(a.output) == ".ply") {
@@ -253,7 +253,7 @@ int run_table(const TableArgs& a) {
     o.tree = tree_options(t);
     o.arithmetic = arithmetic_from_name(a.arith);
     o.coordinates = false;
-    const RemeshResult r = remesh(mesh, o);
+    const Model r = remesh(mesh, o);
     rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
   }
   const std::string name = std::filesystem::path(a.input).filename().string();

@@ -13,8 +13,8 @@ Tree ExactModel::tree() const {
   return Tree::from_leaves(roots, apex, leaves);
 }
 
-void write_exact_model(const std::string& path, const RemeshResult& r) {
-  if (r.exact_points.size() != r.input_points + r.support.size())
+void write_exact_model(const std::string& path, const Model& r) {
+  if (r.exact_points.size() != r.input_points + r.new_vertices.size())
     throw UsageError("no exact coordinates to write (run with exact coordinates)");
   std::ostringstream out;
   out << "tetratree-exact 1\n";

@@ -27,12 +27,12 @@ std::size_t CrossCheckReport::total_point_disagreements() const {
 
 namespace {
 
-VerifyReport verify_result(const RemeshResult& r, const Mesh& mesh, bool from_doubles) {
+VerifyReport verify_result(const Model& r, const Mesh& mesh, bool from_doubles) {
   ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
   return verify_model(v, r.tree, mesh, from_doubles);
 }
 
-std::map<std::pair<std::uint32_t, NodeKey>, std::int32_t> pair_codes(const RemeshResult& r) {
+std::map<std::pair<std::uint32_t, NodeKey>, std::int32_t> pair_codes(const Model& r) {
   std::map<std::pair<std::uint32_t, NodeKey>, std::int32_t> m;
   for (std::size_t i = 0; i < r.triangles.size(); ++i) m[{r.source[i], r.node[i]}] = r.kase[i];
   return m;
@@ -46,9 +46,9 @@ CrossCheckReport cross_check(const Mesh& mesh, const RemeshOptions& options) {
   o.coordinates = true;
   o.exact_coordinates = true;
   o.arithmetic = Arithmetic::filtered;
-  const RemeshResult exact = remesh(mesh, o);
+  const Model exact = remesh(mesh, o);
   o.arithmetic = Arithmetic::fast;
-  const RemeshResult fast = remesh(mesh, o);
+  const Model fast = remesh(mesh, o);
   rep.exact_stats = exact.stats;
   rep.fast_stats = fast.stats;
   rep.exact_triangles = exact.stats.final_triangles;

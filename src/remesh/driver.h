@@ -25,10 +25,10 @@ class Driver {
 
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
-  RemeshResult run() {
+  Model run() {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    RemeshResult res;
+    Model res;
     const Vec3 apex = compute_apex(mesh_, o_.tree);
     if (o_.tree.adaptive) {
       if (o_.tree.max_depth < 1 || o_.tree.max_depth > kMaxDepth)
@@ -175,9 +175,10 @@ class Driver {
       }
     });
     res.input_points = n_in;
-    res.support.reserve(fresh.size());
+    res.input = fingerprint(mesh_);
+    res.new_vertices.reserve(fresh.size());
     for (const auto& x : fresh)
-      res.support.push_back({x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b});
+      res.new_vertices.push_back({{x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b}, x.dir});
 
     if (o_.coordinates) {
       res.points = mesh_.points;

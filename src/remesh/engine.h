@@ -85,6 +85,7 @@ template <class Path>
 struct V {
   Support sup;
   typename Path::Point p;
+  IVec3 dir;  // new vertices: the definition (model.h NewVertex::dir)
 };
 
 constexpr int kPolyCapacity = 24;
@@ -247,7 +248,7 @@ class Engine {
     const Tri& T = mesh_.triangles[t];
     base_.reset();
     for (int k = 0; k < 3; ++k) {
-      V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k])};
+      V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k]), {0, 0, 0}};
       base_.push(x, EdgeSup{static_cast<std::int8_t>(k), {0, 0, 0}});
     }
     plane_signs_.resize(planes_.size());
@@ -398,7 +399,10 @@ class Engine {
     } else {
       sup = {Support::face, tri_, 0};
     }
-    V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane)};
+    // Definition: the cut plane for an edge point; for a point inside T the
+    // line through O common to the polygon edge's plane and the cut plane.
+    const IVec3 dir = sup.kind == Support::edge ? test.g : canonical_direction(tetratree::cross(along.plane, test.g));
+    V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
     return out;
   }
 

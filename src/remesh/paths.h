@@ -4,7 +4,7 @@
 #include "tetratree/remesh/remesh.h"
 
 namespace tetratree::detail {
-RemeshResult remesh_fast(const Mesh& mesh, const RemeshOptions& options);
-RemeshResult remesh_exact(const Mesh& mesh, const RemeshOptions& options);
-RemeshResult remesh_filtered(const Mesh& mesh, const RemeshOptions& options);
+Model remesh_fast(const Mesh& mesh, const RemeshOptions& options);
+Model remesh_exact(const Mesh& mesh, const RemeshOptions& options);
+Model remesh_filtered(const Mesh& mesh, const RemeshOptions& options);
 }  // namespace tetratree::detail

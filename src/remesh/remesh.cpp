@@ -21,7 +21,7 @@ Arithmetic arithmetic_from_name(const std::string& name) {
   throw UsageError("unknown arithmetic '" + name + "' (expected fast, filtered or exact)");
 }
 
-RemeshResult remesh(const Mesh& mesh, const RemeshOptions& options) {
+Model remesh(const Mesh& mesh, const RemeshOptions& options) {
   if (mesh.points.empty() || mesh.triangles.empty()) throw UsageError("the mesh has no triangles");
   if (!options.tree.adaptive && (options.tree.depth < 1 || options.tree.depth > kMaxDepth))
     throw UsageError("depth must be in 1.." + std::to_string(kMaxDepth));

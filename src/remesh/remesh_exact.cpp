@@ -5,7 +5,7 @@
 
 namespace tetratree::detail {
 
-RemeshResult remesh_exact(const Mesh& mesh, const RemeshOptions& options) {
+Model remesh_exact(const Mesh& mesh, const RemeshOptions& options) {
   const Vec3 apex = compute_apex(mesh, options.tree);
   Driver<ExactPath> driver(mesh, options, [&]() { return ExactPath(mesh, apex); });
   return driver.run();

@@ -5,7 +5,7 @@
 
 namespace tetratree::detail {
 
-RemeshResult remesh_fast(const Mesh& mesh, const RemeshOptions& options) {
+Model remesh_fast(const Mesh& mesh, const RemeshOptions& options) {
   const Vec3 apex = compute_apex(mesh, options.tree);
   Driver<FastPath> driver(mesh, options, [&]() { return FastPath(mesh, apex, options.epsilon); });
   return driver.run();

@@ -5,7 +5,7 @@
 
 namespace tetratree::detail {
 
-RemeshResult remesh_filtered(const Mesh& mesh, const RemeshOptions& options) {
+Model remesh_filtered(const Mesh& mesh, const RemeshOptions& options) {
   const Vec3 apex = compute_apex(mesh, options.tree);
   Driver<FilteredPath> driver(mesh, options, [&]() { return FilteredPath(mesh, apex); });
   return driver.run();

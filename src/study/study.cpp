@@ -76,7 +76,7 @@ StudyRow study_one(const std::string& family, const std::string& detail, const M
   row.fallback_rate = st.sign_evaluations ? static_cast<double>(st.exact_fallbacks) / static_cast<double>(st.sign_evaluations) : 0;
   if (o.exact_oracle) {
     ro.arithmetic = Arithmetic::exact;
-    const RemeshResult e = remesh(mesh, ro);
+    const Model e = remesh(mesh, ro);
     ModelView v{&e.exact_points, &e.triangles, &e.node, &e.source, &e.kase};
     row.exact_violations = violations(verify_model(v, e.tree, mesh, false));
     row.exact_run = true;

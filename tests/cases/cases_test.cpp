@@ -84,7 +84,7 @@ TEST(Cases, GenericPairsGetTheTableCaseOfTheirIndependentCounts) {
     t.apex_mode = ApexMode::point;
     t.apex_point = {0.01234567, -0.0234567, 0.0345678};
     for (int depth = 1; depth <= 3; ++depth) {
-      const RemeshResult r = run(m, Arithmetic::filtered, depth, t);
+      const Model r = run(m, Arithmetic::filtered, depth, t);
       ASSERT_TRUE(verify_result(r, m).ok());
       const RVec3 o = to_rational(r.tree.apex());
       std::set<std::pair<std::uint32_t, NodeKey>> done;
@@ -120,7 +120,7 @@ TEST(Cases, EverySpecialCaseHasItsConfiguration) {
   t.apex_point = {0, 0, 0};
   auto codes_of = [&](const std::vector<Vec3>& p) {
     const Mesh m = make_mesh(p, {{0, 1, 2}});
-    const RemeshResult r = run(m, Arithmetic::filtered, 1, t);
+    const Model r = run(m, Arithmetic::filtered, 1, t);
     EXPECT_TRUE(verify_result(r, m).ok()) << verify_result(r, m).text();
     std::set<int> c(r.kase.begin(), r.kase.end());
     for (int k : {20, 21})

@@ -74,7 +74,7 @@ TEST(CrossCheck, FastSplitsCrackAClosedSurface) {
   EXPECT_GT(cc.fast_points, cc.exact_points);
   EXPECT_GT(cc.fast_verify.failures("conforming"), 0u);
   o.arithmetic = Arithmetic::fast;
-  const RemeshResult fast = remesh(mesh, o);
+  const Model fast = remesh(mesh, o);
   EXPECT_GT(topology(fast.points, fast.triangles).boundary_edges, 0u) << "the fast output should be open";
   EXPECT_EQ(topology(mesh.points, mesh.triangles).boundary_edges, 0u);
 }

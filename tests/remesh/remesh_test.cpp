@@ -48,7 +48,7 @@ void check_reference(int d0, int d1) {
     const Topology topo = topology(mesh.points, mesh.triangles);
     const bool closed = topo.closed() && topo.manifold();
     for (int d = d0; d <= d1; ++d) {
-      const RemeshResult r = run(mesh, Arithmetic::filtered, d);
+      const Model r = run(mesh, Arithmetic::filtered, d);
       EXPECT_EQ(r.stats.final_triangles, it->second[d].triangles) << name << " depth " << d;
       EXPECT_EQ(r.stats.final_points, it->second[d].points) << name << " depth " << d;
       // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
@@ -74,7 +74,7 @@ TEST(Remesh, NodeAndLeafCountsFollowTheTree) {
     RemeshOptions o;
     o.tree.depth = d;
     o.coordinates = false;
-    const RemeshResult r = remesh(mesh, o);
+    const Model r = remesh(mesh, o);
     EXPECT_EQ(r.stats.nodes, nodes[d - 1]);
     EXPECT_EQ(r.stats.leaves, 24u << (2 * (d - 1)));
   }
@@ -82,7 +82,7 @@ TEST(Remesh, NodeAndLeafCountsFollowTheTree) {
 
 TEST(Remesh, EveryOutputTriangleRecordsItsLeafSourceAndCase) {
   const Mesh mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
-  const RemeshResult r = run(mesh, Arithmetic::filtered, 3);
+  const Model r = run(mesh, Arithmetic::filtered, 3);
   ASSERT_EQ(r.node.size(), r.triangles.size());
   std::uint64_t pairs = 0;
   for (int c = 0; c < kCaseCodeCount; ++c)
@@ -102,9 +102,9 @@ TEST(Remesh, ThreadCountDoesNotChangeTheOutput) {
     RemeshOptions o;
     o.tree.depth = 4;
     o.arithmetic = a;
-    const RemeshResult one = remesh(mesh, o);
+    const Model one = remesh(mesh, o);
     o.threads = 3;
-    const RemeshResult three = remesh(mesh, o);
+    const Model three = remesh(mesh, o);
     EXPECT_EQ(compare_models(one, three), "") << arithmetic_name(a);
     EXPECT_EQ(one.points, three.points);
   }
@@ -113,7 +113,7 @@ TEST(Remesh, ThreadCountDoesNotChangeTheOutput) {
   o.tree.adaptive = true;
   o.tree.max_triangles = 16;
   o.tree.max_depth = 5;
-  const RemeshResult one = remesh(mesh, o);
+  const Model one = remesh(mesh, o);
   o.threads = 2;
   EXPECT_EQ(compare_models(one, remesh(mesh, o)), "");
 }
@@ -122,7 +122,7 @@ TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
   for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
     const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);
     for (int d = 1; d <= 4; ++d) {
-      const RemeshResult f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
+      const Model f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
       EXPECT_EQ(compare_models(f, e), "") << name << " depth " << d;
     }
   }
@@ -132,7 +132,7 @@ TEST(RemeshSlow, FilteredIsIdenticalToTheExactOracleOnEveryMeshAtDepths1To4) {
   for (const auto& path : all_test_meshes()) {
     const Mesh mesh = read_mesh(path);
     for (int d = 1; d <= 4; ++d) {
-      const RemeshResult f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
+      const Model f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
       EXPECT_EQ(compare_models(f, e), "") << path << " depth " << d;
     }
   }
@@ -146,13 +146,13 @@ TEST(Remesh, AdaptiveTreesAreVerified) {
       t.adaptive = true;
       t.max_triangles = n;
       t.max_depth = 5;
-      const RemeshResult f = run(mesh, Arithmetic::filtered, 1, t);
+      const Model f = run(mesh, Arithmetic::filtered, 1, t);
       EXPECT_FALSE(f.tree.is_uniform());
       EXPECT_GT(f.tree.max_depth(), 2);
       const VerifyReport rep = verify_result(f, mesh);
       EXPECT_TRUE(rep.ok()) << name << " N=" << n << "\n" << rep.text();
       // Mixed depths: a large leaf next to small ones gets their vertices.
-      const RemeshResult e = run(mesh, Arithmetic::exact, 1, t);
+      const Model e = run(mesh, Arithmetic::exact, 1, t);
       EXPECT_EQ(compare_models(f, e), "") << name << " N=" << n;
     }
   }
@@ -166,7 +166,7 @@ TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
     t.apex_mode = m;
     t.apex_point = mesh.points[17];  // a mesh vertex: every cone meets it
     for (int d = 1; d <= 3; ++d) {
-      const RemeshResult r = run(mesh, Arithmetic::filtered, d, t);
+      const Model r = run(mesh, Arithmetic::filtered, d, t);
       const VerifyReport rep = verify_result(r, mesh);
       EXPECT_TRUE(rep.ok()) << "depth " << d << "\n" << rep.text();
       EXPECT_EQ(compare_models(r, run(mesh, Arithmetic::exact, d, t)), "");
@@ -176,7 +176,7 @@ TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
 
 TEST(Remesh, ExactOutputRoundTripsThroughTheFile) {
   const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
-  const RemeshResult r = run(mesh, Arithmetic::filtered, 3);
+  const Model r = run(mesh, Arithmetic::filtered, 3);
   const std::string file = scratch_dir("exact_rt") + "/m.ttx";
   write_exact_model(file, r);
   const ExactModel m = read_exact_model(file);

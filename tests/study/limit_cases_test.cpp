@@ -23,10 +23,10 @@ void check_family(const std::string& name, RootKind roots, int max_depth, std::s
   const LimitCase c = limit_case(name, o);
   ASSERT_FALSE(c.mesh.triangles.empty());
   for (int d = 1; d <= max_depth; ++d) {
-    const RemeshResult f = run(c.mesh, Arithmetic::filtered, d, c.tree);
+    const Model f = run(c.mesh, Arithmetic::filtered, d, c.tree);
     const VerifyReport rep = verify_result(f, c.mesh);
     EXPECT_TRUE(rep.ok()) << name << " depth " << d << "\n" << rep.text();
-    const RemeshResult e = run(c.mesh, Arithmetic::exact, d, c.tree);
+    const Model e = run(c.mesh, Arithmetic::exact, d, c.tree);
     EXPECT_EQ(compare_models(f, e), "") << name << " depth " << d;
     // The fast path must not crash on any of them (it may be wrong).
     RemeshOptions fo;
@@ -68,7 +68,7 @@ TEST(LimitCases, AdaptiveTreesOnLimitCases) {
     c.tree.adaptive = true;
     c.tree.max_triangles = 6;
     c.tree.max_depth = 5;
-    const RemeshResult f = run(c.mesh, Arithmetic::filtered, 1, c.tree);
+    const Model f = run(c.mesh, Arithmetic::filtered, 1, c.tree);
     const VerifyReport rep = verify_result(f, c.mesh);
     EXPECT_TRUE(rep.ok()) << name << "\n" << rep.text();
     EXPECT_EQ(compare_models(f, run(c.mesh, Arithmetic::exact, 1, c.tree)), "") << name;
@@ -81,7 +81,7 @@ TEST(LimitCases, ZeroAreaInputTrianglesAreDroppedAndCounted) {
   TreeOptions t;
   t.apex_mode = ApexMode::point;
   t.apex_point = {0.25, 0.5, 0.125};
-  const RemeshResult r = run(m, Arithmetic::filtered, 2, t);
+  const Model r = run(m, Arithmetic::filtered, 2, t);
   EXPECT_EQ(r.stats.degenerate_input_triangles, 2u);
   for (auto s : r.source) EXPECT_TRUE(s == 1 || s == 3);
   EXPECT_TRUE(verify_result(r, m).ok()) << verify_result(r, m).text();
@@ -92,7 +92,7 @@ TEST(LimitCases, NonManifoldSoupWithDuplicateVerticesKeepsItsTopology) {
   const Mesh m = make_mesh({{-1, -1, -1}, {1, 1, 1}, {1, -1, 0.5}, {-1, 1, 0.25}, {0.5, 0.5, -1}, {1, 1, 1}, {9, 9, 9}},
                            {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {5, 2, 3}});
   for (int d = 1; d <= 4; ++d) {
-    const RemeshResult r = run(m, Arithmetic::filtered, d);
+    const Model r = run(m, Arithmetic::filtered, d);
     EXPECT_EQ(r.input_points, 7u);
     const VerifyReport rep = verify_result(r, m);
     EXPECT_TRUE(rep.ok()) << "depth " << d << "\n" << rep.text();
@@ -113,7 +113,7 @@ TEST(LimitCases, ExtremeMagnitudesAreExact) {
     }
     const Mesh m = make_mesh(pts, tris);
     for (int d : {1, 3}) {
-      const RemeshResult r = run(m, Arithmetic::filtered, d);
+      const Model r = run(m, Arithmetic::filtered, d);
       EXPECT_EQ(r.stats.degenerate_input_triangles, 0u);
       const VerifyReport rep = verify_result(r, m);
       EXPECT_TRUE(rep.ok()) << "scale " << scale << " depth " << d << "\n" << rep.text();

@@ -12,7 +12,7 @@ namespace {
 
 struct Fixture {
   Mesh mesh;
-  RemeshResult r;
+  Model r;
   Fixture() {
     mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
     r = run(mesh, Arithmetic::filtered, 2);
@@ -156,7 +156,7 @@ TEST(Verify, NamesALostTieBreak) {
   TreeOptions t;
   t.apex_mode = ApexMode::point;
   t.apex_point = {0, 0, 0};
-  RemeshResult r = run(m, Arithmetic::filtered, 1, t);
+  Model r = run(m, Arithmetic::filtered, 1, t);
   ASSERT_TRUE(verify_result(r, m).ok()) << verify_result(r, m).text();
   // Move every piece to the cone on the other side of its face.
   for (auto& leaf : r.node) {
@@ -169,7 +169,7 @@ TEST(Verify, NamesALostTieBreak) {
           if (o.plane[j] == neg(c.plane[i]) && !lex_positive(o.plane[j])) opposite = true;
       if (opposite) {
         // Only if the piece is in that cone too.
-        RemeshResult copy = r;
+        Model copy = r;
         copy.node[&leaf - &r.node[0]] = root_key(static_cast<int>(k));
         if (verify_result(copy, m).failures("in_cone") == 0) {
           leaf = root_key(static_cast<int>(k));

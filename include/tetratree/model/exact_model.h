@@ -38,7 +38,7 @@ struct ExactModel {
 };
 
 // Throws UsageError if the result has no exact coordinates; OutputError on I/O.
-void write_exact_model(const std::string& path, const RemeshResult& result);
+void write_exact_model(const std::string& path, const Model& result);
 // Throws InputError naming the file and the line on any problem.
 ExactModel read_exact_model(const std::string& path);
 

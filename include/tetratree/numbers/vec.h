@@ -3,13 +3,17 @@
 #pragma once
 #include <array>
 
-#include "tetratree/tree/cone.h"
+#include "tetratree/numbers/ivec.h"
 
 namespace tetratree::vec {
 
 template <class NT>
 std::array<NT, 3> sub(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+template <class NT>
+std::array<NT, 3> add(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
 }
 template <class NT>
 std::array<NT, 3> cross(const std::array<NT, 3>& a, const std::array<NT, 3>& b) {

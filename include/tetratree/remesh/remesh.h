@@ -16,19 +16,15 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "tetratree/cases/cases.h"
-#include "tetratree/numbers/exact.h"
+#include "tetratree/model/model.h"
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree {
-
-enum class Arithmetic { fast, filtered, exact };
-const char* arithmetic_name(Arithmetic a);
-Arithmetic arithmetic_from_name(const std::string& name);  // throws UsageError
 
 struct RemeshOptions {
   TreeOptions tree;
@@ -37,46 +33,16 @@ struct RemeshOptions {
   bool coordinates = true;        // build output coordinates (false: counts and stats only)
   bool exact_coordinates = true;  // also rational coordinates (exact/filtered; fast: its doubles)
   int threads = 1;                // worker threads (output identical for any count)
+  // Remesh in this tree (its apex and leaves, e.g. another model's) instead of
+  // building one from `tree`; `tree` is then ignored.
+  std::optional<Tree> given_tree;
   // Called now and then with the fraction done (0..1); may be empty.
   std::function<void(double)> progress;
 };
 
-// Where a new vertex lies in the input: on input edge (a, b) (a < b, vertex
-// indices) or inside input triangle a.
-struct VertexSupport {
-  enum Kind : std::uint8_t { edge, face } kind;
-  std::uint32_t a, b;
-};
-
-struct RemeshStats {
-  std::size_t input_triangles = 0, input_points = 0;
-  std::size_t final_triangles = 0, final_points = 0;
-  std::size_t degenerate_input_triangles = 0;  // zero area: dropped and counted
-  std::uint64_t nodes = 0, leaves = 0;
-  int depth = 0;                                // deepest leaf
-  std::size_t pieces = 0;                       // (triangle, leaf) pieces emitted
-  std::array<std::uint64_t, kCaseCodeCount> cases{};  // pairs per case code
-  // Filter statistics (filtered path): sign evaluations and exact fallbacks.
-  std::uint64_t sign_evaluations = 0, exact_fallbacks = 0;
-  double seconds_split = 0, seconds_assemble = 0, seconds_coordinates = 0, seconds_total = 0;
-  Arithmetic arithmetic = Arithmetic::filtered;
-  int threads = 1;
-};
-
-struct RemeshResult {
-  Tree tree = Tree::uniform(RootKind::cube, {0, 0, 0}, 1);
-  std::size_t input_points = 0;          // points[0..input_points) are the input's, as given
-  std::vector<Vec3> points;              // double coordinates (empty if !coordinates)
-  std::vector<RVec3> exact_points;       // rational coordinates (empty unless requested)
-  std::vector<VertexSupport> support;    // per new vertex (index - input_points)
-  std::vector<Tri> triangles;
-  std::vector<NodeKey> node;             // leaf of each output triangle
-  std::vector<std::uint32_t> source;     // input triangle of each output triangle
-  std::vector<std::int32_t> kase;        // Case code of its (source, leaf) pair
-  RemeshStats stats;
-};
-
-// Throws UsageError on bad options; InternalError on a bug.
-RemeshResult remesh(const Mesh& mesh, const RemeshOptions& options);
+// The exact model of `mesh` (filtered and exact paths; the fast path gives
+// its double approximation). Throws UsageError on bad options; InternalError
+// on a bug.
+Model remesh(const Mesh& mesh, const RemeshOptions& options);
 
 }  // namespace tetratree

@@ -13,12 +13,9 @@
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/numbers/ivec.h"
 
 namespace tetratree {
-
-using IVec3 = std::array<std::int64_t, 3>;
-// 128-bit integers for exact products of forms (a GCC/Clang extension).
-__extension__ typedef __int128 int128;
 
 // The two root families of DESIGN §1.
 enum class RootKind { cube, octahedron };
@@ -48,25 +45,6 @@ Cone child_cone(const Cone& parent, int i);
 // are <= 0.
 std::array<IVec3, 3> split_forms(const Cone& cone);
 
-// Integer helpers (exact; int64 is enough for depths <= kMaxDepth).
-IVec3 reduce(IVec3 v);                      // divide by gcd of |components| (0 stays 0)
-IVec3 canonical_direction(IVec3 v);         // reduce, then make first non-zero > 0
-bool lex_positive(const IVec3& v);          // first non-zero component > 0
-// u == v or u == −v, componentwise (cheaper than two std::array compares).
-inline bool same_line(const IVec3& u, const IVec3& v) {
-  return (u[0] == v[0] && u[1] == v[1] && u[2] == v[2]) || (u[0] == -v[0] && u[1] == -v[1] && u[2] == -v[2]);
-}
-// The sign-normalised (lexicographically positive) one of ±v, no gcd: the
-// canonical form of an already reduced vector (sign tests' forms are).
-inline IVec3 lex_normalized(const IVec3& v) {
-  for (auto x : v)
-    if (x != 0) return x > 0 ? v : IVec3{-v[0], -v[1], -v[2]};
-  return v;
-}
-IVec3 cross(const IVec3& a, const IVec3& b);  // throws InternalError on overflow
-IVec3 add(const IVec3& a, const IVec3& b);
-IVec3 sub(const IVec3& a, const IVec3& b);
-IVec3 neg(const IVec3& a);
 // det(a, b, c) of double directions, computed exactly (throws if inexact).
 double exact_det(const Vec3& a, const Vec3& b, const Vec3& c);
 

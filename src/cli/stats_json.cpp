@@ -1,4 +1,4 @@
-#include "stats.h"
+#include "stats_json.h"
 
 #include <fstream>
 #include <sstream>
@@ -18,7 +18,7 @@ std::vector<int> table_codes() {
 }
 }  // namespace
 
-nlohmann::json stats_to_json(const RemeshResult& r) {
+nlohmann::json stats_to_json(const Model& r) {
   const RemeshStats& s = r.stats;
   nlohmann::json cases = nlohmann::json::object();
   for (int code : table_codes()) cases[case_name(static_cast<Case>(code))] = s.cases[code];

@@ -12,7 +12,7 @@ namespace tetratree {
 // input_triangles, input_points, final_triangles, final_points, nodes, leaves,
 // depth, tree, cases {name: count} (pairs per case code), filter counters and
 // timings in seconds.
-nlohmann::json stats_to_json(const RemeshResult& result);
+nlohmann::json stats_to_json(const Model& result);
 
 // The cross-check report of `remesh --cross-check` as JSON.
 nlohmann::json cross_check_to_json(const CrossCheckReport& report);
