@@ -90,13 +90,7 @@ int run_info(const InfoArgs& a) {
 int run_locate(const LocateArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TreeOptions to = tree_options(a.tree);
-  Tree tree = Tree::uniform(to.roots, compute_apex(mesh, to), to.adaptive ? 1 : to.depth);
-  if (to.adaptive) {
-    RemeshOptions ro;
-    ro.tree = to;
-    ro.coordinates = false;
-    tree = remesh(mesh, ro).tree;
-  }
+  const Tree tree = build_tree(mesh, to);
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {

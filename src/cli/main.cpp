@@ -56,10 +56,7 @@ TreeOptions tree_options(const TreeArgs& a) {
     o.max_triangles = static_cast<std::size_t>(a.adaptive_max);
     o.max_depth = a.max_depth;
   }
-  if (!o.adaptive && (o.depth < 1 || o.depth > kMaxDepth))
-    throw UsageError("--depth must be in 1.." + std::to_string(kMaxDepth));
-  if (o.adaptive && (o.max_depth < 1 || o.max_depth > kMaxDepth))
-    throw UsageError("--max-depth must be in 1.." + std::to_string(kMaxDepth));
+  validate(o);
   return o;
 }
 

@@ -42,7 +42,7 @@ nlohmann::json stats_to_json(const Model& r) {
       {"filter", {{"sign_evaluations", s.sign_evaluations},
                   {"exact_fallbacks", s.exact_fallbacks},
                   {"fallback_rate", s.sign_evaluations ? static_cast<double>(s.exact_fallbacks) / static_cast<double>(s.sign_evaluations) : 0.0}}},
-      {"timings", {{"split", s.seconds_split}, {"assemble", s.seconds_assemble},
+      {"timings", {{"tree", s.seconds_tree}, {"split", s.seconds_split}, {"assemble", s.seconds_assemble},
                    {"coordinates", s.seconds_coordinates}, {"total", s.seconds_total}}},
   };
   return j;

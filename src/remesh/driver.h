@@ -25,19 +25,13 @@ class Driver {
 
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
-  Model run() {
+  Model run(const Tree& given) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     Model res;
-    const Vec3 apex = compute_apex(mesh_, o_.tree);
-    if (o_.tree.adaptive) {
-      if (o_.tree.max_depth < 1 || o_.tree.max_depth > kMaxDepth)
-        throw UsageError("max depth must be in 1.." + std::to_string(kMaxDepth));
-      res.tree = build_adaptive(apex);
-    } else {
-      res.tree = Tree::uniform(o_.tree.roots, apex, o_.tree.depth);
-    }
+    res.tree = given;
     const Tree& tree = res.tree;
+    const Vec3 apex = tree.apex();
     ConeCache cache(tree.roots(), std::min(tree.max_depth(), 6));
 
     // Split, in parallel over triangle ranges.
@@ -211,6 +205,39 @@ class Driver {
     return res;
   }
 
+  // Adaptive tree (DESIGN §1): subdivide a node while more than
+  // max_triangles input triangles have a positive-area piece in it and its
+  // depth is below max_depth.
+  Tree build_adaptive(const Vec3& apex) {
+    const RootKind roots = o_.tree.roots;
+    const std::size_t n_roots = root_cones(roots).size();
+    Tree probe = Tree::uniform(roots, apex, kMaxDepth);
+    ConeCache cache(roots, 1);
+    std::vector<std::uint32_t> all(mesh_.triangles.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+    // Roots are independent subtrees: built in parallel, one engine each.
+    std::vector<std::vector<NodeKey>> internal_of(n_roots);
+    parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, probe, path, cache);
+      std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
+          [&](NodeKey key, const std::vector<std::uint32_t>& list) {
+            std::vector<std::uint32_t> here;
+            for (std::uint32_t t : list)
+              if (engine.has_piece(t, key)) here.push_back(t);
+            if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
+            internal_of[r].push_back(key);
+            for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
+          };
+      visit(root_key(static_cast<int>(r)), all);
+    });
+    std::unordered_set<NodeKey> internal;
+    for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
+    return Tree::from_internal(roots, apex, std::move(internal));
+  }
+
  private:
 
   template <class F>
@@ -244,39 +271,6 @@ class Driver {
       for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
         for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(i);
     });
-  }
-
-  // Adaptive tree (DESIGN §1): subdivide a node while more than
-  // max_triangles input triangles have a positive-area piece in it and its
-  // depth is below max_depth.
-  Tree build_adaptive(const Vec3& apex) {
-    const RootKind roots = o_.tree.roots;
-    const std::size_t n_roots = root_cones(roots).size();
-    Tree probe = Tree::uniform(roots, apex, kMaxDepth);
-    ConeCache cache(roots, 1);
-    std::vector<std::uint32_t> all(mesh_.triangles.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-    // Roots are independent subtrees: built in parallel, one engine each.
-    std::vector<std::vector<NodeKey>> internal_of(n_roots);
-    parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, probe, path, cache);
-      std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
-          [&](NodeKey key, const std::vector<std::uint32_t>& list) {
-            std::vector<std::uint32_t> here;
-            for (std::uint32_t t : list)
-              if (engine.has_piece(t, key)) here.push_back(t);
-            if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
-            internal_of[r].push_back(key);
-            for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
-          };
-      visit(root_key(static_cast<int>(r)), all);
-    });
-    std::unordered_set<NodeKey> internal;
-    for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
-    return Tree::from_internal(roots, apex, std::move(internal));
   }
 
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller

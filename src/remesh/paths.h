@@ -4,7 +4,10 @@
 #include "tetratree/remesh/remesh.h"
 
 namespace tetratree::detail {
-Model remesh_fast(const Mesh& mesh, const RemeshOptions& options);
-Model remesh_exact(const Mesh& mesh, const RemeshOptions& options);
-Model remesh_filtered(const Mesh& mesh, const RemeshOptions& options);
+// Each remeshes `mesh` in `tree` (already built and validated).
+Model remesh_fast(const Mesh& mesh, const Tree& tree, const RemeshOptions& options);
+Model remesh_exact(const Mesh& mesh, const Tree& tree, const RemeshOptions& options);
+Model remesh_filtered(const Mesh& mesh, const Tree& tree, const RemeshOptions& options);
+// The adaptive tree of DESIGN §1, by exact (filtered) piece tests.
+Tree build_adaptive_tree(const Mesh& mesh, const TreeOptions& options, int threads);
 }  // namespace tetratree::detail

@@ -1,5 +1,7 @@
 #include "tetratree/remesh/remesh.h"
 
+#include <chrono>
+
 #include "paths.h"
 #include "tetratree/error.h"
 
@@ -21,17 +23,28 @@ Arithmetic arithmetic_from_name(const std::string& name) {
   throw UsageError("unknown arithmetic '" + name + "' (expected fast, filtered or exact)");
 }
 
+Tree build_tree(const Mesh& mesh, const TreeOptions& options, int threads) {
+  validate(options);
+  if (mesh.points.empty()) throw UsageError("the mesh has no vertices");
+  if (options.adaptive) return detail::build_adaptive_tree(mesh, options, threads);
+  return Tree::uniform(options.roots, compute_apex(mesh, options), options.depth);
+}
+
 Model remesh(const Mesh& mesh, const RemeshOptions& options) {
   if (mesh.points.empty() || mesh.triangles.empty()) throw UsageError("the mesh has no triangles");
-  if (!options.tree.adaptive && (options.tree.depth < 1 || options.tree.depth > kMaxDepth))
-    throw UsageError("depth must be in 1.." + std::to_string(kMaxDepth));
   if (options.epsilon < 0) throw UsageError("epsilon must be >= 0");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Tree tree = options.given_tree ? *options.given_tree : build_tree(mesh, options.tree, options.threads);
+  const double seconds_tree = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Model m;
   switch (options.arithmetic) {
-    case Arithmetic::fast: return detail::remesh_fast(mesh, options);
-    case Arithmetic::exact: return detail::remesh_exact(mesh, options);
-    case Arithmetic::filtered: break;
+    case Arithmetic::fast: m = detail::remesh_fast(mesh, tree, options); break;
+    case Arithmetic::exact: m = detail::remesh_exact(mesh, tree, options); break;
+    case Arithmetic::filtered: m = detail::remesh_filtered(mesh, tree, options); break;
   }
-  return detail::remesh_filtered(mesh, options);
+  m.stats.seconds_tree = seconds_tree;
+  m.stats.seconds_total += seconds_tree;
+  return m;
 }
 
 }  // namespace tetratree

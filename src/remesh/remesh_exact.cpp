@@ -5,10 +5,10 @@
 
 namespace tetratree::detail {
 
-Model remesh_exact(const Mesh& mesh, const RemeshOptions& options) {
-  const Vec3 apex = compute_apex(mesh, options.tree);
+Model remesh_exact(const Mesh& mesh, const Tree& tree, const RemeshOptions& options) {
+  const Vec3 apex = tree.apex();
   Driver<ExactPath> driver(mesh, options, [&]() { return ExactPath(mesh, apex); });
-  return driver.run();
+  return driver.run(tree);
 }
 
 }  // namespace tetratree::detail

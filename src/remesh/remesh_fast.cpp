@@ -5,10 +5,10 @@
 
 namespace tetratree::detail {
 
-Model remesh_fast(const Mesh& mesh, const RemeshOptions& options) {
-  const Vec3 apex = compute_apex(mesh, options.tree);
+Model remesh_fast(const Mesh& mesh, const Tree& tree, const RemeshOptions& options) {
+  const Vec3 apex = tree.apex();
   Driver<FastPath> driver(mesh, options, [&]() { return FastPath(mesh, apex, options.epsilon); });
-  return driver.run();
+  return driver.run(tree);
 }
 
 }  // namespace tetratree::detail

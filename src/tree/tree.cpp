@@ -8,6 +8,16 @@
 
 namespace tetratree {
 
+void validate(const TreeOptions& o) {
+  const std::string range = "1.." + std::to_string(kMaxDepth);
+  if (!o.adaptive && (o.depth < 1 || o.depth > kMaxDepth)) throw UsageError("depth must be in " + range);
+  if (o.adaptive && (o.max_depth < 1 || o.max_depth > kMaxDepth)) throw UsageError("max depth must be in " + range);
+  if (o.adaptive && o.max_triangles < 1) throw UsageError("the adaptive triangle count must be >= 1");
+  if (o.apex_mode == ApexMode::point)
+    for (double x : o.apex_point)
+      if (!std::isfinite(x)) throw UsageError("the apex must be finite");
+}
+
 Vec3 compute_apex(const Mesh& mesh, const TreeOptions& o) {
   Vec3 apex{0, 0, 0};
   switch (o.apex_mode) {

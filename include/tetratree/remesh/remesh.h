@@ -40,6 +40,12 @@ struct RemeshOptions {
   std::function<void(double)> progress;
 };
 
+// The tree of DESIGN §1 for `mesh` without remeshing: uniform of
+// options.depth, or adaptive (a node is subdivided while more than
+// options.max_triangles input triangles have a positive-area piece in it,
+// decided exactly). Options are checked by validate(); throws UsageError.
+Tree build_tree(const Mesh& mesh, const TreeOptions& options, int threads = 1);
+
 // The exact model of `mesh` (filtered and exact paths; the fast path gives
 // its double approximation). Throws UsageError on bad options; InternalError
 // on a bug.

@@ -30,6 +30,11 @@ struct TreeOptions {
   int max_depth = 6;              // adaptive: never deeper than this
 };
 
+// Checks the options once for every command and library call: depth in
+// 1..kMaxDepth for a uniform tree; for an adaptive one max_depth in
+// 1..kMaxDepth and max_triangles >= 1; a finite given apex. Throws UsageError.
+void validate(const TreeOptions& options);
+
 // O per DESIGN §1: bbox centre 0.5*(lo+hi) per axis, or the vertex mean summed
 // in file order, or the given point. Throws UsageError on a non-finite point.
 Vec3 compute_apex(const Mesh& mesh, const TreeOptions& options);
