@@ -96,6 +96,7 @@ if(TETRATREE_BUILD_BENCHMARKS)
     if(TETRATREE_BENCH_SOURCES)
       add_executable(tetratree_bench ${TETRATREE_BENCH_SOURCES})
       target_link_libraries(tetratree_bench PRIVATE tetratree_core benchmark::benchmark benchmark::benchmark_main)
+      target_compile_definitions(tetratree_bench PRIVATE TETRATREE_SOURCE_DIR="${TT_DIR}")
     endif()
   endif()
   # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):

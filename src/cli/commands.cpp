@@ -12,7 +12,7 @@
 #include "tetratree/remesh/cross_check.h"
 #include "tetratree/error.h"
 #include "tetratree/numbers/exact.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
@@ -42,6 +42,24 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
   const auto dir = std::filesystem::path(path).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
+}
+
+// A model names the mesh it was made from by its fingerprint (model.h);
+// version-1 files carry none, so only their point count is compared.
+void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path) {
+  if (m.input.points == 0 && m.input.triangles == 0) {
+    if (m.input_points != input.points.size())
+      throw InputError(model_path, "made from a mesh with " + std::to_string(m.input_points) + " points, but " +
+                                       input_path + " has " + std::to_string(input.points.size()));
+    return;
+  }
+  const Fingerprint f = fingerprint(input);
+  if (f != m.input)
+    throw InputError(model_path, "made from another mesh than " + input_path + " (fingerprint " +
+                                     std::to_string(m.input.points) + " points, " + std::to_string(m.input.triangles) +
+                                     " triangles, " + fingerprint_hex(m.input.hash) + "; the file has " +
+                                     std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
+                                     fingerprint_hex(f.hash) + ")");
 }
 
 std::size_t count_degenerate(const Mesh& m) {
@@ -148,18 +166,15 @@ int run_remesh(const RemeshArgs& a) {
 
   if (!a.output.empty()) {
     if (lower_ext(a.output) == ".ply") {
-      FaceProperties fp;
-      fp.node.assign(r.node.begin(), r.node.end());
-      fp.source = r.source;
-      fp.kase = r.kase;
-      std::vector<std::string> comments = tree_comments(r.tree);
-      comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+      ModelWriteOptions wo;
+      wo.ascii = a.ascii;
+      wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
+      write_model(a.output, r, wo);
     } else {
       write_mesh(a.output, r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_model(a.exact_out, r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -183,26 +198,10 @@ int run_remesh(const RemeshArgs& a) {
 
 int run_verify(const VerifyArgs& a) {
   const Mesh input = read_mesh(a.input);
-  VerifyReport rep;
-  if (lower_ext(a.model) == ".ply") {
-    const PlyModel ply = read_ply_model(a.model);
-    const Tree tree = tree_from_comments(a.model, ply.comments);
-    if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
-      throw InputError(a.model, "the PLY has no per-face node and source properties");
-    std::vector<RVec3> pts;
-    pts.reserve(ply.points.size());
-    for (const Vec3& p : ply.points) pts.push_back(to_rational(p));
-    std::vector<NodeKey> node(ply.faces.node.begin(), ply.faces.node.end());
-    ModelView v{&pts, &ply.triangles, &node, &ply.faces.source, ply.faces.kase.empty() ? nullptr : &ply.faces.kase};
-    rep = verify_model(v, tree, input, true);
-  } else {
-    const ExactModel m = read_exact_model(a.model);
-    if (m.input_points != input.points.size())
-      throw InputError(a.model, "made from a mesh with " + std::to_string(m.input_points) + " points, but " + a.input +
-                                    " has " + std::to_string(input.points.size()));
-    ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
-    rep = verify_model(v, m.tree(), input, false);
-  }
+  const Model m = read_model(a.model);
+  check_model_input(m, a.model, input, a.input);
+  ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
+  const VerifyReport rep = verify_model(v, m.tree, input, m.approximate);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }

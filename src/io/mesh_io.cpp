@@ -741,14 +741,16 @@ class PlyValues {
 
 struct PlyContent {
   Soup soup;
-  std::vector<std::vector<double>> face_scalars;  // per requested name: one value per face, or empty
+  std::vector<std::vector<double>> face_scalars;    // per requested name: one value per face, or empty
+  std::vector<std::vector<double>> vertex_scalars;  // likewise per vertex
 };
 
 // Reads the body: points from the element "vertex" (x, y, z), faces from the
 // list "vertex_indices" (or "vertex_index") of the element "face", and the
 // scalar face properties named in `face_scalar_names`; all else is skipped.
 PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::string& path,
-                         const std::vector<std::string>& face_scalar_names) {
+                         const std::vector<std::string>& face_scalar_names,
+                         const std::vector<std::string>& vertex_scalar_names = {}) {
   const PlyElement* vertex = nullptr;
   const PlyElement* face = nullptr;
   for (const PlyElement& e : h.elements) {
@@ -763,6 +765,11 @@ PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::s
     xyz[k] = vertex->find(name);
     if (xyz[k] < 0) throw InputError(path, "PLY vertex element has no property '" + name + "'");
     if (vertex->properties[xyz[k]].is_list) throw InputError(path, "PLY vertex property '" + name + "' is a list");
+  }
+  std::vector<int> vscalars(vertex_scalar_names.size(), -1);
+  for (std::size_t s = 0; s < vscalars.size(); ++s) {
+    const int p = vertex->find(vertex_scalar_names[s]);
+    if (p >= 0 && !vertex->properties[p].is_list) vscalars[s] = p;
   }
   int indices = -1;
   std::vector<int> scalars(face_scalar_names.size(), -1);
@@ -781,6 +788,7 @@ PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::s
 
   PlyContent out;
   out.face_scalars.resize(face_scalar_names.size());
+  out.vertex_scalars.resize(vertex_scalar_names.size());
   PlyValues values(data, h.body_offset, h.format);
   for (const PlyElement& e : h.elements) {
     const bool is_vertex = &e == vertex, is_face = &e == face;
@@ -822,9 +830,12 @@ PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::s
           if (keep) out.soup.end_face();
         } else {
           const double v = get(prop.type);
-          if (is_vertex)
+          if (is_vertex) {
             for (int k = 0; k < 3; ++k)
               if (static_cast<int>(pi) == xyz[k]) p[k] = v;
+            for (std::size_t s = 0; s < vscalars.size(); ++s)
+              if (static_cast<int>(pi) == vscalars[s]) out.vertex_scalars[s].push_back(v);
+          }
           if (is_face)
             for (std::size_t s = 0; s < scalars.size(); ++s)
               if (static_cast<int>(pi) == scalars[s]) out.face_scalars[s].push_back(v);
@@ -840,7 +851,8 @@ PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::s
 
 // tetratree's own PLY family (what write_ply writes): elements vertex then
 // face; vertex x y z as float or double; face "list uchar uint vertex_indices"
-// (or vertex_index), then any of node (uint), source (uint), case (int).
+// (or vertex_index), then any of node (uint), source (uint), case (int);
+// vertex x y z may be followed by support_kind (uchar), support_a, support_b (uint).
 void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
   auto fail = [&](const std::string& what) { return InputError(path, "not a tetratree PLY: " + what); };
   if (h.format == PlyFormat::binary_big_endian)
@@ -848,11 +860,19 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
   if (h.elements.size() != 2 || h.elements[0].name != "vertex" || h.elements[1].name != "face")
     throw fail("expected exactly the elements 'vertex' and 'face', in this order");
   const auto& vp = h.elements[0].properties;
-  bool xyz_ok = vp.size() == 3;
+  bool xyz_ok = vp.size() >= 3;
   for (std::size_t k = 0; xyz_ok && k < 3; ++k)
     xyz_ok = vp[k].name == std::string(1, static_cast<char>('x' + k)) && !vp[k].is_list &&
              (vp[k].type == PlyType::float32 || vp[k].type == PlyType::float64);
   if (!xyz_ok) throw fail("vertex properties must be x, y, z as float or double");
+  for (std::size_t i = 3; i < vp.size(); ++i) {
+    const PlyProperty& p = vp[i];
+    if (p.name != "support_kind" && p.name != "support_a" && p.name != "support_b")
+      throw fail("unexpected vertex property '" + p.name + "'");
+    const PlyType expected = p.name == "support_kind" ? PlyType::uint8 : PlyType::uint32;
+    if (p.is_list || p.type != expected)
+      throw fail("vertex property '" + p.name + "' must be " + (p.name == "support_kind" ? "uchar" : "uint"));
+  }
   const auto& fp = h.elements[1].properties;
   if (fp.empty() || !fp[0].is_list || (fp[0].name != "vertex_indices" && fp[0].name != "vertex_index") ||
       fp[0].count_type != PlyType::uint8 || fp[0].type != PlyType::uint32)
@@ -960,7 +980,8 @@ PlyModel read_ply_model(const std::string& path) {
   const std::string data = load_file(path);
   PlyHeader header = parse_ply_header(data, path);
   check_tetratree_ply(header, path);
-  PlyContent content = read_ply_body(header, data, path, {"node", "source", "case"});
+  PlyContent content =
+      read_ply_body(header, data, path, {"node", "source", "case"}, {"support_kind", "support_a", "support_b"});
   const Soup& soup = content.soup;
   for (std::size_t f = 0; f < soup.faces(); ++f)
     if (soup.face_start[f + 1] - soup.face_start[f] != 3)
@@ -975,13 +996,24 @@ PlyModel read_ply_model(const std::string& path) {
   for (double v : content.face_scalars[0]) model.faces.node.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[1]) model.faces.source.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[2]) model.faces.kase.push_back(static_cast<std::int32_t>(v));
+  for (double v : content.vertex_scalars[0]) model.vertices.support_kind.push_back(static_cast<std::uint8_t>(v));
+  for (double v : content.vertex_scalars[1]) model.vertices.support_a.push_back(static_cast<std::uint32_t>(v));
+  for (double v : content.vertex_scalars[2]) model.vertices.support_b.push_back(static_cast<std::uint32_t>(v));
   model.comments = std::move(header.comments);
   return model;
 }
 
 void write_ply(const std::string& path, const std::vector<Vec3>& points, const std::vector<Tri>& triangles,
-               const FaceProperties& faces, const std::vector<std::string>& comments, bool binary) {
+               const FaceProperties& faces, const std::vector<std::string>& comments, bool binary,
+               const VertexProperties& vertices) {
   check_geometry(points, triangles, "write_ply");
+  const std::size_t np = points.size();
+  TETRATREE_CHECK(vertices.support_kind.empty() || vertices.support_kind.size() == np,
+                  "write_ply: support_kind needs one value per vertex");
+  TETRATREE_CHECK(vertices.support_a.empty() || vertices.support_a.size() == np,
+                  "write_ply: support_a needs one value per vertex");
+  TETRATREE_CHECK(vertices.support_b.empty() || vertices.support_b.size() == np,
+                  "write_ply: support_b needs one value per vertex");
   const std::size_t nt = triangles.size();
   TETRATREE_CHECK(nt <= kMaxIndex, "write_ply: too many triangles");
   TETRATREE_CHECK(faces.node.empty() || faces.node.size() == nt, "write_ply: node needs one value per triangle");
@@ -996,6 +1028,9 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   for (const std::string& c : comments) out += "comment " + c + "\n";
   out += "element vertex " + str(points.size()) + "\n";
   out += "property double x\nproperty double y\nproperty double z\n";
+  if (!vertices.support_kind.empty()) out += "property uchar support_kind\n";
+  if (!vertices.support_a.empty()) out += "property uint support_a\n";
+  if (!vertices.support_b.empty()) out += "property uint support_b\n";
   out += "element face " + str(nt) + "\n";
   out += "property list uchar uint vertex_indices\n";
   if (!faces.node.empty()) out += "property uint node\n";
@@ -1004,9 +1039,13 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   out += "end_header\n";
 
   if (binary) {
-    out.reserve(out.size() + 24 * points.size() + 25 * nt);
-    for (const Vec3& p : points)
-      for (double c : p) put_double(out, c);
+    out.reserve(out.size() + 33 * points.size() + 25 * nt);
+    for (std::size_t i = 0; i < np; ++i) {
+      for (double c : points[i]) put_double(out, c);
+      if (!vertices.support_kind.empty()) put_le(out, vertices.support_kind[i], 1);
+      if (!vertices.support_a.empty()) put_le(out, vertices.support_a[i], 4);
+      if (!vertices.support_b.empty()) put_le(out, vertices.support_b[i], 4);
+    }
     for (std::size_t t = 0; t < nt; ++t) {
       put_le(out, 3, 1);
       for (std::uint32_t v : triangles[t]) put_le(out, v, 4);
@@ -1015,11 +1054,14 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
       if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
     }
   } else {
-    for (const Vec3& p : points) {
+    for (std::size_t i = 0; i < np; ++i) {
       for (int k = 0; k < 3; ++k) {
         if (k) out += ' ';
-        append_double(out, p[k]);
+        append_double(out, points[i][k]);
       }
+      if (!vertices.support_kind.empty()) out += ' ', append_int(out, unsigned(vertices.support_kind[i]));
+      if (!vertices.support_a.empty()) out += ' ', append_int(out, vertices.support_a[i]);
+      if (!vertices.support_b.empty()) out += ' ', append_int(out, vertices.support_b[i]);
       out += '\n';
     }
     for (std::size_t t = 0; t < nt; ++t) {

@@ -7,7 +7,6 @@
 #include <map>
 
 #include "test_support.h"
-#include "tetratree/model/exact_model.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/mesh/topology.h"
@@ -172,19 +171,6 @@ TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
       EXPECT_EQ(compare_models(r, run(mesh, Arithmetic::exact, d, t)), "");
     }
   }
-}
-
-TEST(Remesh, ExactOutputRoundTripsThroughTheFile) {
-  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
-  const Model r = run(mesh, Arithmetic::filtered, 3);
-  const std::string file = scratch_dir("exact_rt") + "/m.ttx";
-  write_exact_model(file, r);
-  const ExactModel m = read_exact_model(file);
-  EXPECT_EQ(m.points, r.exact_points);
-  EXPECT_EQ(m.triangles, r.triangles);
-  EXPECT_EQ(m.source, r.source);
-  EXPECT_EQ(m.kase, r.kase);
-  EXPECT_EQ(m.tree().describe(), r.tree.describe());
 }
 
 TEST(Remesh, CliRemeshThenVerifySucceeds) {

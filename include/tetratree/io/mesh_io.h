@@ -38,25 +38,36 @@ struct FaceProperties {
   std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
 };
 
-// A PLY as tetratree writes it, read back: geometry, face properties, and the
-// header comments (without the leading "comment ").
+// Per-vertex integer properties of an output PLY (each empty or one per
+// vertex): where each vertex lies in the input (io/model_io.h).
+struct VertexProperties {
+  std::vector<std::uint8_t> support_kind;  // written as uchar
+  std::vector<std::uint32_t> support_a, support_b;  // written as uint
+};
+
+// A PLY as tetratree writes it, read back: geometry, vertex and face
+// properties, and the header comments (without the leading "comment ").
 struct PlyModel {
   std::vector<Vec3> points;
   std::vector<Tri> triangles;
+  VertexProperties vertices;
   FaceProperties faces;
   std::vector<std::string> comments;
 };
 
-// Writes a PLY: vertex x y z as double, face vertex_indices (uchar count, uint
-// indices) followed by the non-empty properties among node, source, case.
+// Writes a PLY: vertex x y z as double followed by the non-empty properties
+// among support_kind, support_a, support_b; face vertex_indices (uchar count,
+// uint indices) followed by the non-empty properties among node, source, case.
 // `comments` become header comment lines (they must not contain newlines).
 // Throws OutputError on failure; the target is untouched then.
 void write_ply(const std::string& path, const std::vector<Vec3>& points,
                const std::vector<Tri>& triangles, const FaceProperties& faces,
-               const std::vector<std::string>& comments, bool binary = true);
+               const std::vector<std::string>& comments, bool binary = true,
+               const VertexProperties& vertices = {});
 
 // Reads a PLY written by write_ply (binary or ASCII; vertex x y z as float or
-// double; optional uint/int face properties node, source, case).
+// double and optional support_kind, support_a, support_b; optional uint/int
+// face properties node, source, case).
 // Throws InputError on anything else.
 PlyModel read_ply_model(const std::string& path);
 

@@ -24,9 +24,11 @@
 namespace tetratree {
 
 // Where a new vertex lies in the input: inside input edge (a, b) (a < b,
-// vertex indices) or inside input triangle a (b = 0).
+// vertex indices) or inside input triangle a (b = 0); `unknown` in models read
+// from files that do not record it (a version-1 .ttx, a plain PLY): the
+// verifier derives supports from the coordinates anyway.
 struct VertexSupport {
-  enum Kind : std::uint8_t { edge, face } kind;
+  enum Kind : std::uint8_t { edge, face, unknown } kind;
   std::uint32_t a, b;
   bool operator==(const VertexSupport& o) const { return kind == o.kind && a == o.a && b == o.b; }
 };

@@ -1,0 +1,235 @@
+// Model files (.ttx v1 and v2, .ttb, .ply): round trips that keep the model
+// exactly, and every malformed file rejected with one InputError naming the
+// file (and the line).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "test_support.h"
+#include "tetratree/error.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/io/model_io.h"
+
+using namespace tetratree;
+using namespace tetratree::test;
+
+namespace {
+const char* kGoodV1 =
+    "tetratree-exact 1\nroots cube\napex 0 1/2 -3/4\ndepth 1\ninput_points 1\nvertices 3\n"
+    "1 0 0\n2 1/3 0\n2 0 1/3\ntriangles 1\n0 1 2 32 0 0\nend\n";
+// Version 2: one new vertex on edge 0-1, cut by the plane x = y.
+const char* kGoodV2 =
+    "tetratree-model 2\nroots cube\napex 0 0 0\ndepth 1\ninput 3 1 0123456789abcdef\ninput_points 3\nvertices 4\n"
+    "1 0 0\n0 1 0\n0 0 1\n1/2 1/2 0 e 0 1 1 -1 0\ntriangles 1\n0 3 2 32 0 0\nend\n";
+
+std::string replaced(std::string s, const std::string& what, const std::string& with) {
+  const auto at = s.find(what);
+  EXPECT_NE(at, std::string::npos) << what;
+  return s.replace(at, what.size(), with);
+}
+
+void expect_rejected(const std::string& name, const std::string& ext, const std::string& text, const std::string& word) {
+  const std::string path = write_scratch(name + ext, text);
+  try {
+    (void)read_model(path);
+    ADD_FAILURE() << name << ": accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(word), std::string::npos) << name << ": " << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);
+    EXPECT_LT(what.size(), 300u) << name << ": message too long";
+  }
+}
+
+// The same model: tree, fingerprint, vertices (exactly, with supports and
+// definitions), triangles and provenance.
+void expect_same(const Model& a, const Model& b) {
+  EXPECT_EQ(a.tree.describe(), b.tree.describe());
+  EXPECT_EQ(a.tree.leaves(), b.tree.leaves());
+  EXPECT_TRUE(a.input == b.input);
+  EXPECT_EQ(a.input_points, b.input_points);
+  EXPECT_EQ(a.new_vertices, b.new_vertices);
+  EXPECT_EQ(a.exact_points, b.exact_points);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.node, b.node);
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.kase, b.kase);
+}
+
+Model sphere_model(bool adaptive) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  TreeOptions t;
+  if (adaptive) {
+    t.adaptive = true;
+    t.max_triangles = 32;
+    t.max_depth = 4;
+  }
+  return run(mesh, Arithmetic::filtered, 3, t);
+}
+}  // namespace
+
+TEST(ModelIo, ReadsVersionOne) {
+  const Model m = read_model(write_scratch("good_v1.ttx", kGoodV1));
+  ASSERT_EQ(m.exact_points.size(), 3u);
+  EXPECT_EQ(m.exact_points[1][1], Rational(1, 3));
+  EXPECT_EQ(m.points[1][1], 1.0 / 3.0);
+  EXPECT_EQ(m.tree.apex()[2], -0.75);
+  EXPECT_EQ(m.tree.leaf_count(), 24u);
+  EXPECT_FALSE(m.approximate);
+}
+
+TEST(ModelIo, ReadsVersionTwo) {
+  const Model m = read_model(write_scratch("good_v2.ttx", kGoodV2));
+  ASSERT_EQ(m.new_vertices.size(), 1u);
+  EXPECT_EQ(m.new_vertices[0].support, (VertexSupport{VertexSupport::edge, 0, 1}));
+  EXPECT_EQ(m.new_vertices[0].dir, (IVec3{1, -1, 0}));
+  EXPECT_EQ(m.input.hash, 0x0123456789abcdefull);
+  EXPECT_EQ(m.input.points, 3u);
+}
+
+TEST(ModelIo, RoundTripsExactlyInEveryFormat) {
+  for (bool adaptive : {false, true}) {
+    const Model m = sphere_model(adaptive);
+    ASSERT_FALSE(m.new_vertices.empty());
+    const std::string dir = scratch_dir(adaptive ? "model_rt_adaptive" : "model_rt");
+    for (const char* ext : {".ttx", ".ttb"}) {
+      SCOPED_TRACE(std::string(ext) + (adaptive ? " adaptive" : " uniform"));
+      write_model(dir + "/m" + ext, m);
+      const Model back = read_model(dir + "/m" + ext);
+      EXPECT_FALSE(back.approximate);
+      expect_same(m, back);
+    }
+  }
+}
+
+TEST(ModelIo, DefinitionsGiveTheExactPoints) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  for (Arithmetic a : {Arithmetic::filtered, Arithmetic::exact}) {
+    const Model m = run(mesh, a, 3);
+    for (std::size_t i = 0; i < m.new_vertices.size(); ++i)
+      ASSERT_EQ(exact_new_vertex(m, mesh, i), m.exact_points[m.input_points + i]) << "vertex " << i;
+    Model rebuilt = m;
+    rebuilt.exact_points.clear();
+    build_exact_points(rebuilt, mesh, 2);
+    EXPECT_EQ(rebuilt.exact_points, m.exact_points);
+  }
+}
+
+TEST(ModelIo, DeformedTreeRoundTrips) {
+  Model m = sphere_model(false);
+  DeformedTree d;
+  d.apex = {Rational(1, 3), Rational(0), Rational(-2)};
+  d.rays = {{{-1, -1, -1}, {Rational(-1), Rational(-3, 2), Rational(-1)}}, {{1, 1, 1}, {Rational(2), Rational(1), Rational(7, 5)}}};
+  m.deformed = d;
+  const std::string dir = scratch_dir("model_deformed");
+  for (const char* ext : {".ttx", ".ttb"}) {
+    write_model(dir + "/m" + ext, m);
+    const Model back = read_model(dir + "/m" + ext);
+    ASSERT_TRUE(back.deformed.has_value()) << ext;
+    EXPECT_EQ(back.deformed->apex, d.apex);
+    EXPECT_EQ(back.deformed->rays, d.rays);
+  }
+}
+
+TEST(ModelIo, PlyIsAnApproximateModelWithSupports) {
+  const Model m = sphere_model(true);
+  const std::string path = scratch_dir("model_ply") + "/m.ply";
+  for (bool ascii : {false, true}) {
+    ModelWriteOptions o;
+    o.ascii = ascii;
+    write_model(path, m, o);
+    const Model back = read_model(path);
+    EXPECT_TRUE(back.approximate);
+    EXPECT_EQ(back.points, m.points);
+    EXPECT_EQ(back.input_points, m.input_points);
+    ASSERT_EQ(back.new_vertices.size(), m.new_vertices.size());
+    for (std::size_t i = 0; i < m.new_vertices.size(); ++i) ASSERT_EQ(back.new_vertices[i].support, m.new_vertices[i].support);
+    EXPECT_EQ(back.triangles, m.triangles);
+    EXPECT_EQ(back.node, m.node);
+    EXPECT_EQ(back.source, m.source);
+    EXPECT_EQ(back.kase, m.kase);
+    EXPECT_TRUE(back.input == m.input);
+    EXPECT_EQ(back.tree.leaves(), m.tree.leaves());
+  }
+}
+
+TEST(ModelIo, RejectsMalformedText) {
+  const std::string v1 = kGoodV1, v2 = kGoodV2;
+  expect_rejected("magic", ".ttx", "tetratree-exact 2\n" + v1.substr(v1.find('\n') + 1), "not a tetratree exact model");
+  expect_rejected("truncated", ".ttx", v1.substr(0, v1.find("triangles")), "truncated");
+  expect_rejected("bad_rational", ".ttx", replaced(v1, "1/3", "1/x"), "bad rational");
+  expect_rejected("zero_denominator", ".ttx", replaced(v1, "1/3", "1/0"), "bad rational");
+  expect_rejected("index", ".ttx", replaced(v1, "0 1 2 32", "0 1 7 32"), "out of range");
+  expect_rejected("trailing", ".ttx", v1 + "1 2 3\n", "after 'end'");
+  expect_rejected("roots", ".ttx", replaced(v1, "cube", "dodeca"), "unknown roots");
+  expect_rejected("apex_not_double", ".ttx", replaced(v1, "1/2", "1/3"), "apex");
+  expect_rejected("apex_beyond_double", ".ttx", replaced(v1, "1/2", "1" + std::string(400, '0')), "apex");
+  expect_rejected("coordinate_beyond_double", ".ttx", replaced(v1, "2 1/3 0", "2 1/3 1" + std::string(400, '0')), "double range");
+  expect_rejected("bad_leaves", ".ttx", replaced(v1, "depth 1", "leaves 2 32 33"), "bad tree");
+  expect_rejected("empty", ".ttx", "", "empty");
+  // Numbers are parsed strictly, never by exceptions escaping as internal errors.
+  expect_rejected("case_dash", ".ttx", replaced(v1, "32 0 0\n", "32 0 -\n"), "bad integer");
+  expect_rejected("case_range", ".ttx", replaced(v1, "32 0 0\n", "32 0 1-4\n"), "bad integer");
+  expect_rejected("index_20_digits", ".ttx", replaced(v1, "0 1 2 32", "0 1 99999999999999999999 32"), "integer");
+  expect_rejected("index_21_digits", ".ttx", replaced(v1, "0 1 2 32", "0 1 999999999999999999999 32"), "bad integer");
+  // A claimed count is checked against the file's size before any memory is reserved.
+  expect_rejected("huge_count", ".ttx", replaced(v1, "vertices 3", "vertices 4294967295"), "exceeds");
+  expect_rejected("huge_triangles", ".ttx", replaced(v1, "triangles 1", "triangles 4294967295"), "exceeds");
+  // Long garbage is not echoed whole.
+  expect_rejected("long_token", ".ttx", replaced(v1, "1/3", std::string(100000, 'x')), "...");
+  expect_rejected("nul_bytes", ".ttx", replaced(v1, "1/3", std::string("a\0b", 3)), "bad rational");
+  // Version 2.
+  expect_rejected("v2_fingerprint", ".ttx", replaced(v2, "0123456789abcdef", "xyz"), "fingerprint");
+  expect_rejected("v2_support", ".ttx", replaced(v2, " e 0 1 ", " q 0 1 "), "new vertex");
+  expect_rejected("v2_edge_order", ".ttx", replaced(v2, " e 0 1 ", " e 1 0 "), "A < B");
+  expect_rejected("v2_input_point", ".ttx", replaced(v2, "1 0 0\n", "1/3 0 0\n"), "not a double point");
+}
+
+TEST(ModelIo, RejectsMalformedBinary) {
+  const Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  const std::string good = ttb_bytes(m);
+  ASSERT_NO_THROW((void)parse_ttb(good, "x.ttb"));
+  expect_rejected("ttb_magic", ".ttb", "XYZ\n" + good.substr(4), "magic");
+  expect_rejected("ttb_empty", ".ttb", "", "empty");
+  for (std::size_t cut : {std::size_t(3), std::size_t(10), good.size() / 3, good.size() / 2, good.size() - 5}) {
+    SCOPED_TRACE(cut);
+    expect_rejected("ttb_truncated_" + std::to_string(cut), ".ttb", good.substr(0, cut), "");
+  }
+  expect_rejected("ttb_trailing", ".ttb", good + "x", "checksum");
+  // Every single-byte corruption is refused by the checksum.
+  for (std::size_t i = 0; i < good.size(); i += good.size() / 300 + 1) {
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ 0x5a);
+    EXPECT_THROW((void)parse_ttb(bad, "bad.ttb"), InputError) << "byte " << i;
+  }
+}
+
+TEST(ModelIo, CliVerifyChecksTheFingerprint) {
+  const std::string dir = scratch_dir("model_fingerprint");
+  const std::string sphere = repo_mesh_dir() + "/sphere966.off";
+  // The same points and counts, one face reoriented: another mesh.
+  Mesh other = read_mesh(sphere);
+  std::swap(other.triangles[0][1], other.triangles[0][2]);
+  write_off(dir + "/other.off", other.points, other.triangles);
+  auto r = run_cli({"remesh", sphere, "--depth", "2", "--exact-out", dir + "/m.ttx", "-o", dir + "/m.ply"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* model : {"/m.ttx", "/m.ply"}) {
+    auto ok = run_cli({"verify", dir + model, "--input", sphere});
+    EXPECT_EQ(ok.err, "") << model;
+    auto bad = run_cli({"verify", dir + model, "--input", dir + "/other.off"});
+    EXPECT_EQ(bad.status, 1) << model;
+    EXPECT_NE(bad.err.find("made from another mesh"), std::string::npos) << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  }
+}
+
+TEST(ModelIo, VerifyOfABadModelFileIsOneLine) {
+  const std::string path = write_scratch("trunc.ttx", std::string(kGoodV1).substr(0, 60));
+  auto r = run_cli({"verify", path, "--input", repo_mesh_dir() + "/sphere966.off"});
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(path), std::string::npos);
+}
