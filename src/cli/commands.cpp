@@ -44,6 +44,17 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
+}  // namespace
+
+std::optional<Tree> given_tree(const TreeArgs& a) {
+  if (a.tree_model.empty()) return std::nullopt;
+  if (a.shape_given)
+    throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+  return read_model(a.tree_model).tree;
+}
+
+namespace {
+
 // A model names the mesh it was made from by its fingerprint (model.h);
 // version-1 files carry none, so only their point count is compared.
 void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path) {
@@ -108,7 +119,8 @@ int run_info(const InfoArgs& a) {
 int run_locate(const LocateArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TreeOptions to = tree_options(a.tree);
-  const Tree tree = build_tree(mesh, to);
+  const std::optional<Tree> given = given_tree(a.tree);
+  const Tree tree = given ? *given : build_tree(mesh, to);
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -161,6 +173,7 @@ int run_remesh(const RemeshArgs& a) {
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
+  o.given_tree = given_tree(a.tree);
   o.progress = progress_reporter("remesh");
   const Model r = remesh(mesh, o);
 
@@ -237,17 +250,29 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  const std::optional<Tree> given = given_tree(a.tree);
+  if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
   const Mesh mesh = read_mesh(a.input);
   std::vector<TableRow> rows;
-  for (int d : depths) {
+  auto row = [&](int depth, const TreeOptions& t, const std::optional<Tree>& tree) {
     RemeshOptions o;
-    TreeArgs t = a.tree;
-    t.depth = d;
-    o.tree = tree_options(t);
+    o.tree = t;
+    o.given_tree = tree;
     o.arithmetic = arithmetic_from_name(a.arith);
     o.coordinates = false;
     const Model r = remesh(mesh, o);
-    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    rows.push_back({depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  };
+  if (given) {
+    row(given->max_depth(), {}, given);
+  } else {
+    for (int d : depths) {
+      // Uniform: depth d; adaptive: maximum depth d.
+      TreeArgs t = a.tree;
+      t.depth = d;
+      t.max_depth = d;
+      row(d, tree_options(t), std::nullopt);
+    }
   }
   const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;

@@ -1,6 +1,8 @@
 // The subcommands of the CLI: each takes its parsed arguments and returns the
 // exit status; library errors propagate to main().
 #pragma once
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,8 @@ struct TreeArgs {
   std::string apex = "bbox";
   int adaptive_max = 0;
   int max_depth = 6;
+  std::string tree_model;  // --tree MODEL: reuse that model's exact tree
+  bool shape_given = false;  // any of --depth, --roots, --apex, --adaptive, --max-depth
 };
 
 struct InfoArgs {
@@ -37,6 +41,7 @@ struct VerifyArgs {
 };
 struct TableArgs {
   std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
+  bool depths_given = false;
   TreeArgs tree;
 };
 
@@ -52,6 +57,9 @@ struct StudyArgs {
 
 Vec3 parse_point(const std::string& text);
 TreeOptions tree_options(const TreeArgs& a);
+// The tree of --tree MODEL (apex and leaves of that model's tree), or none.
+// Throws UsageError when --tree is combined with options it overrides.
+std::optional<Tree> given_tree(const TreeArgs& a);
 std::function<void(double)> progress_reporter(const std::string& what);
 
 int run_info(const InfoArgs& a);

@@ -37,6 +37,13 @@ void add_tree_options(CLI::App* app, TreeArgs& a) {
   app->add_option("--adaptive", a.adaptive_max,
                   "adaptive tree: subdivide a node while it holds more than N triangles (0 = uniform)");
   app->add_option("--max-depth", a.max_depth, "adaptive tree: maximum depth")->capture_default_str();
+  app->add_option("--tree", a.tree_model, "reuse the exact tree (apex and leaves) of this model (.ttx, .ttb, .ply)");
+}
+
+// After parsing: whether the tree's shape was given explicitly (for --tree).
+void note_tree_options(CLI::App* app, TreeArgs& a) {
+  for (const char* o : {"--depth", "--roots", "--apex", "--adaptive", "--max-depth"})
+    if (const CLI::Option* opt = app->get_option_no_throw(o); opt && opt->count() > 0) a.shape_given = true;
 }
 
 TreeOptions tree_options(const TreeArgs& a) {
@@ -121,6 +128,9 @@ int main(int argc, char** argv) {
   c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
+  c_tb->add_option("--adaptive", tb.tree.adaptive_max,
+                   "adaptive trees: subdivide while a node holds more than N triangles; each row's depth is the maximum depth");
+  c_tb->add_option("--tree", tb.tree.tree_model, "one row: the exact tree (apex and leaves) of this model");
 
   StudyArgs st;
   auto* c_st = app.add_subcommand("study", "robustness study: where the fast path goes wrong and exact arithmetic does not");
@@ -147,6 +157,10 @@ int main(int argc, char** argv) {
     std::cerr << "tetratree: " << e.what() << " (see --help)\n";
     return 2;
   }
+  note_tree_options(c_loc, loc.tree);
+  note_tree_options(c_rm, rm.tree);
+  note_tree_options(c_tb, tb.tree);
+  if (c_tb->count("--depths") > 0) tb.depths_given = true;
   try {
     if (c_info->parsed()) return run_info(info);
     if (c_loc->parsed()) return run_locate(loc);

@@ -20,6 +20,7 @@
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/tree/tree.h"
 #include "test_support.h"
+#include "tetratree/io/model_io.h"
 
 namespace fs = std::filesystem;
 
@@ -407,6 +408,59 @@ TEST(Cli, NoSubcommandIsAnError) {
   const RunResult r = run_cli({});
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err, "");
+}
+
+// ---------------------------------------------------------------------------
+// --tree MODEL: another model's exact tree, in remesh, locate and table
+
+TEST(Cli, TreeOfAModelIsReusedExactly) {
+  const std::string dir = test::scratch_dir("cli_tree");
+  const std::string border = test::repo_mesh_dir() + "/mesh_with_border.off";
+  RunResult r = run_cli({"remesh", sphere(), "--adaptive", "40", "--max-depth", "4", "--exact-out", dir + "/a.ttx",
+                         "-o", dir + "/a.ply"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const std::string leaves_line = line_starting(r.out, "remesh:");
+  // The same mesh in the model's own tree gives the same model, whichever
+  // model format holds the tree.
+  for (const char* m : {"/a.ttx", "/a.ply"}) {
+    r = run_cli({"remesh", sphere(), "--tree", dir + m, "--exact-out", dir + "/b.ttx"});
+    ASSERT_EQ(r.status, 0) << describe(r);
+    EXPECT_EQ(read_model(dir + "/b.ttx").triangles, read_model(dir + "/a.ttx").triangles) << m;
+  }
+  // Another mesh in that tree: a valid exact model of it, with the sphere's apex and leaves.
+  r = run_cli({"remesh", border, "--tree", dir + "/a.ttx", "--exact-out", dir + "/c.ttx"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const Model c = read_model(dir + "/c.ttx");
+  EXPECT_EQ(c.tree.leaves(), read_model(dir + "/a.ttx").tree.leaves());
+  EXPECT_EQ(c.tree.apex(), (Vec3{0, 0, 0}));
+  r = run_cli({"verify", dir + "/c.ttx", "--input", border});
+  EXPECT_EQ(r.status, 0) << describe(r);
+  // locate and table take it too; with --tree the tree's shape options are refused.
+  r = run_cli({"locate", sphere(), "--tree", dir + "/a.ttx", "-p", "0.1,0.2,0.3"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find("adaptive leaves=216"), std::string::npos) << r.out;
+  r = run_cli({"table", sphere(), "--tree", dir + "/a.ttx", "--format", "csv"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find(",7296,3650,"), std::string::npos) << r.out;
+  EXPECT_TRUE(fails_with_one_line(run_cli({"remesh", sphere(), "--tree", dir + "/a.ttx", "--depth", "3"}), "--tree"));
+  EXPECT_TRUE(fails_with_one_line(run_cli({"table", sphere(), "--tree", dir + "/a.ttx", "--depths", "1-2"}), "--tree"));
+  EXPECT_TRUE(fails_with_one_line(run_cli({"remesh", sphere(), "--tree", dir + "/missing.ttx"}), "missing.ttx"));
+}
+
+TEST(Cli, TableAndLocateTakeAdaptiveTrees) {
+  // Each row of an adaptive table is the adaptive tree of that maximum depth:
+  // its last row is the remesh of the same options.
+  RunResult t = run_cli({"table", sphere(), "--adaptive", "40", "--depths", "2-4", "--format", "csv"});
+  ASSERT_EQ(t.status, 0) << describe(t);
+  const auto rows = lines_of(t.out);
+  ASSERT_EQ(rows.size(), 4u) << t.out;
+  const RunResult r = run_cli({"remesh", sphere(), "--adaptive", "40", "--max-depth", "4"});
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("-> 7296 triangles / 3650 points, 216 leaves"), std::string::npos) << r.out;
+  EXPECT_NE(rows[3].find(",7296,3650,"), std::string::npos) << rows[3];
+  const RunResult l = run_cli({"locate", sphere(), "--adaptive", "40", "--max-depth", "4", "-p", "0,0,0.5"});
+  ASSERT_EQ(l.status, 0) << describe(l);
+  EXPECT_NE(l.out.find("adaptive leaves=216"), std::string::npos) << l.out;
 }
 
 }  // namespace
