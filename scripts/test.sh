@@ -7,3 +7,5 @@ cd "$(dirname "$0")/.."
 # The CLI and the tests; scripts/benchmark.sh builds the benchmark targets itself.
 cmake --build build -j"$(nproc)" --target tetratree tetratree_tests
 ctest --test-dir build --output-on-failure -j"$(nproc)" "$@"
+# The library as another CMake project uses it (examples/basic).
+bash scripts/example.sh

@@ -428,4 +428,11 @@ VerifyReport verify_model(const ModelView& m, const Tree& tree, const Mesh& in, 
   return rep;
 }
 
+VerifyReport verify(const Model& model, const Mesh& input) {
+  Model m = model;
+  if (m.exact_points.size() != m.vertex_count()) build_exact_points(m, input);
+  ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
+  return verify_model(v, m.tree, input, m.approximate);
+}
+
 }  // namespace tetratree

@@ -27,6 +27,7 @@
 #include "tetratree/numbers/exact.h"
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/tree/tree.h"
+#include "tetratree/model/model.h"
 
 namespace tetratree {
 
@@ -57,6 +58,9 @@ struct ModelView {
   const std::vector<std::uint32_t>* source;
   const std::vector<std::int32_t>* kase;  // may be null
 };
+
+// The verifier on a Model (exact points built from its definitions if absent).
+VerifyReport verify(const Model& model, const Mesh& input);
 
 VerifyReport verify_model(const ModelView& model, const Tree& tree, const Mesh& input, bool from_doubles = false);
 
