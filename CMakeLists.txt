@@ -78,13 +78,19 @@ if(TETRATREE_BUILD_TESTS)
   target_compile_definitions(tetratree_tests PRIVATE
     TETRATREE_SOURCE_DIR="${TT_DIR}"
     TETRATREE_CLI="$<TARGET_FILE:tetratree>")
-  target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study GTest::gtest GTest::gtest_main)
+  target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study nlohmann_json::nlohmann_json
+                                                GTest::gtest GTest::gtest_main)
   add_dependencies(tetratree_tests tetratree)
-  # Tests whose name contains "Slow" (depth-4 reference figures, the oracle on
-  # every mesh) carry the label "slow": `ctest -LE slow` skips them.
-  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*"
+  # The slow suite, by what the tests do (about 3 minutes of CPU in all on the
+  # 2-core CI machine); everything else is the unit suite (`ctest -L unit`):
+  #   Depth4/ReferenceFigures.*       the depth-4 reference model of every mesh
+  #                                   (up to 85k triangles), each verified
+  #   Meshes/OracleOnEveryMesh.*      the exact oracle beside the filtered path
+  #                                   on every mesh at depths 1-4
+  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*")
+  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TETRATREE_SLOW_TESTS}"
     PROPERTIES LABELS "unit" TIMEOUT 900)
-  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*"
+  gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TETRATREE_SLOW_TESTS}"
     PROPERTIES LABELS "slow" TIMEOUT 1800)
 endif()
 

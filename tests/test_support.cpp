@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include <cctype>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,6 +33,13 @@ std::vector<std::string> all_test_meshes() {
     if (e.path().extension() == ".off") out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::string test_name(const std::string& file) {
+  std::string s = fs::path(file).filename().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
 }
 
 std::string scratch_dir(const std::string& name) {

@@ -12,6 +12,8 @@ std::string repo_mesh_dir();
 std::string shared_mesh_dir();
 // Every *.off of shared_mesh_dir() (or of repo_mesh_dir() when shared is absent), sorted.
 std::vector<std::string> all_test_meshes();
+// A GoogleTest-safe name from a file name or path ("man.off" -> "man_off").
+std::string test_name(const std::string& file);
 // A fresh scratch directory for one test (removed at exit of the process is not
 // guaranteed; it lives under the build's temp dir).
 std::string scratch_dir(const std::string& name);

@@ -34,37 +34,63 @@ const std::map<std::string, std::array<Figure, 5>> kReference = {
     {"fandisk_large.off", {{{31682, 15843}, {37384, 18694}, {44250, 22127}, {57396, 28700}, {84740, 42372}}}},
 };
 
-void check_reference(int d0, int d1) {
-  const auto meshes = all_test_meshes();
-  ASSERT_FALSE(meshes.empty());
-  for (const auto& path : meshes) {
-    const std::string name = std::filesystem::path(path).filename().string();
-    auto it = kReference.find(name);
-    if (it == kReference.end()) continue;
-    const Mesh mesh = read_mesh(path);
-    ASSERT_EQ(mesh.triangles.size(), it->second[0].triangles) << name;
-    ASSERT_EQ(mesh.points.size(), it->second[0].points) << name;
-    const Topology topo = topology(mesh.points, mesh.triangles);
-    const bool closed = topo.closed() && topo.manifold();
-    for (int d = d0; d <= d1; ++d) {
-      const Model r = run(mesh, Arithmetic::filtered, d);
-      EXPECT_EQ(r.stats.final_triangles, it->second[d].triangles) << name << " depth " << d;
-      EXPECT_EQ(r.stats.final_points, it->second[d].points) << name << " depth " << d;
-      // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
-      if (closed) {
-        EXPECT_EQ(2 * (r.stats.final_points - mesh.points.size()), r.stats.final_triangles - mesh.triangles.size()) << name;
-      }
-      const VerifyReport rep = verify_result(r, mesh);
-      EXPECT_TRUE(rep.ok()) << name << " depth " << d << "\n" << rep.text();
-    }
-  }
+// The mesh file of a reference row: ../shared/meshes, else data/meshes; ""
+// when neither has it.
+std::string reference_mesh_path(const std::string& name) {
+  for (const std::string& dir : {shared_mesh_dir(), repo_mesh_dir()})
+    if (!dir.empty() && std::filesystem::exists(dir + "/" + name)) return dir + "/" + name;
+  return "";
+}
+
+// One test per (reference mesh, depth): a row that cannot be checked is a
+// visible skip, never a silent one.
+struct ReferenceCase {
+  std::string mesh;
+  int depth;
+  friend void PrintTo(const ReferenceCase& c, std::ostream* os) { *os << c.mesh << " depth " << c.depth; }
+};
+std::vector<ReferenceCase> reference_cases(int d0, int d1) {
+  std::vector<ReferenceCase> out;
+  for (const auto& [name, figures] : kReference)
+    for (int d = d0; d <= d1; ++d) out.push_back({name, d});
+  return out;
+}
+std::string reference_case_name(const ::testing::TestParamInfo<ReferenceCase>& info) {
+  return test_name(info.param.mesh) + "_d" + std::to_string(info.param.depth);
+}
+
+void check_reference(const ReferenceCase& c) {
+  const std::string path = reference_mesh_path(c.mesh);
+  if (path.empty()) GTEST_SKIP() << c.mesh << " is in neither ../shared/meshes nor data/meshes (set TETRATREE_SHARED_MESHES)";
+  const auto& fig = kReference.at(c.mesh);
+  const Mesh mesh = read_mesh(path);
+  ASSERT_EQ(mesh.triangles.size(), fig[0].triangles);
+  ASSERT_EQ(mesh.points.size(), fig[0].points);
+  const Topology topo = topology(mesh.points, mesh.triangles);
+  const Model r = run(mesh, Arithmetic::filtered, c.depth);
+  EXPECT_EQ(r.stats.final_triangles, fig[c.depth].triangles);
+  EXPECT_EQ(r.stats.final_points, fig[c.depth].points);
+  // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
+  if (topo.closed() && topo.manifold())
+    EXPECT_EQ(2 * (r.stats.final_points - mesh.points.size()), r.stats.final_triangles - mesh.triangles.size());
+  const VerifyReport rep = verify_result(r, mesh);
+  EXPECT_TRUE(rep.ok()) << rep.text();
 }
 
 }  // namespace
 
-TEST(ReferenceFigures, Depths1To3AreReproducedAndVerified) { check_reference(1, 3); }
+// Depths 1–3 in the unit suite; depth 4 (each model up to 85k triangles,
+// verified) in the slow one.
+class ReferenceFigures : public ::testing::TestWithParam<ReferenceCase> {};
+TEST_P(ReferenceFigures, AreReproducedAndVerified) { check_reference(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Depths1To3, ReferenceFigures, ::testing::ValuesIn(reference_cases(1, 3)), reference_case_name);
+INSTANTIATE_TEST_SUITE_P(Depth4, ReferenceFigures, ::testing::ValuesIn(reference_cases(4, 4)), reference_case_name);
 
-TEST(ReferenceFiguresSlow, Depth4IsReproducedAndVerified) { check_reference(4, 4); }
+// Every mesh of the test set has its reference row: a new mesh cannot go unchecked.
+TEST(ReferenceFiguresTable, CoversEveryTestMesh) {
+  for (const auto& path : all_test_meshes())
+    EXPECT_EQ(kReference.count(std::filesystem::path(path).filename().string()), 1u) << path << " has no reference row";
+}
 
 TEST(Remesh, NodeAndLeafCountsFollowTheTree) {
   const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
@@ -127,15 +153,17 @@ TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
   }
 }
 
-TEST(RemeshSlow, FilteredIsIdenticalToTheExactOracleOnEveryMeshAtDepths1To4) {
-  for (const auto& path : all_test_meshes()) {
-    const Mesh mesh = read_mesh(path);
-    for (int d = 1; d <= 4; ++d) {
-      const Model f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
-      EXPECT_EQ(compare_models(f, e), "") << path << " depth " << d;
-    }
+// The exact oracle on every test mesh, depths 1–4 (slow suite).
+class OracleOnEveryMesh : public ::testing::TestWithParam<std::string> {};
+TEST_P(OracleOnEveryMesh, FilteredIsIdenticalAtDepths1To4) {
+  const Mesh mesh = read_mesh(GetParam());
+  for (int d = 1; d <= 4; ++d) {
+    const Model f = run(mesh, Arithmetic::filtered, d), e = run(mesh, Arithmetic::exact, d);
+    EXPECT_EQ(compare_models(f, e), "") << "depth " << d;
   }
 }
+INSTANTIATE_TEST_SUITE_P(Meshes, OracleOnEveryMesh, ::testing::ValuesIn(all_test_meshes()),
+                         [](const auto& info) { return test_name(info.param); });
 
 TEST(Remesh, AdaptiveTreesAreVerified) {
   for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {

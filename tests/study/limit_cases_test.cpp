@@ -39,26 +39,15 @@ void check_family(const std::string& name, RootKind roots, int max_depth, std::s
 
 }  // namespace
 
-#define LIMIT_TEST(family)                                                                  \
-  TEST(LimitCases, family) {                                                                \
-    check_family(#family, RootKind::cube, 4, 60);                                           \
-    check_family(#family, RootKind::octahedron, 3, 30);                                     \
-  }
-
-LIMIT_TEST(vertices_on_faces)
-LIMIT_TEST(vertices_on_rays)
-LIMIT_TEST(vertices_at_apex)
-LIMIT_TEST(triangles_through_apex)
-LIMIT_TEST(edges_in_face_planes)
-LIMIT_TEST(triangles_in_face_planes)
-LIMIT_TEST(ulps_off_faces)
-LIMIT_TEST(ulps_off_rays)
-LIMIT_TEST(far_from_origin)
-LIMIT_TEST(slivers_across_faces)
-LIMIT_TEST(closed_tetra_in_face_plane)
-LIMIT_TEST(closed_octahedron_on_rays)
-
-TEST(LimitCases, EveryFamilyIsTested) { EXPECT_EQ(limit_case_names().size(), 12u); }
+// One test per family of limit_case_names(): a new family is tested as soon
+// as it exists.
+class LimitCaseFamily : public ::testing::TestWithParam<std::string> {};
+TEST_P(LimitCaseFamily, FilteredIsVerifiedAndIdenticalToTheOracle) {
+  check_family(GetParam(), RootKind::cube, 4, 60);
+  check_family(GetParam(), RootKind::octahedron, 3, 30);
+}
+INSTANTIATE_TEST_SUITE_P(Families, LimitCaseFamily, ::testing::ValuesIn(limit_case_names()),
+                         [](const auto& info) { return info.param; });
 
 TEST(LimitCases, AdaptiveTreesOnLimitCases) {
   LimitCaseOptions o;
