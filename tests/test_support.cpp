@@ -10,6 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/model/exact_model.h"
+
 namespace fs = std::filesystem;
 
 namespace tetratree::test {
@@ -83,8 +86,31 @@ RunResult run_cli(const std::vector<std::string>& args) {
 namespace tetratree::test {
 
 VerifyReport verify_result(const Model& r, const Mesh& input) {
-  ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
-  return verify_model(v, r.tree, input, false);
+  VerifyOptions o;
+  o.threads = 2;
+  return verify(r, input, o);
+}
+
+void write_model_ply(const std::string& path, const Model& r, bool binary) {
+  FaceProperties fp;
+  fp.node.assign(r.node.begin(), r.node.end());
+  fp.source = r.source;
+  fp.kase = r.kase;
+  write_ply(path, r.points, r.triangles, fp, tree_comments(r.tree), binary);
+}
+
+Model read_approximate_model(const std::string& path, const Mesh& input) {
+  PlyModel ply = read_ply_model(path);
+  Model m;
+  m.tree = tree_from_comments(path, ply.comments);
+  m.approximate = true;
+  m.input_points = input.points.size();
+  m.points = std::move(ply.points);
+  m.triangles = std::move(ply.triangles);
+  m.node.assign(ply.faces.node.begin(), ply.faces.node.end());
+  m.source = std::move(ply.faces.source);
+  m.kase = std::move(ply.faces.kase);
+  return m;
 }
 
 Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles) {

@@ -37,6 +37,12 @@ namespace tetratree::test {
 // coordinates) and returns its report.
 VerifyReport verify_result(const Model& r, const Mesh& input);
 
+// Writes r (double points, node, source, case, tree comments) as a tetratree
+// PLY, and reads such a PLY back as an approximate model of `input` (the
+// adapter until io/model_io.h's read_model is on main).
+void write_model_ply(const std::string& path, const Model& r, bool binary = true);
+Model read_approximate_model(const std::string& path, const Mesh& input);
+
 // A mesh from points and triangles (source_face = triangle index).
 Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles);
 

@@ -181,28 +181,53 @@ int run_remesh(const RemeshArgs& a) {
   return 0;
 }
 
+namespace {
+
+// A tetratree PLY as an approximate model (doubles only), its tree from the
+// header comments. (To be replaced by io/model_io.h's read_model.)
+Model model_from_ply(const std::string& path, const Mesh& input) {
+  PlyModel ply = read_ply_model(path);
+  if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
+    throw InputError(path, "the PLY has no per-face node and source properties");
+  Model m;
+  m.tree = tree_from_comments(path, ply.comments);
+  m.approximate = true;
+  m.input_points = input.points.size();
+  m.points = std::move(ply.points);
+  m.triangles = std::move(ply.triangles);
+  m.node.assign(ply.faces.node.begin(), ply.faces.node.end());
+  m.source = std::move(ply.faces.source);
+  m.kase = std::move(ply.faces.kase);
+  return m;
+}
+
+// An exact model file (.ttx version 1) as a model.
+Model model_from_exact(const std::string& path, const Mesh& input, const std::string& input_path) {
+  ExactModel e = read_exact_model(path);
+  if (e.input_points != input.points.size())
+    throw InputError(path, "made from a mesh with " + std::to_string(e.input_points) + " points, but " + input_path +
+                               " has " + std::to_string(input.points.size()));
+  Model m;
+  m.tree = e.tree();
+  m.input_points = e.input_points;
+  m.exact_points = std::move(e.points);
+  m.triangles = std::move(e.triangles);
+  m.node = std::move(e.node);
+  m.source = std::move(e.source);
+  m.kase = std::move(e.kase);
+  return m;
+}
+
+}  // namespace
+
 int run_verify(const VerifyArgs& a) {
+  if (a.threads < 1) throw UsageError("--threads must be at least 1");
   const Mesh input = read_mesh(a.input);
-  VerifyReport rep;
-  if (lower_ext(a.model) == ".ply") {
-    const PlyModel ply = read_ply_model(a.model);
-    const Tree tree = tree_from_comments(a.model, ply.comments);
-    if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
-      throw InputError(a.model, "the PLY has no per-face node and source properties");
-    std::vector<RVec3> pts;
-    pts.reserve(ply.points.size());
-    for (const Vec3& p : ply.points) pts.push_back(to_rational(p));
-    std::vector<NodeKey> node(ply.faces.node.begin(), ply.faces.node.end());
-    ModelView v{&pts, &ply.triangles, &node, &ply.faces.source, ply.faces.kase.empty() ? nullptr : &ply.faces.kase};
-    rep = verify_model(v, tree, input, true);
-  } else {
-    const ExactModel m = read_exact_model(a.model);
-    if (m.input_points != input.points.size())
-      throw InputError(a.model, "made from a mesh with " + std::to_string(m.input_points) + " points, but " + a.input +
-                                    " has " + std::to_string(input.points.size()));
-    ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
-    rep = verify_model(v, m.tree(), input, false);
-  }
+  const Model model = lower_ext(a.model) == ".ply" ? model_from_ply(a.model, input) : model_from_exact(a.model, input, a.input);
+  VerifyOptions vo;
+  vo.threads = a.threads;
+  vo.progress = progress_reporter("verify");
+  const VerifyReport rep = verify(model, input, vo);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }

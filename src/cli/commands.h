@@ -34,6 +34,7 @@ struct RemeshArgs {
 };
 struct VerifyArgs {
   std::string model, input;
+  int threads = 1;
 };
 struct TableArgs {
   std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";

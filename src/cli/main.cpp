@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
   auto* c_vf = app.add_subcommand("verify", "prove the exact-model properties of a model with exact arithmetic");
   c_vf->add_option("model", vf.model, "model: an exact output (.ttx) or a tetratree PLY")->required();
   c_vf->add_option("--input", vf.input, "the input mesh the model was made from")->required();
+  c_vf->add_option("--threads,-j", vf.threads, "worker threads (report identical for any count)")->capture_default_str();
 
   TableArgs tb;
   auto* c_tb = app.add_subcommand("table", "the paper's Figure 4 table: counts and case distribution per depth");

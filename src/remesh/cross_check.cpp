@@ -27,11 +27,6 @@ std::size_t CrossCheckReport::total_point_disagreements() const {
 
 namespace {
 
-VerifyReport verify_result(const Model& r, const Mesh& mesh, bool from_doubles) {
-  ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
-  return verify_model(v, r.tree, mesh, from_doubles);
-}
-
 std::map<std::pair<std::uint32_t, NodeKey>, std::int32_t> pair_codes(const Model& r) {
   std::map<std::pair<std::uint32_t, NodeKey>, std::int32_t> m;
   for (std::size_t i = 0; i < r.triangles.size(); ++i) m[{r.source[i], r.node[i]}] = r.kase[i];
@@ -85,8 +80,10 @@ CrossCheckReport cross_check(const Mesh& mesh, const RemeshOptions& options) {
   }
   for (const auto& [t, n] : pieces) rep.piece_count_disagreements += n.first != n.second;
 
-  rep.fast_verify = verify_result(fast, mesh, true);
-  rep.exact_verify = verify_result(exact, mesh, false);
+  VerifyOptions vo;
+  vo.threads = options.threads;
+  rep.fast_verify = verify(fast, mesh, vo);  // its rounded points, read exactly
+  rep.exact_verify = verify(exact, mesh, vo);
   return rep;
 }
 

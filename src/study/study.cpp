@@ -77,8 +77,7 @@ StudyRow study_one(const std::string& family, const std::string& detail, const M
   if (o.exact_oracle) {
     ro.arithmetic = Arithmetic::exact;
     const Model e = remesh(mesh, ro);
-    ModelView v{&e.exact_points, &e.triangles, &e.node, &e.source, &e.kase};
-    row.exact_violations = violations(verify_model(v, e.tree, mesh, false));
+    row.exact_violations = violations(verify(e, mesh));
     row.exact_run = true;
   }
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

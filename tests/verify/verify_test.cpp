@@ -2,6 +2,9 @@
 // are each rejected with the right check named.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cmath>
+
 #include "test_support.h"
 #include "tetratree/io/mesh_io.h"
 
@@ -180,4 +183,108 @@ TEST(Verify, NamesALostTieBreak) {
   }
   const VerifyReport rep = verify_result(r, m);
   EXPECT_GT(rep.failures("tie_break"), 0u) << rep.text();
+}
+
+TEST(Verify, NamesAWrongCaseCode) {
+  Fixture f;
+  // Give one whole piece another valid code: only the recomputed case differs.
+  const std::size_t i = f.split_triangle();
+  const std::int32_t was = f.r.kase[i], other = was == 3 ? 4 : 3;
+  for (std::size_t j = 0; j < f.r.triangles.size(); ++j)
+    if (f.r.source[j] == f.r.source[i] && f.r.node[j] == f.r.node[i]) f.r.kase[j] = other;
+  const VerifyReport rep = f.check();
+  EXPECT_EQ(rep.failures("cases"), 1u) << rep.text();
+  EXPECT_EQ(rep.failures("structure") + rep.failures("tiling") + rep.failures("minimal"), 0u) << rep.text();
+  // One triangle of a piece with another code: the piece mixes codes.
+  Fixture g;
+  g.r.kase[i] = other;
+  EXPECT_GT(g.check().failures("cases"), 0u);
+  // An unknown code: structure.
+  Fixture h;
+  h.r.kase[i] = 19;
+  EXPECT_GT(h.check().failures("structure"), 0u);
+}
+
+TEST(Verify, NamesAVertexMovedByOneUlp) {
+  Fixture f;
+  // Every new vertex lies exactly on a plane; one ulp of its double value off
+  // it is a violation.
+  for (std::size_t v = f.r.input_points; v < f.r.input_points + 6 && v < f.r.exact_points.size(); ++v) {
+    Fixture g;
+    const double x = to_double(g.r.exact_points[v])[0];
+    g.r.exact_points[v][0] = Rational(std::nextafter(x, INFINITY));
+    const VerifyReport rep = g.check();
+    EXPECT_FALSE(rep.ok()) << "vertex " << v;
+    EXPECT_GT(rep.failures("tiling") + rep.failures("in_cone") + rep.failures("conforming"), 0u) << rep.text();
+  }
+}
+
+TEST(Verify, ChecksRecordedSupportsAndDefinitions) {
+  Fixture f;
+  ASSERT_EQ(f.r.new_vertices.size(), f.r.exact_points.size() - f.r.input_points);
+  // A support naming another input triangle or edge.
+  NewVertex& nv = f.r.new_vertices[0];
+  const NewVertex keep = nv;
+  if (nv.support.kind == VertexSupport::face) nv.support.a = nv.support.a == 0 ? 1 : 0;
+  else nv.support.b = nv.support.a;
+  EXPECT_GT(f.check().failures("conforming"), 0u);
+  // A definition vector that does not pass through the vertex.
+  nv = keep;
+  nv.dir = {nv.dir[0] + 1, nv.dir[1], nv.dir[2] + 3};
+  EXPECT_GT(f.check().failures("conforming"), 0u) << f.check().text();
+}
+
+// --- approximate models: a PLY read back ------------------------------------
+
+class VerifyApproximate : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VerifyApproximate, AnExactModelRoundedToDoublesPasses) {
+  const Mesh mesh = read_mesh(GetParam());
+  const Model r = run(mesh, Arithmetic::filtered, 3);
+  const std::string path = scratch_dir("verify_approx") + "/m.ply";
+  write_model_ply(path, r);
+  const Model a = read_approximate_model(path, mesh);
+  VerifyOptions o;
+  o.threads = 2;
+  const VerifyReport rep = verify(a, mesh, o);
+  EXPECT_TRUE(rep.ok()) << rep.text();
+  EXPECT_TRUE(rep.approximate);
+  EXPECT_GT(rep.tolerance, 0);
+  EXPECT_LE(rep.max_deviation, rep.tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, VerifyApproximate, ::testing::ValuesIn(all_test_meshes()),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string s = i.param.substr(i.param.find_last_of('/') + 1);
+                           s = s.substr(0, s.find('.'));
+                           for (char& ch : s)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+TEST(VerifyApproximateMutations, NamesAVisiblyMovedVertexAndAWrongCase) {
+  Fixture f;
+  const std::string path = scratch_dir("verify_approx_mut") + "/m.ply";
+  write_model_ply(path, f.r, false);
+  const Model a = read_approximate_model(path, f.mesh);
+  ASSERT_TRUE(verify(a, f.mesh).ok()) << verify(a, f.mesh).text();
+  // A new vertex moved by a visible amount (1e-6 of the model's size).
+  Model moved = a;
+  moved.points[a.input_points + 3][0] += 1e-6;
+  const VerifyReport rep = verify(moved, f.mesh);
+  EXPECT_FALSE(rep.ok()) << rep.text();
+  EXPECT_GT(rep.failures("tiling") + rep.failures("in_cone") + rep.failures("conforming"), 0u) << rep.text();
+  EXPECT_GT(rep.max_deviation, 1e-7);
+  // The case codes are proved exactly on an approximate model too.
+  Model wrong = a;
+  for (auto& k : wrong.kase)
+    if (k == 3) k = 4;
+  EXPECT_GT(verify(wrong, f.mesh).failures("cases"), 0u);
+  // And the combinatorics: a removed triangle is a gap.
+  Model gap = a;
+  gap.triangles.pop_back();
+  gap.node.pop_back();
+  gap.source.pop_back();
+  gap.kase.pop_back();
+  EXPECT_GT(verify(gap, f.mesh).failures("tiling"), 0u);
 }
