@@ -210,11 +210,14 @@ int run_remesh(const RemeshArgs& a) {
 }
 
 int run_verify(const VerifyArgs& a) {
+  if (a.threads < 1) throw UsageError("--threads must be at least 1");
   const Mesh input = read_mesh(a.input);
-  const Model m = read_model(a.model);
-  check_model_input(m, a.model, input, a.input);
-  ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
-  const VerifyReport rep = verify_model(v, m.tree, input, m.approximate);
+  const Model model = read_model(a.model);
+  check_model_input(model, a.model, input, a.input);
+  VerifyOptions vo;
+  vo.threads = a.threads;
+  vo.progress = progress_reporter("verify");
+  const VerifyReport rep = verify(model, input, vo);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }
