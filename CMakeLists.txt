@@ -11,6 +11,9 @@ option(TETRATREE_BUILD_CLI "Build the tetratree command-line tool" ON)
 option(TETRATREE_BUILD_TESTS "Build the GoogleTest suite" ${TETRATREE_TOP_LEVEL})
 option(TETRATREE_BUILD_BENCHMARKS "Build the Google Benchmark kernels and baselines" ${TETRATREE_TOP_LEVEL})
 option(TETRATREE_INSTALL "Install the library and its CMake package" ${TETRATREE_TOP_LEVEL})
+# scripts/sanitize.sh and scripts/fuzz.sh: one clang build (build-clang/) for both.
+option(TETRATREE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TETRATREE_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; implies TETRATREE_SANITIZE)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,6 +22,17 @@ if(TETRATREE_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+
+if(TETRATREE_FUZZ)
+  set(TETRATREE_SANITIZE ON)
+  # Coverage instrumentation for libFuzzer in every target; the harnesses link the fuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(TETRATREE_SANITIZE)
+  # Any report is fatal (no recovery), so that a test or a fuzz run fails on it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
@@ -86,6 +100,17 @@ if(TETRATREE_BUILD_TESTS)
     PROPERTIES LABELS "unit" TIMEOUT 900)
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*"
     PROPERTIES LABELS "slow" TIMEOUT 1800)
+endif()
+
+if(TETRATREE_FUZZ)
+  file(GLOB TETRATREE_FUZZ_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/fuzz/*_fuzz.cpp)
+  foreach(src ${TETRATREE_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${TETRATREE_WARNINGS})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name} PRIVATE tetratree_core)
+  endforeach()
 endif()
 
 if(TETRATREE_BUILD_BENCHMARKS)

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -44,6 +45,14 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
+// write_mesh by the extension of the output's name, not of its temporary's.
+void write_mesh_as(const std::string& path, const std::string& ext, const std::vector<Vec3>& points,
+                   const std::vector<Tri>& triangles) {
+  if (ext == ".ply") return write_ply(path, points, triangles, {}, {}, true);
+  if (ext == ".off") return write_off(path, points, triangles);
+  return write_obj(path, points, triangles);
+}
+
 std::size_t count_degenerate(const Mesh& m) {
   std::size_t n = 0;
   for (const Tri& t : m.triangles) n += zero_area(m.points[t[0]], m.points[t[1]], m.points[t[2]]);
@@ -66,14 +75,21 @@ int run_info(const InfoArgs& a) {
   const auto box = bounding_box(mesh);
   TreeOptions bb, cen;
   cen.apex_mode = ApexMode::centroid;
+  auto apex = [&](const TreeOptions& o) {  // coordinates near the double limit may have no finite centroid
+    try {
+      return "(" + fmt(compute_apex(mesh, o)) + ")";
+    } catch (const UsageError&) {
+      return std::string("not finite (coordinates too close to the double limit)");
+    }
+  };
   std::cout << "file: " << a.input << "\n"
             << "vertices: " << t.vertices << " (" << t.used_vertices << " used, " << t.duplicate_vertices << " duplicate)\n"
             << "faces in file: " << mesh.file_faces << "\n"
             << "triangles: " << t.triangles << " (" << count_degenerate(mesh) << " of zero area)\n"
             << "edges: " << t.edges << "\n"
             << "bounding box: (" << fmt(box[0]) << ") - (" << fmt(box[1]) << ")\n"
-            << "apex (bbox centre): (" << fmt(compute_apex(mesh, bb)) << ")\n"
-            << "apex (centroid): (" << fmt(compute_apex(mesh, cen)) << ")\n";
+            << "apex (bbox centre): " << apex(bb) << "\n"
+            << "apex (centroid): " << apex(cen) << "\n";
   if (given_apex) std::cout << "apex (given): (" << fmt(given) << ")\n";
   std::cout << "closed: " << (t.closed() ? "yes" : "no") << " (" << t.boundary_edges << " boundary edges, "
             << t.boundary_loops << " boundary loops)\n"
@@ -131,22 +147,39 @@ int run_locate(const LocateArgs& a) {
 }
 
 int run_remesh(const RemeshArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
   check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
   check_output_path(a.exact_out, {}, "exact model");
   check_output_path(a.stats, {}, "stats");
-  if (a.threads < 1) throw UsageError("--threads must be >= 1");
+  if (a.threads < 1 || a.threads > kMaxThreads)
+    throw UsageError("--threads must be in 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(a.threads));
+  const Arithmetic arithmetic = arithmetic_from_name(a.arith);
+  if (a.epsilon_given && arithmetic != Arithmetic::fast)
+    throw UsageError("--epsilon does nothing without --arith fast (the exact paths need no tolerance)");
+  const TreeOptions tree = tree_options(a.tree);
+  OutputSet outputs;  // every output registered, and checked against the input, before any work
+  outputs.add_input(a.input);
+  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
+
   const Mesh mesh = read_mesh(a.input);
+  check_apex(mesh, tree, a.input);
   RemeshOptions o;
-  o.tree = tree_options(a.tree);
-  o.arithmetic = arithmetic_from_name(a.arith);
+  o.tree = tree;
+  o.arithmetic = arithmetic;
   o.epsilon = a.epsilon;
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
+  const bool binary_ply = !a.output.empty() && lower_ext(a.output) == ".ply" && !a.ascii;
+  check_limits(estimate_run(mesh, tree, o.exact_coordinates,
+                            (a.output.empty() ? 0.0 : binary_ply ? 37.0 : 110.0) + (a.exact_out.empty() ? 0 : 140.0)),
+               a.force, a.input);
   o.progress = progress_reporter("remesh");
   const Model r = remesh(mesh, o);
+  if (o.progress) o.progress(1.0);
 
   if (!a.output.empty()) {
+    const std::string& path = outputs.path(a.output);
     if (lower_ext(a.output) == ".ply") {
       FaceProperties fp;
       fp.node.assign(r.node.begin(), r.node.end());
@@ -154,12 +187,15 @@ int run_remesh(const RemeshArgs& a) {
       fp.kase = r.kase;
       std::vector<std::string> comments = tree_comments(r.tree);
       comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+      if (tree.adaptive)  // what was asked; the tree line above says what was reached
+        comments.push_back("tetratree-asked max_depth=" + std::to_string(tree.max_depth) +
+                           " max_triangles=" + std::to_string(tree.max_triangles));
+      write_ply(path, r.points, r.triangles, fp, comments, !a.ascii);
     } else {
-      write_mesh(a.output, r.points, r.triangles);
+      write_mesh_as(path, lower_ext(a.output), r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_exact_model(outputs.path(a.exact_out), r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -169,20 +205,29 @@ int run_remesh(const RemeshArgs& a) {
   if (!a.stats.empty()) {
     auto j = stats_to_json(r);
     j["input"] = a.input;
+    if (tree.adaptive) j["max_depth"] = tree.max_depth;  // asked; "depth" is the deepest leaf reached
     if (a.cross_check) j["cross_check"] = cc_json;
-    write_json(a.stats, j);
+    write_json(outputs.path(a.stats), j);
   }
+  outputs.commit();
   const RemeshStats& s = r.stats;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "remesh: " << s.input_triangles << " triangles / " << s.input_points << " points -> " << s.final_triangles
-            << " triangles / " << s.final_points << " points, " << s.leaves << " leaves (depth " << s.depth << "), "
-            << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << s.seconds_total << " s";
+            << " triangles / " << s.final_points << " points, " << s.leaves << " leaves (depth " << s.depth;
+  if (tree.adaptive) std::cout << " of max " << tree.max_depth;
+  std::cout << "), " << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << seconds
+            << " s (remesh " << s.seconds_total << " s)";
   if (s.degenerate_input_triangles) std::cout << ", " << s.degenerate_input_triangles << " zero-area input triangles dropped";
+  if (s.arithmetic == Arithmetic::fast)
+    std::cout << "; fast arithmetic: the output is not verified and may be cracked";
   std::cout << "\n";
   return 0;
 }
 
 int run_verify(const VerifyArgs& a) {
   const Mesh input = read_mesh(a.input);
+  const auto progress = progress_reporter("verify");  // the verifier has no steps to report: 0 and 100%
+  if (progress) progress(0.0);
   VerifyReport rep;
   if (lower_ext(a.model) == ".ply") {
     const PlyModel ply = read_ply_model(a.model);
@@ -203,6 +248,7 @@ int run_verify(const VerifyArgs& a) {
     ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
     rep = verify_model(v, m.tree(), input, false);
   }
+  if (progress) progress(1.0);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }
@@ -238,25 +284,47 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  const Arithmetic arithmetic = arithmetic_from_name(a.arith);
+  OutputSet outputs;
+  outputs.add_input(a.input);
+  outputs.add_output(a.output);
   const Mesh mesh = read_mesh(a.input);
-  std::vector<TableRow> rows;
+  std::vector<TreeOptions> trees;
   for (int d : depths) {
-    RemeshOptions o;
     TreeArgs t = a.tree;
     t.depth = d;
-    o.tree = tree_options(t);
-    o.arithmetic = arithmetic_from_name(a.arith);
-    o.coordinates = false;
-    const Model r = remesh(mesh, o);
-    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    trees.push_back(tree_options(t));
+    check_apex(mesh, trees.back(), a.input);
+    check_limits(estimate_run(mesh, trees.back(), false, 0.0), a.force, a.input);
   }
+  // Progress by depth, each weighted by its estimated output.
+  const auto progress = progress_reporter("table");
+  double total = 0, done = 0;
+  for (const TreeOptions& t : trees) total += estimate_run(mesh, t, false, 0.0).triangles;
+  std::vector<TableRow> rows;
+  for (const TreeOptions& t : trees) {
+    RemeshOptions o;
+    o.tree = t;
+    o.arithmetic = arithmetic;
+    o.coordinates = false;
+    const double weight = estimate_run(mesh, t, false, 0.0).triangles / total;
+    if (progress) o.progress = [&](double f) { progress(std::min(0.999, done + weight * f)); };
+    const Model r = remesh(mesh, o);
+    done += weight;
+    rows.push_back({t.depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  }
+  if (progress) progress(1.0);
   const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;
   if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
   else if (a.format == "csv") text = table_csv(name, rows);
   else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
-  if (a.output.empty()) std::cout << text;
-  else write_text_file(a.output, text);
+  if (a.output.empty()) {
+    std::cout << text;
+  } else {
+    write_text_file(outputs.path(a.output), text);
+    outputs.commit();
+  }
   return 0;
 }
 
@@ -267,6 +335,10 @@ int run_study(const StudyArgs& a) {
   if (a.size < 1 || a.size > 100000) throw UsageError("--size must be in 1..100000");
   check_output_path(a.output, {}, "table");
   check_output_path(a.csv, {}, "csv");
+  OutputSet outputs;
+  for (const auto& m : a.meshes) outputs.add_input(m);
+  outputs.add_output(a.output);
+  outputs.add_output(a.csv);
   StudyOptions o;
   o.seed = a.seed;
   o.depth = a.depth;
@@ -284,8 +356,9 @@ int run_study(const StudyArgs& a) {
   const auto rows = tetratree::run_study(o);
   const std::string text = a.format == "csv" ? study_csv(rows) : study_markdown(rows);
   if (a.output.empty()) std::cout << text;
-  else write_text_file(a.output, text);
-  if (!a.csv.empty()) write_text_file(a.csv, study_csv(rows));
+  else write_text_file(outputs.path(a.output), text);
+  if (!a.csv.empty()) write_text_file(outputs.path(a.csv), study_csv(rows));
+  outputs.commit();
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";

@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -35,7 +37,7 @@ void add_tree_options(CLI::App* app, TreeArgs& a) {
   app->add_option("--roots", a.roots, "root cones: cube (24) or octahedron (8)")->capture_default_str();
   app->add_option("--apex", a.apex, "apex: bbox (centre of the bounding box), centroid, or x,y,z")->capture_default_str();
   app->add_option("--adaptive", a.adaptive_max,
-                  "adaptive tree: subdivide a node while it holds more than N triangles (0 = uniform)");
+                  "adaptive tree: subdivide a node while it holds more than N >= 1 triangles");
   app->add_option("--max-depth", a.max_depth, "adaptive tree: maximum depth")->capture_default_str();
 }
 
@@ -50,8 +52,14 @@ TreeOptions tree_options(const TreeArgs& a) {
     o.apex_mode = ApexMode::point;
     o.apex_point = parse_point(a.apex);
   }
+  if (a.adaptive_given && a.adaptive_max < 1)
+    throw UsageError("--adaptive must be >= 1 (the most triangles a leaf may hold), got " +
+                     std::to_string(a.adaptive_max));
+  if (a.adaptive_given && a.depth_given)
+    throw UsageError("--depth does nothing with --adaptive (an adaptive tree's limit is --max-depth)");
+  if (!a.adaptive_given && a.max_depth_given) throw UsageError("--max-depth does nothing without --adaptive");
   o.depth = a.depth;
-  if (a.adaptive_max > 0) {
+  if (a.adaptive_given) {
     o.adaptive = true;
     o.max_triangles = static_cast<std::size_t>(a.adaptive_max);
     o.max_depth = a.max_depth;
@@ -60,16 +68,66 @@ TreeOptions tree_options(const TreeArgs& a) {
   return o;
 }
 
-// Shows progress on a terminal once a run has lasted two seconds.
+void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input) {
+  try {
+    (void)compute_apex(mesh, o);
+  } catch (const UsageError& e) {
+    throw InputError(input, std::string(e.what()) + " (coordinates too close to the double limit)");
+  }
+}
+
 std::function<void(double)> progress_reporter(const std::string& what) {
   if (!::isatty(2)) return {};
   const auto start = std::chrono::steady_clock::now();
-  return [start, what](double f) {
+  enum State { quiet, showing, done };
+  auto state = std::make_shared<State>(quiet);
+  return [start, what, state](double f) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (s < 2.0) return;
-    std::cerr << "\r" << what << ": " << static_cast<int>(100 * f) << "% (" << std::fixed << std::setprecision(1) << s
-              << " s)" << (f >= 1.0 ? "\n" : "") << std::flush;
+    if (*state == done || (s < 2.0 && !(*state == showing && f >= 1.0))) return;
+    *state = f >= 1.0 ? done : showing;
+    std::cerr << "\r" << what << ": " << static_cast<int>(100 * std::min(f, 1.0)) << "% (" << std::fixed
+              << std::setprecision(1) << s << " s)" << (f >= 1.0 ? "\n" : "") << std::flush;
   };
+}
+
+RunEstimate estimate_run(const Mesh& mesh, const TreeOptions& tree, bool exact_coordinates,
+                         double output_bytes_per_triangle) {
+  const double roots = tree.roots == RootKind::cube ? 24 : 8, t = static_cast<double>(mesh.triangles.size());
+  RunEstimate e;
+  if (tree.adaptive)  // each split node holds > max_triangles pieces: at most T / N of them per level
+    e.leaves = std::min(roots * std::pow(4.0, tree.max_depth - 1),
+                        roots + 3.0 * tree.max_depth * std::ceil(t / static_cast<double>(tree.max_triangles)));
+  else
+    e.leaves = roots * std::pow(4.0, tree.depth - 1);
+  e.triangles = t + 8.0 * std::sqrt(e.leaves * t) + 1.2 * e.leaves;
+  e.memory_bytes = (exact_coordinates ? 1000.0 : 500.0) * e.triangles + 64.0 * e.leaves;
+  e.output_bytes = output_bytes_per_triangle * e.triangles;
+  return e;
+}
+
+void check_limits(const RunEstimate& e, bool force, const std::string& input) {
+  if (force) return;
+  auto gib = [](double b) {
+    std::ostringstream s;
+    s << std::setprecision(3) << b / double(1ull << 30) << " GiB";
+    return s.str();
+  };
+  std::ostringstream what;
+  what << std::setprecision(3) << "the run would make about " << e.triangles << " triangles in " << e.leaves
+       << " leaves";
+  if (e.memory_bytes > kMaxMemoryBytes)
+    throw UsageError(input + ": " + what.str() + " and need about " + gib(e.memory_bytes) + " of memory (limit " +
+                     gib(kMaxMemoryBytes) + "; --force runs it anyway)");
+  if (e.output_bytes > kMaxOutputBytes)
+    throw UsageError(input + ": " + what.str() + " and write about " + gib(e.output_bytes) + " (limit " +
+                     gib(kMaxOutputBytes) + "; --force runs it anyway)");
+}
+
+// Records which tree options the command line gave.
+void note_given(const CLI::App* app, TreeArgs& a) {
+  a.depth_given = app->count("--depth") > 0;
+  a.adaptive_given = app->count("--adaptive") > 0;
+  a.max_depth_given = app->count("--max-depth") > 0;
 }
 
 }  // namespace tetratree::cli
@@ -101,7 +159,9 @@ int main(int argc, char** argv) {
   c_rm->add_option("--exact-out", rm.exact_out, "write the exact model (rational coordinates, .ttx)");
   c_rm->add_option("--arith", rm.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
   c_rm->add_option("--epsilon", rm.epsilon, "fast path: relative zero tolerance")->capture_default_str();
-  c_rm->add_option("--threads,-j", rm.threads, "worker threads (output identical for any count)")->capture_default_str();
+  c_rm->add_option("--threads,-j", rm.threads, "worker threads, 1.." + std::to_string(kMaxThreads) +
+                                                   " (output identical for any count)")->capture_default_str();
+  c_rm->add_flag("--force", rm.force, "run even beyond the memory and output-size limits (README \"Limits\")");
   c_rm->add_flag("--ascii", rm.ascii, "write the PLY in ASCII");
   c_rm->add_flag("--cross-check", rm.cross_check,
                  "also run the fast path and report every disagreement with the exact model (exit 0 even if some)");
@@ -121,6 +181,7 @@ int main(int argc, char** argv) {
   c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
+  c_tb->add_flag("--force", tb.force, "run even beyond the memory limit (README \"Limits\")");
 
   StudyArgs st;
   auto* c_st = app.add_subcommand("study", "robustness study: where the fast path goes wrong and exact arithmetic does not");
@@ -147,6 +208,16 @@ int main(int argc, char** argv) {
     std::cerr << "tetratree: " << e.what() << " (see --help)\n";
     return 2;
   }
+  note_given(c_loc, loc.tree);
+  note_given(c_rm, rm.tree);
+  rm.epsilon_given = c_rm->count("--epsilon") > 0;
+  // The input a run works on, for the one message that has no file of its own.
+  const std::string input = c_info->parsed()  ? info.input
+                            : c_loc->parsed() ? loc.input
+                            : c_rm->parsed()  ? rm.input
+                            : c_vf->parsed()  ? vf.model
+                            : c_tb->parsed()  ? tb.input
+                                              : std::string("study");
   try {
     if (c_info->parsed()) return run_info(info);
     if (c_loc->parsed()) return run_locate(loc);
@@ -161,7 +232,7 @@ int main(int argc, char** argv) {
     std::cerr << "tetratree: " << e.what() << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << "tetratree: out of memory\n";
+    std::cerr << "tetratree: " << input << ": out of memory (see README \"Limits\")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "tetratree: internal error: " << e.what() << "\n";

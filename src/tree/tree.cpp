@@ -23,7 +23,13 @@ Vec3 compute_apex(const Mesh& mesh, const TreeOptions& o) {
   switch (o.apex_mode) {
     case ApexMode::bbox_centre: {
       const auto box = bounding_box(mesh);
-      for (int i = 0; i < 3; ++i) apex[i] = 0.5 * (box[0][i] + box[1][i]);
+      // DESIGN's 0.5 * (lo + hi); where lo + hi overflows (coordinates near the
+      // double limit) 0.5 * lo + 0.5 * hi, exact there (halving a large double
+      // is exact), so the same bits wherever the first formula is finite.
+      for (int i = 0; i < 3; ++i) {
+        const double lo = box[0][i], hi = box[1][i];
+        apex[i] = std::isfinite(lo + hi) ? 0.5 * (lo + hi) : 0.5 * lo + 0.5 * hi;
+      }
       break;
     }
     case ApexMode::centroid: {

@@ -1,17 +1,23 @@
-// Mesh input and output.
+// Mesh input and output, all formats (one header per format: off.h, obj.h,
+// ply.h, stl.h; safe output files: output.h).
 //
 // Reading: OFF, OBJ, PLY and STL with strict parsers of our own (CGAL's
-// polygon-soup readers are too lenient to report every bad input; mesh_io.cpp
-// says where), then validated (see read_mesh). Writing: PLY (binary
-// little-endian by default, ASCII on request) with per-face integer
-// properties, OFF and OBJ for plain geometry. Every writer is atomic: it
-// writes a temporary file beside the target and renames it at the end, so a
-// failed run never leaves a partial file.
+// polygon-soup readers are too lenient to report every bad input; parse.cpp
+// says where), then validated (see read_mesh). Each reader reads the file's
+// header first and checks what it announces against the file's size before
+// reading the rest at once. Writing: PLY (binary little-endian by default,
+// ASCII on request) with per-face integer properties, OFF and OBJ for plain
+// geometry. Every writer is atomic (output.h): a failed run never leaves a
+// partial file.
 #pragma once
-#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "tetratree/io/obj.h"
+#include "tetratree/io/off.h"
+#include "tetratree/io/output.h"
+#include "tetratree/io/ply.h"
+#include "tetratree/io/stl.h"
 #include "tetratree/mesh/mesh.h"
 
 namespace tetratree {
@@ -27,66 +33,13 @@ MeshFormat format_from_path(const std::string& path);
 // equal coordinates become one vertex, numbered in order of first appearance.
 // Throws InputError naming the file and the problem for:
 // missing/unreadable file, a directory, an empty file, a truncated or
-// unparsable file, an unknown format, NaN or infinite coordinates, face
-// indices out of range, faces with fewer than three vertices, no faces.
+// unparsable file (a header announcing more than the file can hold fails
+// before the rest is read), an unknown format, NaN or infinite coordinates,
+// face indices out of range, faces with fewer than three vertices, no faces.
 Mesh read_mesh(const std::string& path);
-
-// Per-face integer properties of an output PLY (each empty or one per triangle).
-struct FaceProperties {
-  std::vector<std::uint32_t> node;    // leaf key (tree.h), written as uint
-  std::vector<std::uint32_t> source;  // input triangle index, written as uint
-  std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
-};
-
-// A PLY as tetratree writes it, read back: geometry, face properties, and the
-// header comments (without the leading "comment ").
-struct PlyModel {
-  std::vector<Vec3> points;
-  std::vector<Tri> triangles;
-  FaceProperties faces;
-  std::vector<std::string> comments;
-};
-
-// Writes a PLY: vertex x y z as double, face vertex_indices (uchar count, uint
-// indices) followed by the non-empty properties among node, source, case.
-// `comments` become header comment lines (they must not contain newlines).
-// Throws OutputError on failure; the target is untouched then.
-void write_ply(const std::string& path, const std::vector<Vec3>& points,
-               const std::vector<Tri>& triangles, const FaceProperties& faces,
-               const std::vector<std::string>& comments, bool binary = true);
-
-// Reads a PLY written by write_ply (binary or ASCII; vertex x y z as float or
-// double; optional uint/int face properties node, source, case).
-// Throws InputError on anything else.
-PlyModel read_ply_model(const std::string& path);
-
-// Plain geometry writers (atomic, throw OutputError).
-void write_off(const std::string& path, const std::vector<Vec3>& points,
-               const std::vector<Tri>& triangles);
-void write_obj(const std::string& path, const std::vector<Vec3>& points,
-               const std::vector<Tri>& triangles);
 
 // Writes by extension: .ply (binary, no properties), .off or .obj.
 void write_mesh(const std::string& path, const std::vector<Vec3>& points,
                 const std::vector<Tri>& triangles);
-
-// Atomic output file: content goes to a temporary file beside `path`; commit()
-// renames it onto `path`. Destroyed uncommitted, it removes the temporary.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  const std::string& temp_path() const { return temp_; }
-  void commit();  // throws OutputError
-
- private:
-  std::string path_, temp_;
-  bool committed_ = false;
-};
-
-// Writes text to a file atomically (AtomicFile); throws OutputError.
-void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace tetratree

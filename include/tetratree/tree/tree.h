@@ -35,8 +35,10 @@ struct TreeOptions {
 // 1..kMaxDepth and max_triangles >= 1; a finite given apex. Throws UsageError.
 void validate(const TreeOptions& options);
 
-// O per DESIGN §1: bbox centre 0.5*(lo+hi) per axis, or the vertex mean summed
-// in file order, or the given point. Throws UsageError on a non-finite point.
+// O per DESIGN §1: bbox centre 0.5*(lo+hi) per axis (0.5*lo + 0.5*hi where
+// lo + hi overflows: the same bits wherever the first is finite), or the vertex
+// mean summed in file order, or the given point. Throws UsageError if the
+// result is not finite (a centroid of coordinates near the double limit).
 Vec3 compute_apex(const Mesh& mesh, const TreeOptions& options);
 
 const char* root_kind_name(RootKind kind);

@@ -1,0 +1,50 @@
+// PLY: a header of elements and their properties, then the data in ASCII or
+// binary (either byte order). One generic reader serves read_ply (any PLY
+// with vertex x y z and a face list) and read_ply_model (tetratree's own
+// family, with per-face node, source and case). The header is read and its
+// counts checked against the file's size before the rest is read.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tetratree/mesh/mesh.h"
+
+namespace tetratree {
+
+// Reads any PLY mesh (see mesh_io.h's read_mesh for the checks).
+// Throws InputError naming the file and the problem.
+Mesh read_ply(const std::string& path);
+
+// Per-face integer properties of an output PLY (each empty or one per triangle).
+struct FaceProperties {
+  std::vector<std::uint32_t> node;    // leaf key (tree.h), written as uint
+  std::vector<std::uint32_t> source;  // input triangle index, written as uint
+  std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
+};
+
+// A PLY as tetratree writes it, read back: geometry, face properties, and the
+// header comments (without the leading "comment ").
+struct PlyModel {
+  std::vector<Vec3> points;
+  std::vector<Tri> triangles;
+  FaceProperties faces;
+  std::vector<std::string> comments;
+};
+
+// The bytes of a PLY: vertex x y z as double, face vertex_indices (uchar
+// count, uint indices) followed by the non-empty properties among node,
+// source, case. `comments` become header comment lines (no newlines).
+std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& triangles,
+                      const FaceProperties& faces, const std::vector<std::string>& comments, bool binary = true);
+// Writes them atomically (output.h); throws OutputError, the target untouched then.
+void write_ply(const std::string& path, const std::vector<Vec3>& points,
+               const std::vector<Tri>& triangles, const FaceProperties& faces,
+               const std::vector<std::string>& comments, bool binary = true);
+
+// Reads a PLY written by write_ply (binary or ASCII; vertex x y z as float or
+// double; optional uint/int face properties node, source, case).
+// Throws InputError on anything else.
+PlyModel read_ply_model(const std::string& path);
+
+}  // namespace tetratree
