@@ -171,9 +171,10 @@ int run_remesh(const RemeshArgs& a) {
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
   const bool binary_ply = !a.output.empty() && lower_ext(a.output) == ".ply" && !a.ascii;
-  check_limits(estimate_run(mesh, tree, o.exact_coordinates,
-                            (a.output.empty() ? 0.0 : binary_ply ? 37.0 : 110.0) + (a.exact_out.empty() ? 0 : 140.0)),
-               a.force, a.input);
+  const RemeshEstimate estimate = estimate_remesh(mesh, tree, o.exact_coordinates);
+  const double bytes_per_triangle =
+      (a.output.empty() ? 0.0 : binary_ply ? 37.0 : 110.0) + (a.exact_out.empty() ? 0.0 : 140.0);
+  check_limits(estimate, bytes_per_triangle * estimate.triangles, a.force, a.input);
   o.progress = progress_reporter("remesh");
   const Model r = remesh(mesh, o);
   if (o.progress) o.progress(1.0);
@@ -295,19 +296,19 @@ int run_table(const TableArgs& a) {
     t.depth = d;
     trees.push_back(tree_options(t));
     check_apex(mesh, trees.back(), a.input);
-    check_limits(estimate_run(mesh, trees.back(), false, 0.0), a.force, a.input);
+    check_limits(estimate_remesh(mesh, trees.back(), false), 0.0, a.force, a.input);
   }
   // Progress by depth, each weighted by its estimated output.
   const auto progress = progress_reporter("table");
   double total = 0, done = 0;
-  for (const TreeOptions& t : trees) total += estimate_run(mesh, t, false, 0.0).triangles;
+  for (const TreeOptions& t : trees) total += estimate_remesh(mesh, t, false).triangles;
   std::vector<TableRow> rows;
   for (const TreeOptions& t : trees) {
     RemeshOptions o;
     o.tree = t;
     o.arithmetic = arithmetic;
     o.coordinates = false;
-    const double weight = estimate_run(mesh, t, false, 0.0).triangles / total;
+    const double weight = estimate_remesh(mesh, t, false).triangles / total;
     if (progress) o.progress = [&](double f) { progress(std::min(0.999, done + weight * f)); };
     const Model r = remesh(mesh, o);
     done += weight;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/remesh/estimate.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
@@ -66,20 +67,13 @@ void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input
 // the final 100% line when it is called with 1 after having shown anything.
 std::function<void(double)> progress_reporter(const std::string& what);
 
-// Guards: what a run will produce and need, estimated before it starts from
-// the number of leaves L and of input triangles T (README "Limits"):
-// output triangles ~ T + 8 sqrt(L T) + 1.2 L; memory ~ 500 bytes per output
-// triangle (1000 with exact coordinates) + 64 per leaf; output files ~ 37
-// bytes per triangle (binary PLY), 110 (ASCII PLY, OFF, OBJ), 140 (.ttx).
-struct RunEstimate {
-  double leaves = 0, triangles = 0, memory_bytes = 0, output_bytes = 0;
-};
-RunEstimate estimate_run(const Mesh& mesh, const TreeOptions& tree, bool exact_coordinates,
-                         double output_bytes_per_triangle);
+// Guards (README "Limits"), from estimate_remesh (remesh/estimate.h) and the
+// output's bytes per triangle: about 37 for a binary PLY, 110 for an ASCII
+// PLY, OFF or OBJ, 140 for a .ttx.
 // Beyond 8 GiB of memory or 4 GiB of output: UsageError naming the input and
 // the estimate, unless `force`.
 constexpr double kMaxMemoryBytes = 8.0 * (1ull << 30), kMaxOutputBytes = 4.0 * (1ull << 30);
-void check_limits(const RunEstimate& e, bool force, const std::string& input);
+void check_limits(const RemeshEstimate& e, double output_bytes, bool force, const std::string& input);
 
 int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);

@@ -90,22 +90,7 @@ std::function<void(double)> progress_reporter(const std::string& what) {
   };
 }
 
-RunEstimate estimate_run(const Mesh& mesh, const TreeOptions& tree, bool exact_coordinates,
-                         double output_bytes_per_triangle) {
-  const double roots = tree.roots == RootKind::cube ? 24 : 8, t = static_cast<double>(mesh.triangles.size());
-  RunEstimate e;
-  if (tree.adaptive)  // each split node holds > max_triangles pieces: at most T / N of them per level
-    e.leaves = std::min(roots * std::pow(4.0, tree.max_depth - 1),
-                        roots + 3.0 * tree.max_depth * std::ceil(t / static_cast<double>(tree.max_triangles)));
-  else
-    e.leaves = roots * std::pow(4.0, tree.depth - 1);
-  e.triangles = t + 8.0 * std::sqrt(e.leaves * t) + 1.2 * e.leaves;
-  e.memory_bytes = (exact_coordinates ? 1000.0 : 500.0) * e.triangles + 64.0 * e.leaves;
-  e.output_bytes = output_bytes_per_triangle * e.triangles;
-  return e;
-}
-
-void check_limits(const RunEstimate& e, bool force, const std::string& input) {
+void check_limits(const RemeshEstimate& e, double output_bytes, bool force, const std::string& input) {
   if (force) return;
   auto gib = [](double b) {
     std::ostringstream s;
@@ -118,8 +103,8 @@ void check_limits(const RunEstimate& e, bool force, const std::string& input) {
   if (e.memory_bytes > kMaxMemoryBytes)
     throw UsageError(input + ": " + what.str() + " and need about " + gib(e.memory_bytes) + " of memory (limit " +
                      gib(kMaxMemoryBytes) + "; --force runs it anyway)");
-  if (e.output_bytes > kMaxOutputBytes)
-    throw UsageError(input + ": " + what.str() + " and write about " + gib(e.output_bytes) + " (limit " +
+  if (output_bytes > kMaxOutputBytes)
+    throw UsageError(input + ": " + what.str() + " and write about " + gib(output_bytes) + " (limit " +
                      gib(kMaxOutputBytes) + "; --force runs it anyway)");
 }
 

@@ -45,11 +45,16 @@ bool write_all(int fd, const char* data, std::size_t n) {
   return true;
 }
 
-// Creates an empty file with a fresh short name in `dir` and returns its path.
+// Creates an empty file with a fresh short name in `dir` and returns its path:
+// ".tt-PID-N" and the target's extension (up to 16 characters), so that a
+// writer that goes by the extension (write_mesh, write_model) writes the
+// target's format into it; at most 4 + 10 + 1 + 20 + 16 characters.
 std::string create_temporary(const fs::path& dir, const std::string& target) {
   static std::atomic<unsigned long> counter{0};
+  std::string ext = fs::path(target).extension().string();
+  if (ext.size() > 16) ext.clear();
   for (int attempt = 0;; ++attempt) {
-    const std::string name = ".tt-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ".tmp";
+    const std::string name = ".tt-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ext;
     const std::string temp = (dir / name).string();
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {

@@ -4,7 +4,10 @@
 // temporary left), bad options, and --help.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tetratree/numbers/exact.h"
@@ -407,6 +411,184 @@ TEST(Cli, NoSubcommandIsAnError) {
   const RunResult r = run_cli({});
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err, "");
+}
+
+
+// ---------------------------------------------------------------------------
+// Safe outputs (issue 9): an input is never overwritten, two outputs are never
+// one file, a run's outputs appear all together or not at all, special files
+// and symlinks are written through.
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(CliOutputs, AnInputIsNeverOverwritten) {
+  const std::string dir = test::scratch_dir("cli_outputs_input");
+  const std::string in = dir + "/in.off";
+  fs::copy_file(sphere(), in);
+  fs::create_symlink("in.off", dir + "/link.off");
+  const std::string before = file_text(in);
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"-o", in}, {"--stats", in}, {"--exact-out", in}, {"-o", dir + "/link.off"},
+        {"-o", dir + "/./in.off"}}) {
+    std::vector<std::string> args = {"remesh", in};
+    args.insert(args.end(), extra.begin(), extra.end());
+    SCOPED_TRACE(extra[0] + " " + extra[1]);
+    const RunResult r = run_cli(args);
+    EXPECT_TRUE(fails_with_one_line(r, "an input is never overwritten"));
+    EXPECT_EQ(r.status, 2);
+  }
+  EXPECT_EQ(file_text(in), before);
+  EXPECT_EQ(dir_entries(dir), (std::vector<std::string>{"in.off", "link.off"}));
+  const RunResult t = run_cli({"table", in, "--depths", "1", "-o", in});
+  EXPECT_TRUE(fails_with_one_line(t, "an input is never overwritten"));
+  EXPECT_EQ(file_text(in), before);
+}
+
+TEST(CliOutputs, TwoOutputsOfOneFileAreRefused) {
+  const std::string dir = test::scratch_dir("cli_outputs_twice");
+  const RunResult r = run_cli({"remesh", sphere(), "-o", dir + "/a.ply", "--stats", dir + "/./a.ply"});
+  EXPECT_TRUE(fails_with_one_line(r, "each output must be its own file"));
+  EXPECT_TRUE(dir_entries(dir).empty());
+}
+
+// --exact-out onto a directory used to fail after the PLY was committed.
+TEST(CliOutputs, AllTogetherOrNotAtAll) {
+  const std::string dir = test::scratch_dir("cli_outputs_all");
+  fs::create_directory(dir + "/model.ttx");
+  const RunResult r = run_cli({"remesh", sphere(), "-o", dir + "/a.ply", "--exact-out", dir + "/model.ttx",
+                               "--stats", dir + "/s.json"});
+  EXPECT_TRUE(fails_with_one_line(r, "model.ttx"));
+  EXPECT_EQ(dir_entries(dir), (std::vector<std::string>{"model.ttx"}));
+}
+
+TEST(CliOutputs, SpecialFilesAndSymlinksAreWrittenThrough) {
+  const std::string dir = test::scratch_dir("cli_outputs_special");
+  // /dev/null stays the device (as root, a rename would have replaced it).
+  EXPECT_EQ(run_cli({"table", sphere(), "--depths", "1", "-o", "/dev/null"}).status, 0);
+  EXPECT_EQ(run_cli({"remesh", sphere(), "--stats", "/dev/null", "--exact-out", "/dev/null"}).status, 0);
+  struct stat st;
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  // A symlink output: its target is written, the link kept.
+  fs::create_symlink("real.ply", dir + "/link.ply");
+  ASSERT_EQ(run_cli({"remesh", sphere(), "-o", dir + "/link.ply"}).status, 0);
+  EXPECT_TRUE(fs::is_symlink(dir + "/link.ply"));
+  EXPECT_EQ(read_ply_model(dir + "/real.ply").triangles.size(), 3072u);
+  // A FIFO: its reader receives the whole table.
+  const std::string fifo = dir + "/table.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = file_text(fifo); });
+  const RunResult t = run_cli({"table", sphere(), "--depths", "1", "-o", fifo});
+  reader.join();
+  EXPECT_EQ(t.status, 0) << describe(t);
+  EXPECT_NE(received.find("| 1 |"), std::string::npos) << received;
+  EXPECT_EQ(dir_entries(dir), (std::vector<std::string>{"link.ply", "real.ply", "table.fifo"}));
+}
+
+TEST(CliOutputs, LongLegalOutputNamesWork) {
+  const std::string dir = test::scratch_dir("cli_outputs_long");
+  const std::string name = dir + "/" + std::string(251, 'n') + ".ply";  // 255 characters
+  const RunResult r = run_cli({"remesh", sphere(), "-o", name, "--stats", dir + "/" + std::string(250, 's') + ".json"});
+  EXPECT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(dir_entries(dir).size(), 2u);
+}
+
+// ---------------------------------------------------------------------------
+// Guards (issue 9).
+
+TEST(CliGuards, OptionsThatDoNothingAreRefused) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--adaptive", "50", "--depth", "3"}, "--depth does nothing with --adaptive"},
+      {{"--max-depth", "3"}, "--max-depth does nothing without --adaptive"},
+      {{"--adaptive", "0"}, "--adaptive must be >= 1"},
+      {{"--adaptive", "-5"}, "--adaptive must be >= 1"},
+      {{"--epsilon", "1e-9"}, "--epsilon does nothing without --arith fast"},
+      {{"--epsilon", "1e-9", "--arith", "exact"}, "--epsilon does nothing"},
+      {{"--threads", "257"}, "--threads must be in 1..256"},
+      {{"--threads", "0"}, "--threads must be in 1..256"},
+  };
+  const std::string out = test::scratch_dir("cli_guards_out");
+  for (const auto& [opts, word] : cases) {
+    std::string label;
+    for (const auto& o : opts) label += o + " ";
+    SCOPED_TRACE(label);
+    std::vector<std::string> args = {"remesh", sphere(), "-o", out + "/a.ply"};
+    args.insert(args.end(), opts.begin(), opts.end());
+    const RunResult r = run_cli(args);
+    EXPECT_TRUE(fails_with_one_line(r, word));
+    EXPECT_EQ(r.status, 2);
+  }
+  EXPECT_TRUE(fails_with_one_line(run_cli({"locate", sphere(), "-p", "0,0,0", "--max-depth", "3"}), "--max-depth"));
+  EXPECT_TRUE(dir_entries(out).empty());
+  EXPECT_EQ(run_cli({"remesh", sphere(), "--arith", "fast", "--epsilon", "1e-9"}).status, 0);
+  EXPECT_EQ(run_cli({"remesh", sphere(), "--adaptive", "50", "--max-depth", "3", "--threads", "256"}).status, 0);
+}
+
+TEST(CliGuards, RunsBeyondTheLimitsAreRefusedAtOnceUnlessForced) {
+  const auto start = std::chrono::steady_clock::now();
+  const RunResult r = run_cli({"remesh", sphere(), "--depth", "14"});
+  EXPECT_TRUE(fails_with_one_line(r, "sphere966.off"));
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(r.status, 2);
+  const RunResult t = run_cli({"table", sphere(), "--depths", "13-14"});
+  EXPECT_TRUE(fails_with_one_line(t, "memory"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+TEST(CliGuards, AskedAndReachedDepthsAreRecordedApart) {
+  const std::string dir = test::scratch_dir("cli_guards_depths");
+  const RunResult r = run_cli({"remesh", sphere(), "--adaptive", "50", "--max-depth", "4", "-o", dir + "/a.ply",
+                               "--stats", dir + "/s.json"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_NE(r.out.find("(depth 3 of max 4)"), std::string::npos) << r.out;
+  const std::string stats = file_text(dir + "/s.json");
+  EXPECT_NE(stats.find("\"max_depth\": 4"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("\"depth\": 3"), std::string::npos) << stats;
+  const PlyModel ply = read_ply_model(dir + "/a.ply");
+  EXPECT_NE(std::find(ply.comments.begin(), ply.comments.end(), "tetratree-asked max_depth=4 max_triangles=50"),
+            ply.comments.end());
+}
+
+TEST(CliGuards, FastArithmeticSaysItIsNotVerified) {
+  const RunResult fast = run_cli({"remesh", sphere(), "--arith", "fast"});
+  EXPECT_NE(fast.out.find("not verified and may be cracked"), std::string::npos) << fast.out;
+  const RunResult filtered = run_cli({"remesh", sphere()});
+  EXPECT_EQ(filtered.out.find("not verified"), std::string::npos) << filtered.out;
+}
+
+// The summary's time is the whole run's: with --cross-check it exceeds the
+// remesh's own time by the cross-check's.
+TEST(CliGuards, SummaryTimeCoversTheWholeRun) {
+  const RunResult r = run_cli({"remesh", sphere(), "--depth", "3", "--cross-check"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  const std::smatch m = [&] {
+    std::smatch x;
+    std::regex_search(r.out, x, std::regex(R"(, ([0-9.]+) s \(remesh ([0-9.]+) s\))"));
+    return x;
+  }();
+  ASSERT_EQ(m.size(), 3u) << r.out;
+  EXPECT_GT(std::stod(m[1]), std::stod(m[2]));
+}
+
+// Coordinates near the double limit: the bbox-centre apex no longer
+// overflows; a centroid that does is an input error naming the file.
+TEST(CliGuards, ApexNearTheDoubleLimit) {
+  const std::string path = test::write_scratch(
+      "near_limit.off", "OFF\n3 1 0\n1.7e308 1.7e308 0\n1.7e308 1.6e308 0\n1.6e308 1.7e308 1\n3 0 1 2\n");
+  const RunResult bbox = run_cli({"remesh", path});
+  EXPECT_EQ(bbox.status, 0) << describe(bbox);
+  const RunResult centroid = run_cli({"remesh", path, "--apex", "centroid"});
+  EXPECT_TRUE(fails_with_one_line(centroid, "near_limit.off"));
+  EXPECT_EQ(centroid.status, 1);
+  const RunResult info = run_cli({"info", path});
+  EXPECT_EQ(info.status, 0) << describe(info);
+  EXPECT_NE(info.out.find("apex (centroid): not finite"), std::string::npos) << info.out;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -778,6 +779,117 @@ TEST(Mesh, BoundingBox) {
   EXPECT_EQ(box[0], (Vec3{-1, -2, 0}));
   EXPECT_EQ(box[1], (Vec3{1, 5, 7}));
   EXPECT_THROW(bounding_box(Mesh{}), InternalError);
+}
+
+
+// ---------------------------------------------------------------------------
+// Hostile inputs (issue 9): each fails fast, with one short line naming the file.
+
+// Runs `read` on `path` and returns the InputError's message ("" if none),
+// failing the test if it takes longer than `seconds`.
+std::string message_within(const std::string& path, double seconds) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string message;
+  try {
+    (void)read_mesh(path);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), seconds) << path;
+  return message;
+}
+
+TEST(Hostile, PlyElementWithoutPropertiesAndHugeCountDoesNotSpin) {
+  const std::string tail =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ascii =
+      scratch("empty_element_a.ply", "ply\nformat ascii 1.0\nelement junk 9000000000000000000\n" + tail +
+                                         "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  std::string body;
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) body.append(reinterpret_cast<const char*>(&v), 4);
+  body += '\3';
+  for (std::int32_t i : {0, 1, 2}) body.append(reinterpret_cast<const char*>(&i), 4);
+  const std::string binary = scratch(
+      "empty_element_b.ply", "ply\nformat binary_little_endian 1.0\nelement junk 9000000000000000000\n" + tail + body);
+  for (const std::string& path : {ascii, binary}) {
+    const auto start = std::chrono::steady_clock::now();
+    const Mesh m = read_mesh(path);
+    EXPECT_EQ(m.triangles.size(), 1u);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  }
+}
+
+// A header announcing 4294967295 vertices in a file larger than the reader's
+// first read fails on the header's claim, before the rest is read.
+TEST(Hostile, HeaderClaimBeyondTheFileSizeFailsBeforeReading) {
+  std::string vertices;
+  while (vertices.size() < (1 << 17)) vertices += "0.125 0.25 0.5\n";
+  const std::string off = scratch("claim.off", "OFF\n4294967295 1 0\n" + vertices);
+  EXPECT_NE(message_within(off, 1.0).find("the header announces 4294967295 vertices and 1 faces"), std::string::npos);
+  const std::string ply = scratch("claim.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 4294967295\nproperty float x\n"
+                                  "property float y\nproperty float z\nend_header\n" + vertices);
+  EXPECT_NE(message_within(ply, 1.0).find("the header announces 4294967295 vertex"), std::string::npos);
+}
+
+// A sparse 2 GB file (all zeros) is rejected from its first bytes, whatever
+// its extension, without reading (or allocating) 2 GB.
+TEST(Hostile, SparseTwoGigabyteFileFailsFast) {
+  const std::string dir = test::scratch_dir("hostile_sparse");
+  for (const std::string ext : {".off", ".obj", ".ply", ".stl"}) {
+    const std::string path = dir + "/sparse" + ext;
+    { std::ofstream(path, std::ios::binary); }
+    fs::resize_file(path, std::uintmax_t(2) << 30);
+    const std::string m = message_within(path, 2.0);
+    EXPECT_NE(m.find("sparse" + ext), std::string::npos) << m;
+    EXPECT_LT(m.size(), 300u) << m;
+    fs::remove(path);
+  }
+}
+
+// Messages quote at most 32 characters of a token, unprintable bytes as '?'.
+TEST(Hostile, MessagesNeverEchoWholeTokens) {
+  const std::string junk = std::string(100000, 'x') + std::string("\0\1", 2) + "y";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"long_kw.off", junk + "\n3 1 0\n"},
+      {"long_coord.off", "OFF\n3 1 0\n" + junk + " 0 0\n"},
+      {"long_ref.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 " + junk + "\n"},
+      {"long_element.ply", "ply\nformat ascii 1.0\nelement " + junk + " 1\nelement " + junk + " 1\nend_header\n"},
+      {"long_prop.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float " + junk + "\nproperty float " +
+                            junk + "\nend_header\n"},
+      {"long_type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty " + junk + " x\nend_header\n"},
+      {"long_solid.stl", "solid a\n" + junk + "\n"},
+  };
+  for (const auto& [name, content] : files) {
+    SCOPED_TRACE(name);
+    const std::string m = message_within(scratch(name, content), 2.0);
+    EXPECT_FALSE(m.empty());
+    EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+    EXPECT_EQ(m.find('\0'), std::string::npos);
+  }
+}
+
+// The OFF fast path reads the same doubles as the general one: values that
+// take every branch (a '+', out of range, subnormal, 17 digits, exponent).
+TEST(Hostile, OffFastAndGeneralPathsAgree) {
+  const std::string path = scratch("paths.off",
+                                   "OFF\n6 2 0\n+1 2 3\n1e-320 -0 4.9406564584124654e-324\n"
+                                   "0.30000000000000004 1e400 -1e-400\n1.7976931348623157e308 2 3 # c\n"
+                                   "\t7 8 9 1 1 1 1\n1E2 2e+1 .5\n3 0 1 2\n+3 3 4 5 1 2 3\n");
+  // 1e400 is infinite: the mesh check reports it with its vertex.
+  EXPECT_READ_FAILS(path, "vertex 2 has a non-finite coordinate");
+  const std::string finite = scratch("paths_finite.off",
+                                     "OFF\n5 2 0\n+1 2 3\n1e-320 -0 4.9406564584124654e-324\n"
+                                     "0.30000000000000004 1 -1e-400\n1.7976931348623157e308 2 3 # c\n"
+                                     "\t7 8 9 1 1 1 1\n3 0 1 2\n+3 3 4 1 1 2 3\n");
+  const Mesh f = read_mesh(finite);
+  EXPECT_TRUE(same_points(f.points, {{1, 2, 3},
+                                     {1e-320, -0.0, 4.9406564584124654e-324},
+                                     {0.30000000000000004, 1, -0.0},
+                                     {1.7976931348623157e308, 2, 3},
+                                     {7, 8, 9}}));
+  EXPECT_EQ(f.triangles, (std::vector<Tri>{{0, 1, 2}, {3, 4, 1}}));
 }
 
 }  // namespace

@@ -21,8 +21,9 @@
 
 namespace tetratree {
 
-// One output file. The temporary's name is short (".tt-<pid>-<n>.tmp" in the
-// target's directory), so any legal target name works.
+// One output file. The temporary's name is short (".tt-<pid>-<n>" and the
+// target's extension, in the target's directory), so any legal target name
+// works, and writers that go by the extension can write to it.
 class AtomicFile {
  public:
   // Creates the temporary; throws OutputError (missing directory, a directory
