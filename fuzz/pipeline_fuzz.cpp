@@ -1,6 +1,6 @@
 // libFuzzer harness for the whole pipeline: read -> remesh (depth 1-2, the
 // options taken from the input's first byte) -> verify -> model round trip
-// (write the exact model, read it back) -> verify. Bytes 2.. are the mesh
+// (write the exact model as .ttx and .ttb, read each back) -> verify. Bytes 2.. are the mesh
 // file, its format chosen by byte 0. A remesh that throws, or a model of our
 // own that fails the exact verifier, is a crash.
 //
@@ -14,7 +14,7 @@
 
 #include "fuzz_support.h"
 #include "tetratree/io/mesh_io.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/verify/verify.h"
 
@@ -72,13 +72,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
   expect_ok(verify_model(v, r.tree, mesh, false), "the model");
 
-  const std::string model_path = fuzz::scratch_file(nullptr, 0, ".ttx");
-  write_exact_model(model_path, r);
-  const ExactModel back = read_exact_model(model_path);
-  if (back.points != r.exact_points || back.triangles != r.triangles || back.node != r.node ||
-      back.source != r.source || back.kase != r.kase)
-    fuzz::fail("the model read back differs from the model written");
-  ModelView w{&back.points, &back.triangles, &back.node, &back.source, &back.kase};
-  expect_ok(verify_model(w, back.tree(), mesh, false), "the model read back");
+  for (const char* ext : {".ttx", ".ttb"}) {
+    const std::string model_path = fuzz::scratch_file(nullptr, 0, ext);
+    write_model(model_path, r);
+    const Model back = read_model(model_path);
+    if (back.exact_points != r.exact_points || back.triangles != r.triangles || back.node != r.node ||
+        back.source != r.source || back.kase != r.kase)
+      fuzz::fail(std::string("the model read back from ") + ext + " differs from the model written");
+    ModelView w{&back.exact_points, &back.triangles, &back.node, &back.source, &back.kase};
+    expect_ok(verify_model(w, back.tree, mesh, false), "the model read back");
+  }
   return 0;
 }

@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ ! -f build-clang/CMakeCache.txt ]; then
+  mkdir -p build-clang
   CC=clang CXX=clang++ cmake -S . -B build-clang -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" \
-    -DTETRATREE_FUZZ=ON -DTETRATREE_BUILD_BENCHMARKS=OFF -DTETRATREE_INSTALL=OFF > build-clang.log
+    -DTETRATREE_FUZZ=ON -DTETRATREE_BUILD_BENCHMARKS=OFF -DTETRATREE_INSTALL=OFF > build-clang/configure.log
 fi
 cmake --build build-clang -j"$(nproc)" --target "$@"

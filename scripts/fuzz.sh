@@ -8,7 +8,7 @@
 #   --time S   fuzz each target for S seconds (default 60)
 #   --runs N   run each target exactly N inputs with -seed=1 (what CI runs:
 #              the result does not depend on luck)
-#   TARGET     off obj ply plymodel stl ttx pipeline (default: all)
+#   TARGET     off obj ply plymodel stl ttx ttb pipeline (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=(-max_total_time=60)
@@ -21,7 +21,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(off obj ply plymodel stl ttx pipeline)
+[ ${#targets[@]} -gt 0 ] || targets=(off obj ply plymodel stl ttx ttb pipeline)
 bins=()
 for t in "${targets[@]}"; do bins+=("${t}_fuzz"); done
 bash scripts/clang_build.sh "${bins[@]}"

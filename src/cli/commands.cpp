@@ -13,7 +13,7 @@
 #include "tetratree/remesh/cross_check.h"
 #include "tetratree/error.h"
 #include "tetratree/numbers/exact.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
@@ -45,12 +45,33 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
-// write_mesh by the extension of the output's name, not of its temporary's.
-void write_mesh_as(const std::string& path, const std::string& ext, const std::vector<Vec3>& points,
-                   const std::vector<Tri>& triangles) {
-  if (ext == ".ply") return write_ply(path, points, triangles, {}, {}, true);
-  if (ext == ".off") return write_off(path, points, triangles);
-  return write_obj(path, points, triangles);
+}  // namespace
+
+std::optional<Tree> given_tree(const TreeArgs& a) {
+  if (a.tree_model.empty()) return std::nullopt;
+  if (a.shape_given)
+    throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+  return read_model(a.tree_model).tree;
+}
+
+namespace {
+
+// A model names the mesh it was made from by its fingerprint (model.h);
+// version-1 files carry none, so only their point count is compared.
+void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path) {
+  if (m.input.points == 0 && m.input.triangles == 0) {
+    if (m.input_points != input.points.size())
+      throw InputError(model_path, "made from a mesh with " + std::to_string(m.input_points) + " points, but " +
+                                       input_path + " has " + std::to_string(input.points.size()));
+    return;
+  }
+  const Fingerprint f = fingerprint(input);
+  if (f != m.input)
+    throw InputError(model_path, "made from another mesh than " + input_path + " (fingerprint " +
+                                     std::to_string(m.input.points) + " points, " + std::to_string(m.input.triangles) +
+                                     " triangles, " + fingerprint_hex(m.input.hash) + "; the file has " +
+                                     std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
+                                     fingerprint_hex(f.hash) + ")");
 }
 
 std::size_t count_degenerate(const Mesh& m) {
@@ -106,7 +127,8 @@ int run_info(const InfoArgs& a) {
 int run_locate(const LocateArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TreeOptions to = tree_options(a.tree);
-  const Tree tree = build_tree(mesh, to);
+  const std::optional<Tree> given = given_tree(a.tree);
+  const Tree tree = given ? *given : build_tree(mesh, to);
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -157,8 +179,9 @@ int run_remesh(const RemeshArgs& a) {
   if (a.epsilon_given && arithmetic != Arithmetic::fast)
     throw UsageError("--epsilon does nothing without --arith fast (the exact paths need no tolerance)");
   const TreeOptions tree = tree_options(a.tree);
-  OutputSet outputs;  // every output registered, and checked against the input, before any work
+  OutputSet outputs;  // every output registered, and checked against the inputs, before any work
   outputs.add_input(a.input);
+  outputs.add_input(a.tree.tree_model);
   for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
 
   const Mesh mesh = read_mesh(a.input);
@@ -170,8 +193,11 @@ int run_remesh(const RemeshArgs& a) {
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
+  o.given_tree = given_tree(a.tree);
   const bool binary_ply = !a.output.empty() && lower_ext(a.output) == ".ply" && !a.ascii;
-  const RemeshEstimate estimate = estimate_remesh(mesh, tree, o.exact_coordinates);
+  const RemeshEstimate estimate =
+      o.given_tree ? estimate_remesh(mesh, static_cast<double>(o.given_tree->leaf_count()), o.exact_coordinates)
+                   : estimate_remesh(mesh, tree, o.exact_coordinates);
   const double bytes_per_triangle =
       (a.output.empty() ? 0.0 : binary_ply ? 37.0 : 110.0) + (a.exact_out.empty() ? 0.0 : 140.0);
   check_limits(estimate, bytes_per_triangle * estimate.triangles, a.force, a.input);
@@ -182,21 +208,18 @@ int run_remesh(const RemeshArgs& a) {
   if (!a.output.empty()) {
     const std::string& path = outputs.path(a.output);
     if (lower_ext(a.output) == ".ply") {
-      FaceProperties fp;
-      fp.node.assign(r.node.begin(), r.node.end());
-      fp.source = r.source;
-      fp.kase = r.kase;
-      std::vector<std::string> comments = tree_comments(r.tree);
-      comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      if (tree.adaptive)  // what was asked; the tree line above says what was reached
-        comments.push_back("tetratree-asked max_depth=" + std::to_string(tree.max_depth) +
-                           " max_triangles=" + std::to_string(tree.max_triangles));
-      write_ply(path, r.points, r.triangles, fp, comments, !a.ascii);
+      ModelWriteOptions wo;
+      wo.ascii = a.ascii;
+      wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
+      if (tree.adaptive && !o.given_tree)  // what was asked; the tree line says what was reached
+        wo.comments.push_back("tetratree-asked max_depth=" + std::to_string(tree.max_depth) +
+                              " max_triangles=" + std::to_string(tree.max_triangles));
+      write_model(path, r, wo);
     } else {
-      write_mesh_as(path, lower_ext(a.output), r.points, r.triangles);
+      write_mesh(path, r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_exact_model(outputs.path(a.exact_out), r);
+  if (!a.exact_out.empty()) write_model(outputs.path(a.exact_out), r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -229,26 +252,10 @@ int run_verify(const VerifyArgs& a) {
   const Mesh input = read_mesh(a.input);
   const auto progress = progress_reporter("verify");  // the verifier has no steps to report: 0 and 100%
   if (progress) progress(0.0);
-  VerifyReport rep;
-  if (lower_ext(a.model) == ".ply") {
-    const PlyModel ply = read_ply_model(a.model);
-    const Tree tree = tree_from_comments(a.model, ply.comments);
-    if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
-      throw InputError(a.model, "the PLY has no per-face node and source properties");
-    std::vector<RVec3> pts;
-    pts.reserve(ply.points.size());
-    for (const Vec3& p : ply.points) pts.push_back(to_rational(p));
-    std::vector<NodeKey> node(ply.faces.node.begin(), ply.faces.node.end());
-    ModelView v{&pts, &ply.triangles, &node, &ply.faces.source, ply.faces.kase.empty() ? nullptr : &ply.faces.kase};
-    rep = verify_model(v, tree, input, true);
-  } else {
-    const ExactModel m = read_exact_model(a.model);
-    if (m.input_points != input.points.size())
-      throw InputError(a.model, "made from a mesh with " + std::to_string(m.input_points) + " points, but " + a.input +
-                                    " has " + std::to_string(input.points.size()));
-    ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
-    rep = verify_model(v, m.tree(), input, false);
-  }
+  const Model m = read_model(a.model);
+  check_model_input(m, a.model, input, a.input);
+  ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
+  const VerifyReport rep = verify_model(v, m.tree, input, m.approximate);
   if (progress) progress(1.0);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
@@ -286,29 +293,46 @@ int run_table(const TableArgs& a) {
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
   const Arithmetic arithmetic = arithmetic_from_name(a.arith);
+  const std::optional<Tree> given = given_tree(a.tree);
+  if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
   OutputSet outputs;
   outputs.add_input(a.input);
+  outputs.add_input(a.tree.tree_model);
   outputs.add_output(a.output);
   const Mesh mesh = read_mesh(a.input);
-  std::vector<TreeOptions> trees;
-  for (int d : depths) {
-    TreeArgs t = a.tree;
-    t.depth = d;
-    trees.push_back(tree_options(t));
-    check_apex(mesh, trees.back(), a.input);
-    check_limits(estimate_remesh(mesh, trees.back(), false), 0.0, a.force, a.input);
+  // One row per tree: the given one, or per depth (uniform: depth d; adaptive: maximum depth d).
+  struct Row {
+    int depth;
+    TreeOptions options;
+    RemeshEstimate estimate;
+  };
+  std::vector<Row> trees;
+  if (given) {
+    trees.push_back({given->max_depth(), {}, estimate_remesh(mesh, static_cast<double>(given->leaf_count()), false)});
+  } else {
+    for (int d : depths) {
+      TreeArgs t = a.tree;
+      t.depth = d;
+      t.max_depth = d;
+      t.depth_given = t.max_depth_given = false;  // set here, not by the user
+      const TreeOptions o = tree_options(t);
+      check_apex(mesh, o, a.input);
+      trees.push_back({d, o, estimate_remesh(mesh, o, false)});
+    }
   }
-  // Progress by depth, each weighted by its estimated output.
+  for (const Row& t : trees) check_limits(t.estimate, 0.0, a.force, a.input);
+  // Progress by row, each weighted by its estimated output.
   const auto progress = progress_reporter("table");
   double total = 0, done = 0;
-  for (const TreeOptions& t : trees) total += estimate_remesh(mesh, t, false).triangles;
+  for (const Row& t : trees) total += t.estimate.triangles;
   std::vector<TableRow> rows;
-  for (const TreeOptions& t : trees) {
+  for (const Row& t : trees) {
     RemeshOptions o;
-    o.tree = t;
+    o.tree = t.options;
+    o.given_tree = given;
     o.arithmetic = arithmetic;
     o.coordinates = false;
-    const double weight = estimate_remesh(mesh, t, false).triangles / total;
+    const double weight = t.estimate.triangles / total;
     if (progress) o.progress = [&](double f) { progress(std::min(0.999, done + weight * f)); };
     const Model r = remesh(mesh, o);
     done += weight;

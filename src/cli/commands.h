@@ -1,6 +1,8 @@
 // The subcommands of the CLI: each takes its parsed arguments and returns the
 // exit status; library errors propagate to main().
 #pragma once
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +18,9 @@ struct TreeArgs {
   std::string apex = "bbox";
   int adaptive_max = 0;
   int max_depth = 6;
-  // Which options the command line gave (note_given): an option that does
+  std::string tree_model;  // --tree MODEL: reuse that model's exact tree
+  bool shape_given = false;  // any of --depth, --roots, --apex, --adaptive, --max-depth
+  // Which options the command line gave (note_tree_options): an option that does
   // nothing in the chosen mode is refused, not ignored.
   bool depth_given = false, adaptive_given = false, max_depth_given = false;
 };
@@ -44,6 +48,7 @@ struct VerifyArgs {
 };
 struct TableArgs {
   std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
+  bool depths_given = false;
   bool force = false;
   TreeArgs tree;
 };
@@ -60,6 +65,9 @@ struct StudyArgs {
 
 Vec3 parse_point(const std::string& text);
 TreeOptions tree_options(const TreeArgs& a);
+// The tree of --tree MODEL (apex and leaves of that model's tree), or none.
+// Throws UsageError when --tree is combined with options it overrides.
+std::optional<Tree> given_tree(const TreeArgs& a);
 // Throws InputError naming `input` if the tree's apex for `mesh` is not finite
 // (a centroid of coordinates near the double limit).
 void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input);

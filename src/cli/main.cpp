@@ -39,6 +39,21 @@ void add_tree_options(CLI::App* app, TreeArgs& a) {
   app->add_option("--adaptive", a.adaptive_max,
                   "adaptive tree: subdivide a node while it holds more than N >= 1 triangles");
   app->add_option("--max-depth", a.max_depth, "adaptive tree: maximum depth")->capture_default_str();
+  app->add_option("--tree", a.tree_model, "reuse the exact tree (apex and leaves) of this model (.ttx, .ttb, .ply)");
+}
+
+// After parsing: which tree options were given explicitly (for --tree, and
+// to refuse an option that does nothing in the chosen mode).
+void note_tree_options(CLI::App* app, TreeArgs& a) {
+  auto given = [&](const char* o) {
+    const CLI::Option* opt = app->get_option_no_throw(o);
+    return opt && opt->count() > 0;
+  };
+  for (const char* o : {"--depth", "--roots", "--apex", "--adaptive", "--max-depth"})
+    if (given(o)) a.shape_given = true;
+  a.depth_given = given("--depth");
+  a.adaptive_given = given("--adaptive");
+  a.max_depth_given = given("--max-depth");
 }
 
 TreeOptions tree_options(const TreeArgs& a) {
@@ -108,12 +123,6 @@ void check_limits(const RemeshEstimate& e, double output_bytes, bool force, cons
                      gib(kMaxOutputBytes) + "; --force runs it anyway)");
 }
 
-// Records which tree options the command line gave.
-void note_given(const CLI::App* app, TreeArgs& a) {
-  a.depth_given = app->count("--depth") > 0;
-  a.adaptive_given = app->count("--adaptive") > 0;
-  a.max_depth_given = app->count("--max-depth") > 0;
-}
 
 }  // namespace tetratree::cli
 
@@ -167,6 +176,9 @@ int main(int argc, char** argv) {
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
   c_tb->add_flag("--force", tb.force, "run even beyond the memory limit (README \"Limits\")");
+  c_tb->add_option("--adaptive", tb.tree.adaptive_max,
+                   "adaptive trees: subdivide while a node holds more than N triangles; each row's depth is the maximum depth");
+  c_tb->add_option("--tree", tb.tree.tree_model, "one row: the exact tree (apex and leaves) of this model");
 
   StudyArgs st;
   auto* c_st = app.add_subcommand("study", "robustness study: where the fast path goes wrong and exact arithmetic does not");
@@ -193,8 +205,10 @@ int main(int argc, char** argv) {
     std::cerr << "tetratree: " << e.what() << " (see --help)\n";
     return 2;
   }
-  note_given(c_loc, loc.tree);
-  note_given(c_rm, rm.tree);
+  note_tree_options(c_loc, loc.tree);
+  note_tree_options(c_rm, rm.tree);
+  note_tree_options(c_tb, tb.tree);
+  if (c_tb->count("--depths") > 0) tb.depths_given = true;
   rm.epsilon_given = c_rm->count("--epsilon") > 0;
   // The input a run works on, for the one message that has no file of its own.
   const std::string input = c_info->parsed()  ? info.input

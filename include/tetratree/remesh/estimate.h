@@ -24,6 +24,9 @@ struct RemeshEstimate {
   double leaves = 0, triangles = 0, memory_bytes = 0;
 };
 
+// For a tree of `leaves` leaves (a given tree: Tree::leaf_count()).
+RemeshEstimate estimate_remesh(const Mesh& mesh, double leaves, bool exact_coordinates);
+// For the tree `tree` would build (its leaf count, or its bound if adaptive).
 RemeshEstimate estimate_remesh(const Mesh& mesh, const TreeOptions& tree, bool exact_coordinates);
 
 }  // namespace tetratree
