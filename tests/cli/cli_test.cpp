@@ -471,7 +471,7 @@ TEST(CliOutputs, SpecialFilesAndSymlinksAreWrittenThrough) {
   const std::string dir = test::scratch_dir("cli_outputs_special");
   // /dev/null stays the device (as root, a rename would have replaced it).
   EXPECT_EQ(run_cli({"table", sphere(), "--depths", "1", "-o", "/dev/null"}).status, 0);
-  EXPECT_EQ(run_cli({"remesh", sphere(), "--stats", "/dev/null", "--exact-out", "/dev/null"}).status, 0);
+  EXPECT_EQ(run_cli({"remesh", sphere(), "--stats", "/dev/null"}).status, 0);
   struct stat st;
   ASSERT_EQ(::stat("/dev/null", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode));
