@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -95,14 +96,21 @@ int run_info(const InfoArgs& a) {
   const auto box = bounding_box(mesh);
   TreeOptions bb, cen;
   cen.apex_mode = ApexMode::centroid;
+  auto apex = [&](const TreeOptions& o) {  // coordinates near the double limit may have no finite centroid
+    try {
+      return "(" + fmt(compute_apex(mesh, o)) + ")";
+    } catch (const UsageError&) {
+      return std::string("not finite (coordinates too close to the double limit)");
+    }
+  };
   std::cout << "file: " << a.input << "\n"
             << "vertices: " << t.vertices << " (" << t.used_vertices << " used, " << t.duplicate_vertices << " duplicate)\n"
             << "faces in file: " << mesh.file_faces << "\n"
             << "triangles: " << t.triangles << " (" << count_degenerate(mesh) << " of zero area)\n"
             << "edges: " << t.edges << "\n"
             << "bounding box: (" << fmt(box[0]) << ") - (" << fmt(box[1]) << ")\n"
-            << "apex (bbox centre): (" << fmt(compute_apex(mesh, bb)) << ")\n"
-            << "apex (centroid): (" << fmt(compute_apex(mesh, cen)) << ")\n";
+            << "apex (bbox centre): " << apex(bb) << "\n"
+            << "apex (centroid): " << apex(cen) << "\n";
   if (given_apex) std::cout << "apex (given): (" << fmt(given) << ")\n";
   std::cout << "closed: " << (t.closed() ? "yes" : "no") << " (" << t.boundary_edges << " boundary edges, "
             << t.boundary_loops << " boundary loops)\n"
@@ -161,33 +169,57 @@ int run_locate(const LocateArgs& a) {
 }
 
 int run_remesh(const RemeshArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
   check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
   check_output_path(a.exact_out, {}, "exact model");
   check_output_path(a.stats, {}, "stats");
-  if (a.threads < 1) throw UsageError("--threads must be >= 1");
+  if (a.threads < 1 || a.threads > kMaxThreads)
+    throw UsageError("--threads must be in 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(a.threads));
+  const Arithmetic arithmetic = arithmetic_from_name(a.arith);
+  if (a.epsilon_given && arithmetic != Arithmetic::fast)
+    throw UsageError("--epsilon does nothing without --arith fast (the exact paths need no tolerance)");
+  const TreeOptions tree = tree_options(a.tree);
+  OutputSet outputs;  // every output registered, and checked against the inputs, before any work
+  outputs.add_input(a.input);
+  outputs.add_input(a.tree.tree_model);
+  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
+
   const Mesh mesh = read_mesh(a.input);
+  check_apex(mesh, tree, a.input);
   RemeshOptions o;
-  o.tree = tree_options(a.tree);
-  o.arithmetic = arithmetic_from_name(a.arith);
+  o.tree = tree;
+  o.arithmetic = arithmetic;
   o.epsilon = a.epsilon;
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
   o.given_tree = given_tree(a.tree);
+  const bool binary_ply = !a.output.empty() && lower_ext(a.output) == ".ply" && !a.ascii;
+  const RemeshEstimate estimate =
+      o.given_tree ? estimate_remesh(mesh, static_cast<double>(o.given_tree->leaf_count()), o.exact_coordinates)
+                   : estimate_remesh(mesh, tree, o.exact_coordinates);
+  const double bytes_per_triangle =
+      (a.output.empty() ? 0.0 : binary_ply ? 37.0 : 110.0) + (a.exact_out.empty() ? 0.0 : 140.0);
+  check_limits(estimate, bytes_per_triangle * estimate.triangles, a.force, a.input);
   o.progress = progress_reporter("remesh");
   const Model r = remesh(mesh, o);
+  if (o.progress) o.progress(1.0);
 
   if (!a.output.empty()) {
+    const std::string& path = outputs.path(a.output);
     if (lower_ext(a.output) == ".ply") {
       ModelWriteOptions wo;
       wo.ascii = a.ascii;
       wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      write_model(a.output, r, wo);
+      if (tree.adaptive && !o.given_tree)  // what was asked; the tree line says what was reached
+        wo.comments.push_back("tetratree-asked max_depth=" + std::to_string(tree.max_depth) +
+                              " max_triangles=" + std::to_string(tree.max_triangles));
+      write_model(path, r, wo);
     } else {
-      write_mesh(a.output, r.points, r.triangles);
+      write_mesh(path, r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_model(outputs.path(a.exact_out), r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -197,14 +229,21 @@ int run_remesh(const RemeshArgs& a) {
   if (!a.stats.empty()) {
     auto j = stats_to_json(r);
     j["input"] = a.input;
+    if (tree.adaptive) j["max_depth"] = tree.max_depth;  // asked; "depth" is the deepest leaf reached
     if (a.cross_check) j["cross_check"] = cc_json;
-    write_json(a.stats, j);
+    write_json(outputs.path(a.stats), j);
   }
+  outputs.commit();
   const RemeshStats& s = r.stats;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "remesh: " << s.input_triangles << " triangles / " << s.input_points << " points -> " << s.final_triangles
-            << " triangles / " << s.final_points << " points, " << s.leaves << " leaves (depth " << s.depth << "), "
-            << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << s.seconds_total << " s";
+            << " triangles / " << s.final_points << " points, " << s.leaves << " leaves (depth " << s.depth;
+  if (tree.adaptive) std::cout << " of max " << tree.max_depth;
+  std::cout << "), " << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << seconds
+            << " s (remesh " << s.seconds_total << " s)";
   if (s.degenerate_input_triangles) std::cout << ", " << s.degenerate_input_triangles << " zero-area input triangles dropped";
+  if (s.arithmetic == Arithmetic::fast)
+    std::cout << "; fast arithmetic: the output is not verified and may be cracked";
   std::cout << "\n";
   return 0;
 }
@@ -253,37 +292,64 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  const Arithmetic arithmetic = arithmetic_from_name(a.arith);
   const std::optional<Tree> given = given_tree(a.tree);
   if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
+  OutputSet outputs;
+  outputs.add_input(a.input);
+  outputs.add_input(a.tree.tree_model);
+  outputs.add_output(a.output);
   const Mesh mesh = read_mesh(a.input);
-  std::vector<TableRow> rows;
-  auto row = [&](int depth, const TreeOptions& t, const std::optional<Tree>& tree) {
-    RemeshOptions o;
-    o.tree = t;
-    o.given_tree = tree;
-    o.arithmetic = arithmetic_from_name(a.arith);
-    o.coordinates = false;
-    const Model r = remesh(mesh, o);
-    rows.push_back({depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  // One row per tree: the given one, or per depth (uniform: depth d; adaptive: maximum depth d).
+  struct Row {
+    int depth;
+    TreeOptions options;
+    RemeshEstimate estimate;
   };
+  std::vector<Row> trees;
   if (given) {
-    row(given->max_depth(), {}, given);
+    trees.push_back({given->max_depth(), {}, estimate_remesh(mesh, static_cast<double>(given->leaf_count()), false)});
   } else {
     for (int d : depths) {
-      // Uniform: depth d; adaptive: maximum depth d.
       TreeArgs t = a.tree;
       t.depth = d;
       t.max_depth = d;
-      row(d, tree_options(t), std::nullopt);
+      t.depth_given = t.max_depth_given = false;  // set here, not by the user
+      const TreeOptions o = tree_options(t);
+      check_apex(mesh, o, a.input);
+      trees.push_back({d, o, estimate_remesh(mesh, o, false)});
     }
   }
+  for (const Row& t : trees) check_limits(t.estimate, 0.0, a.force, a.input);
+  // Progress by row, each weighted by its estimated output.
+  const auto progress = progress_reporter("table");
+  double total = 0, done = 0;
+  for (const Row& t : trees) total += t.estimate.triangles;
+  std::vector<TableRow> rows;
+  for (const Row& t : trees) {
+    RemeshOptions o;
+    o.tree = t.options;
+    o.given_tree = given;
+    o.arithmetic = arithmetic;
+    o.coordinates = false;
+    const double weight = t.estimate.triangles / total;
+    if (progress) o.progress = [&](double f) { progress(std::min(0.999, done + weight * f)); };
+    const Model r = remesh(mesh, o);
+    done += weight;
+    rows.push_back({t.depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  }
+  if (progress) progress(1.0);
   const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;
   if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
   else if (a.format == "csv") text = table_csv(name, rows);
   else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
-  if (a.output.empty()) std::cout << text;
-  else write_text_file(a.output, text);
+  if (a.output.empty()) {
+    std::cout << text;
+  } else {
+    write_text_file(outputs.path(a.output), text);
+    outputs.commit();
+  }
   return 0;
 }
 
@@ -294,6 +360,10 @@ int run_study(const StudyArgs& a) {
   if (a.size < 1 || a.size > 100000) throw UsageError("--size must be in 1..100000");
   check_output_path(a.output, {}, "table");
   check_output_path(a.csv, {}, "csv");
+  OutputSet outputs;
+  for (const auto& m : a.meshes) outputs.add_input(m);
+  outputs.add_output(a.output);
+  outputs.add_output(a.csv);
   StudyOptions o;
   o.seed = a.seed;
   o.depth = a.depth;
@@ -311,8 +381,9 @@ int run_study(const StudyArgs& a) {
   const auto rows = tetratree::run_study(o);
   const std::string text = a.format == "csv" ? study_csv(rows) : study_markdown(rows);
   if (a.output.empty()) std::cout << text;
-  else write_text_file(a.output, text);
-  if (!a.csv.empty()) write_text_file(a.csv, study_csv(rows));
+  else write_text_file(outputs.path(a.output), text);
+  if (!a.csv.empty()) write_text_file(outputs.path(a.csv), study_csv(rows));
+  outputs.commit();
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";

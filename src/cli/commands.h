@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/remesh/estimate.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
@@ -19,7 +20,13 @@ struct TreeArgs {
   int max_depth = 6;
   std::string tree_model;  // --tree MODEL: reuse that model's exact tree
   bool shape_given = false;  // any of --depth, --roots, --apex, --adaptive, --max-depth
+  // Which options the command line gave (note_tree_options): an option that does
+  // nothing in the chosen mode is refused, not ignored.
+  bool depth_given = false, adaptive_given = false, max_depth_given = false;
 };
+
+// The most worker threads a run may ask for.
+constexpr int kMaxThreads = 256;
 
 struct InfoArgs {
   std::string input, apex = "bbox";
@@ -33,7 +40,7 @@ struct RemeshArgs {
   std::string input, output, stats, exact_out, arith = "filtered";
   double epsilon = 0;
   int threads = 1;
-  bool ascii = false, cross_check = false;
+  bool ascii = false, cross_check = false, force = false, epsilon_given = false;
   TreeArgs tree;
 };
 struct VerifyArgs {
@@ -43,6 +50,7 @@ struct VerifyArgs {
 struct TableArgs {
   std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
   bool depths_given = false;
+  bool force = false;
   TreeArgs tree;
 };
 
@@ -61,7 +69,20 @@ TreeOptions tree_options(const TreeArgs& a);
 // The tree of --tree MODEL (apex and leaves of that model's tree), or none.
 // Throws UsageError when --tree is combined with options it overrides.
 std::optional<Tree> given_tree(const TreeArgs& a);
+// Throws InputError naming `input` if the tree's apex for `mesh` is not finite
+// (a centroid of coordinates near the double limit).
+void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input);
+// Shows "WHAT: P% (S s)" on a terminal once a run has lasted two seconds, and
+// the final 100% line when it is called with 1 after having shown anything.
 std::function<void(double)> progress_reporter(const std::string& what);
+
+// Guards (README "Limits"), from estimate_remesh (remesh/estimate.h) and the
+// output's bytes per triangle: about 37 for a binary PLY, 110 for an ASCII
+// PLY, OFF or OBJ, 140 for a .ttx.
+// Beyond 8 GiB of memory or 4 GiB of output: UsageError naming the input and
+// the estimate, unless `force`.
+constexpr double kMaxMemoryBytes = 8.0 * (1ull << 30), kMaxOutputBytes = 4.0 * (1ull << 30);
+void check_limits(const RemeshEstimate& e, double output_bytes, bool force, const std::string& input);
 
 int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);
