@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <sstream>
 
 #include "test_support.h"
 #include "tetratree/io/mesh_io.h"
@@ -210,7 +211,7 @@ TEST(Verify, NamesAVertexMovedByOneUlp) {
   // Every new vertex lies exactly on a plane; one ulp of its double value off
   // it is a violation.
   for (std::size_t v = f.r.input_points; v < f.r.input_points + 6 && v < f.r.exact_points.size(); ++v) {
-    Fixture g;
+    Fixture g = f;
     const double x = to_double(g.r.exact_points[v])[0];
     g.r.exact_points[v][0] = Rational(std::nextafter(x, INFINITY));
     const VerifyReport rep = g.check();
@@ -236,10 +237,9 @@ TEST(Verify, ChecksRecordedSupportsAndDefinitions) {
 
 // --- approximate models: a PLY read back ------------------------------------
 
-class VerifyApproximate : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(VerifyApproximate, AnExactModelRoundedToDoublesPasses) {
-  const Mesh mesh = read_mesh(GetParam());
+// An exact model rounded to doubles (a PLY) must pass as an approximate model.
+static void expect_rounded_model_passes(const std::string& mesh_path) {
+  const Mesh mesh = read_mesh(mesh_path);
   const Model r = run(mesh, Arithmetic::filtered, 3);
   const std::string path = scratch_dir("verify_approx") + "/m.ply";
   write_model_ply(path, r);
@@ -247,13 +247,20 @@ TEST_P(VerifyApproximate, AnExactModelRoundedToDoublesPasses) {
   VerifyOptions o;
   o.threads = 2;
   const VerifyReport rep = verify(a, mesh, o);
-  EXPECT_TRUE(rep.ok()) << rep.text();
+  EXPECT_TRUE(rep.ok()) << mesh_path << "\n" << rep.text();
   EXPECT_TRUE(rep.approximate);
   EXPECT_GT(rep.tolerance, 0);
   EXPECT_LE(rep.max_deviation, rep.tolerance);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedMeshes, VerifyApproximate, ::testing::ValuesIn(all_test_meshes()),
+TEST(VerifyApproximate, TheShippedSphereAsPlyPasses) { expect_rounded_model_passes(repo_mesh_dir() + "/sphere966.off"); }
+
+// Every shared mesh at depth 3 (about a minute: labelled slow).
+class VerifyApproximateSlow : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VerifyApproximateSlow, AnExactModelRoundedToDoublesPasses) { expect_rounded_model_passes(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, VerifyApproximateSlow, ::testing::ValuesIn(all_test_meshes()),
                          [](const ::testing::TestParamInfo<std::string>& i) {
                            std::string s = i.param.substr(i.param.find_last_of('/') + 1);
                            s = s.substr(0, s.find('.'));
@@ -287,4 +294,80 @@ TEST(VerifyApproximateMutations, NamesAVisiblyMovedVertexAndAWrongCase) {
   gap.source.pop_back();
   gap.kase.pop_back();
   EXPECT_GT(verify(gap, f.mesh).failures("tiling"), 0u);
+}
+
+// --- coincident input triangles (issue 9) -----------------------------------
+// Two input triangles with the same three vertex indices (repeated, or
+// repeated reversed) are each remeshed on their own: they share the vertices
+// of their common edges (one per input edge) and keep their own interior
+// vertices, so their pieces share the output edges between edge vertices.
+// remesh and verify must agree on that, whatever the format and the path.
+
+namespace {
+
+void write_stl(const std::string& path, const Mesh& m) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "solid t\n";
+  for (const Tri& t : m.triangles) {
+    s << "facet normal 0 0 0\nouter loop\n";
+    for (auto v : t) s << "vertex " << m.points[v][0] << " " << m.points[v][1] << " " << m.points[v][2] << "\n";
+    s << "endloop\nendfacet\n";
+  }
+  s << "endsolid t\n";
+  write_text_file(path, s.str());
+}
+
+Mesh with_coincident_faces(Mesh m, std::size_t face) {
+  const Tri t = m.triangles[face];
+  m.triangles.push_back(t);                  // repeated
+  m.triangles.push_back({t[0], t[2], t[1]});  // repeated reversed
+  m.source_face.clear();
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) m.source_face.push_back(static_cast<std::uint32_t>(i));
+  m.file_faces = m.triangles.size();
+  return m;
+}
+
+}  // namespace
+
+TEST(VerifyCoincident, CoincidentTrianglesKeepTheirOwnVerticesAndVerifyInEveryFormatAndPath) {
+  const Mesh lone = with_coincident_faces(make_mesh({{0.1, 0.2, 0.3}, {1.3, -0.4, 0.2}, {-0.5, 1.1, -0.7}}, {{0, 1, 2}}), 0);
+  const Mesh sphere = with_coincident_faces(read_mesh(repo_mesh_dir() + "/sphere966.off"), 100);
+  const std::string dir = scratch_dir("verify_coincident");
+  int case_index = 0;
+  for (const Mesh* base : {&lone, &sphere}) {
+    for (const std::string ext : {".off", ".obj", ".ply", ".stl"}) {
+      if (base == &sphere && (ext == ".obj" || ext == ".ply")) continue;  // the lone triangles cover those readers
+      const std::string path = dir + "/m" + std::to_string(case_index++) + ext;
+      if (ext == ".stl") write_stl(path, *base);
+      else write_mesh(path, base->points, base->triangles);
+      const Mesh m = read_mesh(path);
+      ASSERT_EQ(m.triangles.size(), base->triangles.size()) << path;
+      Model filtered;
+      for (Arithmetic a : {Arithmetic::fast, Arithmetic::filtered, Arithmetic::exact}) {
+        const Model r = run(m, a, 2);
+        // Every interior (face-support) vertex is used by its own triangle only.
+        std::vector<std::vector<std::uint32_t>> users(r.vertex_count());
+        for (std::size_t f = 0; f < r.triangles.size(); ++f)
+          for (auto v : r.triangles[f]) users[v].push_back(r.source[f]);
+        for (std::size_t i = 0; i < r.new_vertices.size(); ++i)
+          if (r.new_vertices[i].support.kind == VertexSupport::face) {
+            for (auto s : users[r.input_points + i])
+              ASSERT_EQ(s, r.new_vertices[i].support.a) << path << " " << arithmetic_name(a) << " vertex " << i;
+          }
+        if (a == Arithmetic::fast) continue;  // cracked anyway: not verified
+        const VerifyReport rep = verify_result(r, m);
+        EXPECT_TRUE(rep.ok()) << path << " " << arithmetic_name(a) << "\n" << rep.text();
+        if (a == Arithmetic::filtered) {
+          filtered = r;
+          const std::string ply = path + ".out.ply";
+          write_model_ply(ply, r);
+          const VerifyReport approx = verify(read_approximate_model(ply, m), m);
+          EXPECT_TRUE(approx.ok()) << path << " as PLY\n" << approx.text();
+        } else {
+          EXPECT_EQ(compare_models(filtered, r), "") << path;
+        }
+      }
+    }
+  }
 }
