@@ -39,7 +39,10 @@ def load_runs(path):
                 except (OSError, ValueError):
                     st = {}
             r["json"] = st
-            if r["tool"].startswith("tetratree"):
+            if r["tool"] == "verify":
+                # No stats file: the wall time of the whole command (reading included).
+                r["seconds"] = r["wall_s"]
+            elif r["tool"].startswith("tetratree"):
                 r["seconds"] = st.get("timings", {}).get("total")
                 r["filter"] = st.get("filter", {})
             else:
@@ -48,7 +51,7 @@ def load_runs(path):
             r["final_triangles"] = st.get("final_triangles")
             r["final_points"] = st.get("final_points", st.get("final_vertices"))
             r["leaves"] = st.get("leaves")
-            r["ok"] = r["status"] == 0 and bool(st)
+            r["ok"] = r["status"] == 0 and (bool(st) or r["tool"] == "verify")
             runs.append(r)
     return runs
 
@@ -141,7 +144,8 @@ def endtoend(runs, out, machine):
               "baseline_b_s", "baseline_b_wall_s", "baseline_b_mem_mb", "baseline_b_triangles",
               "baseline_b_status",
               "filtered_over_fast", "baseline_a_over_filtered", "baseline_b_over_filtered",
-              "filtered_over_fast_wall", "baseline_a_over_filtered_wall", "baseline_b_over_filtered_wall"]
+              "filtered_over_fast_wall", "baseline_a_over_filtered_wall", "baseline_b_over_filtered_wall",
+              "verify_s", "verify_mem_mb", "verify_over_filtered"]
     rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "mismatch": []}
     for mesh, setting in keys:
         group = [r for r in rs if r["mesh"] == mesh and r["setting"] == setting]
@@ -149,6 +153,7 @@ def endtoend(runs, out, machine):
         anyrun = lambda tool, arith: next((r for r in group if r["tool"] == tool and r["arith"] == arith), None)
         fast, filt, exact = pick("tetratree", "fast"), pick("tetratree", "filtered"), pick("tetratree", "exact")
         ba, bb = pick("baseline_a", "exact"), pick("baseline_b", "exact")
+        ver = anyrun("verify", "filtered")
         ba = ba or anyrun("baseline_a", "exact")
         bb = bb or anyrun("baseline_b", "exact")
         ex_run = exact or anyrun("tetratree", "exact")
@@ -182,7 +187,8 @@ def endtoend(runs, out, machine):
                      ba["final_points"] if ba else None, a_same,
                      sec(bb), wall(bb), memmb(bb), bb["final_triangles"] if bb and bb["ok"] else None,
                      status_text(bb) if bb else "skipped",
-                     fnum(r_ff, 3), fnum(r_af, 2), fnum(r_bf, 2), fnum(r_ffw, 3), fnum(r_afw, 2), fnum(r_bfw, 2)])
+                     fnum(r_ff, 3), fnum(r_af, 2), fnum(r_bf, 2), fnum(r_ffw, 3), fnum(r_afw, 2), fnum(r_bfw, 2),
+                     sec(ver), memmb(ver), fnum(ratio(sec(ver), sec(filt)), 2)])
         a_counts = "—"
         if ba and ba["ok"]:
             a_counts = f"{ba['final_triangles']} / {ba['final_points']} " + ("✓" if a_same else "✗")
@@ -190,7 +196,8 @@ def endtoend(runs, out, machine):
         md.append(f"| {mesh} | {SETTING_LABEL.get(setting, setting)} | {n_in.get(mesh, '')} | {ft} / {fp} | "
                   f"{cell(fast)} | {fast['final_triangles'] if fast else '—'} | {cell(filt)} | "
                   f"{cell(ex_run) if ex_run else 'not run'} | {cell(ba)} | {a_counts} | "
-                  f"{cell(bb) if bb else 'skipped'} | {b_tris} | {fnum(r_ff)} | {fnum(r_af, 1)} | {fnum(r_bf, 1)} |")
+                  f"{cell(bb) if bb else 'skipped'} | {b_tris} | {fnum(r_ff)} | {fnum(r_af, 1)} | {fnum(r_bf, 1)} | "
+                  f"{cell(ver) if ver else 'not run'} | {fnum(ratio(sec(ver), sec(filt)), 1)} |")
     write_csv(os.path.join(out, "endtoend.csv"), header, rows)
     with open(os.path.join(out, "endtoend.md"), "w") as f:
         f.write("# End to end: tetratree remesh vs. two CGAL baselines\n\n")
@@ -201,11 +208,13 @@ def endtoend(runs, out, machine):
                 "Final triangles / points are filtered's (= exact's). Baseline (a): all-Epeck level-by-level "
                 "clipping, same exact model (✓ = same triangle and point counts as ours). Baseline (b): "
                 "PMP::clip of a Surface_mesh copy per leaf cone (not conforming across leaves, vertices "
-                "duplicated; triangle count of all the clipped copies). Ratios are of in-process times.\n\n")
+                "duplicated; triangle count of all the clipped copies). Ratios are of in-process times. "
+                "verify: `tetratree verify` of the filtered output's exact model (.ttx), wall time of the "
+                "whole command (reading the model and the mesh included), one run.\n\n")
         f.write("| mesh | setting | input tris | final tris / pts | fast | fast tris | filtered | exact | "
                 "baseline (a) | (a) tris / pts | baseline (b) | (b) tris | filtered/fast | (a)/filtered | "
-                "(b)/filtered |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "(b)/filtered | verify | verify/filtered |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(md) + "\n")
     return agg
 

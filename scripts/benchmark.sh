@@ -132,7 +132,8 @@ echo "section,mesh,setting,tool,arith,threads,rep,status,wall_s,maxrss_kb,cpu_pc
 } > "$WORK/machine.txt"
 
 # measure SECTION MESH SETTING TOOL ARITH THREADS REP TIMEOUT -- COMMAND...
-# Runs COMMAND (which gets "--stats FILE" appended) under /usr/bin/time and
+# Runs COMMAND (which gets "--stats FILE" appended, except for TOOL verify,
+# whose time is the wall time of the whole command) under /usr/bin/time and
 # appends one line to runs.csv (with the CPU share of the run and the 1-minute
 # load average before it, to spot runs disturbed by other work on the machine).
 # Never fails the script.
@@ -144,7 +145,9 @@ measure() {
   rm -f "$stats"
   local load1
   load1=$(cut -d' ' -f1 /proc/loadavg)
-  /usr/bin/time -f "%e %M %P" -o "$tf" timeout "$limit" "$@" --stats "$stats" > "$WORK/log/$tag.log" 2>&1 || status=$?
+  local extra=(--stats "$stats")
+  [ "$tool" = verify ] && extra=()
+  /usr/bin/time -f "%e %M %P" -o "$tf" timeout "$limit" "$@" "${extra[@]}" > "$WORK/log/$tag.log" 2>&1 || status=$?
   local wall mem cpu
   read -r wall mem cpu < <(tail -1 "$tf")
   echo "$section,$mesh,$setting,$tool,$arith,$threads,$rep,$status,$wall,$mem,${cpu%\%},$load1,$stats" >> "$RUNS"
@@ -192,6 +195,10 @@ if has endtoend; then
           measure endtoend "$name" "$s" tetratree "$a" 1 "$r" 600 -- "$TT" remesh "$m" $args --arith "$a" >/dev/null
         done
       done
+      # verify beside remesh: once, on the filtered output's exact model.
+      measure endtoend "$name" "$s" tetratree_out filtered 1 1 600 -- "$TT" remesh "$m" $args --arith filtered \
+        --exact-out "$WORK/out.ttx" >/dev/null
+      measure endtoend "$name" "$s" verify filtered 1 1 900 -- "$TT" verify "$WORK/out.ttx" --input "$m" >/dev/null
       [ $NO_EXACT = 1 ] || measure endtoend "$name" "$s" tetratree exact 1 1 900 -- "$TT" remesh "$m" $args --arith exact >/dev/null
       measure endtoend "$name" "$s" baseline_a exact 1 1 900 -- "$BIN/tetratree_baseline_epeck" "$m" $args >/dev/null
       if [ "${ntri:-0}" -le "$PMP_MAX" ] && [ $pmp_skip = 0 ]; then
