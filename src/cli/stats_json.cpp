@@ -110,6 +110,7 @@ nlohmann::json cross_check_to_json(const CrossCheckReport& r) {
           {"missing_in_fast", r.missing_in_fast},
           {"extra_in_fast", r.extra_in_fast},
           {"piece_count_disagreements", r.piece_count_disagreements},
+          {"exact_pair_disagreements", r.exact_pair_disagreements},
           {"fast_violations", viol},
           {"exact_model_ok", r.exact_verify.ok()}};
 }

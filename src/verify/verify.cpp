@@ -818,6 +818,102 @@ VerifyReport verify(const Model& model, const Mesh& input, const VerifyOptions& 
   return Verifier(copy, input, options, &copy.exact_points).run();
 }
 
+namespace {
+
+// Walks the tree with Epeck cones built from each node's rays.
+class Oracle {
+ public:
+  explicit Oracle(const Tree& tree) : tree_(tree), O_(to_point(tree.apex())) {}
+
+  void locate(NodeKey k, const Cone& c, const Pt& p, std::vector<std::pair<NodeKey, ConeLocation>>& out) const {
+    const LeafGeom& g = geom(k, c);
+    std::array<int, 3> s;
+    for (int i = 0; i < 3; ++i)
+      if ((s[i] = side(g.face[i], p)) < 0) return;
+    if (tree_.is_leaf(k)) {
+      out.emplace_back(k, location_from_signs(s));
+      return;
+    }
+    for (int i = 0; i < 4; ++i) locate(child_key(k, i), child_cone(c, i), p, out);
+  }
+
+  void pairs(NodeKey k, const Cone& c, const std::vector<Pt>& poly, const std::array<Pt, 3>& t, std::vector<OraclePair>& out) const {
+    const LeafGeom& g = geom(k, c);
+    std::vector<Pt> cur = poly;
+    for (int i = 0; i < 3 && cur.size() >= 3; ++i) cur = clip(cur, g.face[i]);
+    if (!positive_area(cur)) return;
+    if (!tree_.is_leaf(k)) {
+      for (int i = 0; i < 4; ++i) pairs(child_key(k, i), child_cone(c, i), cur, t, out);
+      return;
+    }
+    for (int i = 0; i < 3; ++i)
+      if (side(g.face[i], t[0]) == 0 && side(g.face[i], t[1]) == 0 && side(g.face[i], t[2]) == 0 &&
+          !lex_positive(g.face[i].orthogonal_vector()))
+        return;  // rejected_coplanar: the other side keeps it
+    out.push_back({k, classify(t, O_, g)});
+  }
+
+  const Pt& apex() const { return O_; }
+
+ private:
+  const LeafGeom& geom(NodeKey k, const Cone& c) const {
+    auto it = cache_.find(k);
+    if (it == cache_.end()) it = cache_.emplace(k, leaf_geom(O_, c)).first;
+    return it->second;
+  }
+  mutable std::unordered_map<NodeKey, LeafGeom> cache_;
+  // poly ∩ {h >= 0}; fewer than 3 points when only a touch is left.
+  static std::vector<Pt> clip(const std::vector<Pt>& poly, const Pl& h) {
+    std::vector<int> s(poly.size());
+    bool neg = false;
+    for (std::size_t i = 0; i < poly.size(); ++i) neg = (s[i] = side(h, poly[i])) < 0 || neg;
+    if (!neg) return poly;
+    std::vector<Pt> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const std::size_t j = (i + 1) % poly.size();
+      if (s[i] >= 0) out.push_back(poly[i]);
+      if (s[i] * s[j] < 0) {
+        const auto x = CGAL::intersection(K::Segment_3(poly[i], poly[j]), h);
+        if (const Pt* p = x ? boost::get<Pt>(&*x) : nullptr) out.push_back(*p);
+      }
+    }
+    return out;
+  }
+  static bool positive_area(const std::vector<Pt>& poly) {
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i)
+      if (!CGAL::collinear(poly[0], poly[i], poly[i + 1])) return true;
+    return false;
+  }
+
+  const Tree& tree_;
+  Pt O_;
+};
+
+}  // namespace
+
+std::vector<std::vector<std::pair<NodeKey, ConeLocation>>> oracle_locations(const Tree& tree, const std::vector<Vec3>& points) {
+  const Oracle o(tree);
+  const auto& roots = root_cones(tree.roots());
+  std::vector<std::vector<std::pair<NodeKey, ConeLocation>>> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t r = 0; r < roots.size(); ++r) o.locate(root_key(static_cast<int>(r)), roots[r], to_point(points[i]), out[i]);
+  return out;
+}
+
+std::vector<std::vector<OraclePair>> oracle_pairs(const Tree& tree, const Mesh& input) {
+  const Oracle o(tree);
+  const auto& roots = root_cones(tree.roots());
+  std::vector<std::vector<OraclePair>> out(input.triangles.size());
+  for (std::size_t t = 0; t < input.triangles.size(); ++t) {
+    const Tri& T = input.triangles[t];
+    const std::array<Pt, 3> c = {to_point(input.points[T[0]]), to_point(input.points[T[1]]), to_point(input.points[T[2]])};
+    if (CGAL::collinear(c[0], c[1], c[2])) continue;
+    const std::vector<Pt> poly(c.begin(), c.end());
+    for (std::size_t r = 0; r < roots.size(); ++r) o.pairs(root_key(static_cast<int>(r)), roots[r], poly, c, out[t]);
+  }
+  return out;
+}
+
 Case recompute_case(const Mesh& input, std::uint32_t triangle, const Tree& tree, NodeKey leaf) {
   const Pt O = to_point(tree.apex());
   const Tri& T = input.triangles.at(triangle);

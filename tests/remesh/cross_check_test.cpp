@@ -89,6 +89,7 @@ TEST(CrossCheck, FastSplitLeavesPiecesOutsideTheirConeOnSlivers) {
   EXPECT_TRUE(cc.exact_verify.ok()) << cc.exact_verify.text();
   EXPECT_GT(cc.fast_verify.failures("in_cone"), 0u);
   EXPECT_GT(cc.case_disagreements + cc.missing_in_fast + cc.extra_in_fast, 0u);
+  EXPECT_EQ(cc.exact_pair_disagreements, 0u);
 }
 
 TEST(CrossCheck, GenericMeshPairsAgree) {
@@ -104,6 +105,7 @@ TEST(CrossCheck, GenericMeshPairsAgree) {
   EXPECT_EQ(cc.missing_in_fast, 0u);
   EXPECT_EQ(cc.extra_in_fast, 0u);
   EXPECT_EQ(cc.piece_count_disagreements, 0u);
+  EXPECT_EQ(cc.exact_pair_disagreements, 0u);
 }
 
 TEST(Study, ExactPathsHaveNoViolationsAndTheFastPathIsCaught) {
@@ -118,6 +120,8 @@ TEST(Study, ExactPathsHaveNoViolationsAndTheFastPathIsCaught) {
     EXPECT_EQ(r.filtered_violations, 0u) << r.family;
     EXPECT_TRUE(r.exact_run);
     EXPECT_EQ(r.exact_violations, 0u) << r.family;
+    // The engine's pairs and cases equal the exact-kernel reference's.
+    EXPECT_EQ(r.cc.exact_pair_disagreements, 0u) << r.family;
     fast_wrong_points += r.cc.total_point_disagreements();
     fast_violations += r.fast_violations;
   }

@@ -43,8 +43,10 @@
 #include <string>
 #include <vector>
 
+#include "tetratree/cases/cases.h"
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/model/model.h"
+#include "tetratree/tree/location.h"
 
 namespace tetratree {
 
@@ -87,5 +89,23 @@ VerifyReport verify(const Model& model, const Mesh& input, const VerifyOptions& 
 // Precondition: the triangle has positive area and a positive-area piece in
 // the leaf (as every pair of a model has).
 Case recompute_case(const Mesh& input, std::uint32_t triangle, const Tree& tree, NodeKey leaf);
+
+// The independent oracle the cross-check compares the fast path with, on
+// CGAL's exact kernel alone (cone face planes from the tree's rays):
+//  - where a point lies: every leaf whose closed cone holds it, in depth-first
+//    order, with its location there (signs of Plane_3::oriented_side against
+//    the leaf's three faces);
+//  - the (leaf, case) pairs of each input triangle: the leaves where the
+//    triangle clipped by the cones on the way down (Sutherland–Hodgman with
+//    Epeck constructions) keeps a positive area and wins the tie-break, with
+//    the case recomputed as above. Zero-area triangles have none.
+struct OraclePair {
+  NodeKey leaf;
+  Case code;
+};
+// One list per point / per input triangle. Cost: O(depth) Epeck predicates
+// per point and per (triangle, node met); node planes are cached.
+std::vector<std::vector<std::pair<NodeKey, ConeLocation>>> oracle_locations(const Tree& tree, const std::vector<Vec3>& points);
+std::vector<std::vector<OraclePair>> oracle_pairs(const Tree& tree, const Mesh& input);
 
 }  // namespace tetratree
