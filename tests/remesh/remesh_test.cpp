@@ -196,8 +196,10 @@ TEST(Remesh, CliRemeshThenVerifySucceeds) {
   auto v = run_cli({"verify", dir + "/m.ttx", "--input", in});
   EXPECT_EQ(v.status, 0) << v.out;
   EXPECT_NE(v.out.find("all properties hold"), std::string::npos);
-  // The PLY records its tree and reads back; its rounded coordinates are
-  // reported, not silently accepted.
-  auto p = run_cli({"verify", dir + "/out.ply", "--input", in});
-  EXPECT_NE(p.out.find("rounding:"), std::string::npos) << p.out;
+  // The PLY records its tree and reads back as an approximate model: it
+  // passes within the rounding tolerance, which is reported.
+  auto p = run_cli({"verify", dir + "/out.ply", "--input", in, "--threads", "2"});
+  EXPECT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("rounding: tolerance"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("all properties hold"), std::string::npos) << p.out;
 }
