@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include <cctype>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,7 +13,8 @@
 #include <sstream>
 
 #include "tetratree/io/mesh_io.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
+#include "tetratree/error.h"
 
 namespace fs = std::filesystem;
 
@@ -34,6 +37,13 @@ std::vector<std::string> all_test_meshes() {
     if (e.path().extension() == ".off") out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::string test_name(const std::string& file) {
+  std::string s = fs::path(file).filename().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
 }
 
 std::string scratch_dir(const std::string& name) {
@@ -92,24 +102,14 @@ VerifyReport verify_result(const Model& r, const Mesh& input) {
 }
 
 void write_model_ply(const std::string& path, const Model& r, bool binary) {
-  FaceProperties fp;
-  fp.node.assign(r.node.begin(), r.node.end());
-  fp.source = r.source;
-  fp.kase = r.kase;
-  write_ply(path, r.points, r.triangles, fp, tree_comments(r.tree), binary);
+  ModelWriteOptions o;
+  o.ascii = !binary;
+  write_model(path, r, o);
 }
 
 Model read_approximate_model(const std::string& path, const Mesh& input) {
-  PlyModel ply = read_ply_model(path);
-  Model m;
-  m.tree = tree_from_comments(path, ply.comments);
-  m.approximate = true;
-  m.input_points = input.points.size();
-  m.points = std::move(ply.points);
-  m.triangles = std::move(ply.triangles);
-  m.node.assign(ply.faces.node.begin(), ply.faces.node.end());
-  m.source = std::move(ply.faces.source);
-  m.kase = std::move(ply.faces.kase);
+  Model m = read_model(path);
+  TETRATREE_CHECK(m.approximate && m.input_points == input.points.size(), "read_approximate_model: not a PLY of this input");
   return m;
 }
 

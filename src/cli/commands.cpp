@@ -12,7 +12,7 @@
 #include "tetratree/remesh/cross_check.h"
 #include "tetratree/error.h"
 #include "tetratree/numbers/exact.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
@@ -42,6 +42,35 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
   const auto dir = std::filesystem::path(path).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
+}
+
+}  // namespace
+
+std::optional<Tree> given_tree(const TreeArgs& a) {
+  if (a.tree_model.empty()) return std::nullopt;
+  if (a.shape_given)
+    throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+  return read_model(a.tree_model).tree;
+}
+
+namespace {
+
+// A model names the mesh it was made from by its fingerprint (model.h);
+// version-1 files carry none, so only their point count is compared.
+void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path) {
+  if (m.input.points == 0 && m.input.triangles == 0) {
+    if (m.input_points != input.points.size())
+      throw InputError(model_path, "made from a mesh with " + std::to_string(m.input_points) + " points, but " +
+                                       input_path + " has " + std::to_string(input.points.size()));
+    return;
+  }
+  const Fingerprint f = fingerprint(input);
+  if (f != m.input)
+    throw InputError(model_path, "made from another mesh than " + input_path + " (fingerprint " +
+                                     std::to_string(m.input.points) + " points, " + std::to_string(m.input.triangles) +
+                                     " triangles, " + fingerprint_hex(m.input.hash) + "; the file has " +
+                                     std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
+                                     fingerprint_hex(f.hash) + ")");
 }
 
 std::size_t count_degenerate(const Mesh& m) {
@@ -90,7 +119,8 @@ int run_info(const InfoArgs& a) {
 int run_locate(const LocateArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TreeOptions to = tree_options(a.tree);
-  const Tree tree = build_tree(mesh, to);
+  const std::optional<Tree> given = given_tree(a.tree);
+  const Tree tree = given ? *given : build_tree(mesh, to);
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -143,23 +173,21 @@ int run_remesh(const RemeshArgs& a) {
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty();
+  o.given_tree = given_tree(a.tree);
   o.progress = progress_reporter("remesh");
   const Model r = remesh(mesh, o);
 
   if (!a.output.empty()) {
     if (lower_ext(a.output) == ".ply") {
-      FaceProperties fp;
-      fp.node.assign(r.node.begin(), r.node.end());
-      fp.source = r.source;
-      fp.kase = r.kase;
-      std::vector<std::string> comments = tree_comments(r.tree);
-      comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+      ModelWriteOptions wo;
+      wo.ascii = a.ascii;
+      wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
+      write_model(a.output, r, wo);
     } else {
       write_mesh(a.output, r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_model(a.exact_out, r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -181,49 +209,11 @@ int run_remesh(const RemeshArgs& a) {
   return 0;
 }
 
-namespace {
-
-// A tetratree PLY as an approximate model (doubles only), its tree from the
-// header comments. (To be replaced by io/model_io.h's read_model.)
-Model model_from_ply(const std::string& path, const Mesh& input) {
-  PlyModel ply = read_ply_model(path);
-  if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
-    throw InputError(path, "the PLY has no per-face node and source properties");
-  Model m;
-  m.tree = tree_from_comments(path, ply.comments);
-  m.approximate = true;
-  m.input_points = input.points.size();
-  m.points = std::move(ply.points);
-  m.triangles = std::move(ply.triangles);
-  m.node.assign(ply.faces.node.begin(), ply.faces.node.end());
-  m.source = std::move(ply.faces.source);
-  m.kase = std::move(ply.faces.kase);
-  return m;
-}
-
-// An exact model file (.ttx version 1) as a model.
-Model model_from_exact(const std::string& path, const Mesh& input, const std::string& input_path) {
-  ExactModel e = read_exact_model(path);
-  if (e.input_points != input.points.size())
-    throw InputError(path, "made from a mesh with " + std::to_string(e.input_points) + " points, but " + input_path +
-                               " has " + std::to_string(input.points.size()));
-  Model m;
-  m.tree = e.tree();
-  m.input_points = e.input_points;
-  m.exact_points = std::move(e.points);
-  m.triangles = std::move(e.triangles);
-  m.node = std::move(e.node);
-  m.source = std::move(e.source);
-  m.kase = std::move(e.kase);
-  return m;
-}
-
-}  // namespace
-
 int run_verify(const VerifyArgs& a) {
   if (a.threads < 1) throw UsageError("--threads must be at least 1");
   const Mesh input = read_mesh(a.input);
-  const Model model = lower_ext(a.model) == ".ply" ? model_from_ply(a.model, input) : model_from_exact(a.model, input, a.input);
+  const Model model = read_model(a.model);
+  check_model_input(model, a.model, input, a.input);
   VerifyOptions vo;
   vo.threads = a.threads;
   vo.progress = progress_reporter("verify");
@@ -263,17 +253,29 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  const std::optional<Tree> given = given_tree(a.tree);
+  if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
   const Mesh mesh = read_mesh(a.input);
   std::vector<TableRow> rows;
-  for (int d : depths) {
+  auto row = [&](int depth, const TreeOptions& t, const std::optional<Tree>& tree) {
     RemeshOptions o;
-    TreeArgs t = a.tree;
-    t.depth = d;
-    o.tree = tree_options(t);
+    o.tree = t;
+    o.given_tree = tree;
     o.arithmetic = arithmetic_from_name(a.arith);
     o.coordinates = false;
     const Model r = remesh(mesh, o);
-    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    rows.push_back({depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  };
+  if (given) {
+    row(given->max_depth(), {}, given);
+  } else {
+    for (int d : depths) {
+      // Uniform: depth d; adaptive: maximum depth d.
+      TreeArgs t = a.tree;
+      t.depth = d;
+      t.max_depth = d;
+      row(d, tree_options(t), std::nullopt);
+    }
   }
   const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;

@@ -691,7 +691,10 @@ class Verifier {
   }
 
   // The recorded support and definition of new vertex v (model.h NewVertex).
+  // Files that do not record them (a version-1 .ttx: support `unknown`; a
+  // PLY: supports but no definition vectors) are checked on what they hold.
   void definition(Checker& c, std::uint32_t v, const NewVertex& nv, const VertexSupport& found) {
+    if (nv.support.kind == VertexSupport::unknown) return;
     if (!(nv.support == found)) {
       c.fail(v, "new vertex ", v, " records support ", nv.support.kind == VertexSupport::edge ? "edge " : "triangle ",
              nv.support.a, nv.support.kind == VertexSupport::edge ? "-" + std::to_string(nv.support.b) : std::string(),
@@ -699,6 +702,7 @@ class Verifier {
              found.kind == VertexSupport::edge ? "-" + std::to_string(found.b) : std::string());
       return;
     }
+    if (approx_ && nv.dir == IVec3{0, 0, 0}) return;
     const Vc d = to_vector(nv.dir);
     if (d == CGAL::NULL_VECTOR) {
       c.fail(v, "new vertex ", v, " has a zero definition vector");
