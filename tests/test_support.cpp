@@ -122,4 +122,14 @@ std::string compare_models(const Model& a, const Model& b) {
   return "";
 }
 
+std::string doubles_round_exact(const Model& doubles, const Model& exact) {
+  if (doubles.points.size() != exact.exact_points.size())
+    return "vertex counts differ: " + std::to_string(doubles.points.size()) + " vs " + std::to_string(exact.exact_points.size());
+  for (std::size_t i = 0; i < doubles.points.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (doubles.points[i][k] != rational_to_double(exact.exact_points[i][k]))
+        return "vertex " + std::to_string(i) + " coordinate " + std::to_string(k) + " is not the nearest double";
+  return "";
+}
+
 }  // namespace tetratree::test

@@ -47,4 +47,9 @@ Model run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base = Tree
 // provenance and case codes. Returns "" or a description of the first difference.
 std::string compare_models(const Model& a, const Model& b);
 
+// Every double of `doubles` is the nearest double (rational_to_double) to
+// the same vertex of `exact` (which carries exact points). Returns "" or the
+// first difference.
+std::string doubles_round_exact(const Model& doubles, const Model& exact);
+
 }  // namespace tetratree::test

@@ -41,7 +41,8 @@ nlohmann::json stats_to_json(const Model& r) {
       {"cases", cases},
       {"filter", {{"sign_evaluations", s.sign_evaluations},
                   {"exact_fallbacks", s.exact_fallbacks},
-                  {"fallback_rate", s.sign_evaluations ? static_cast<double>(s.exact_fallbacks) / static_cast<double>(s.sign_evaluations) : 0.0}}},
+                  {"fallback_rate", s.sign_evaluations ? static_cast<double>(s.exact_fallbacks) / static_cast<double>(s.sign_evaluations) : 0.0},
+                  {"coordinate_fallbacks", s.coordinate_fallbacks}}},
       {"timings", {{"tree", s.seconds_tree}, {"split", s.seconds_split}, {"assemble", s.seconds_assemble},
                    {"coordinates", s.seconds_coordinates}, {"total", s.seconds_total}}},
   };

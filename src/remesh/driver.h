@@ -177,7 +177,13 @@ class Driver {
     if (o_.coordinates) {
       res.points = mesh_.points;
       res.points.resize(n_in + fresh.size());
-      parallel_for(threads, fresh.size(), [&](std::size_t i) { res.points[n_in + i] = coord_path.double_point(fresh[i].p); });
+      std::atomic<std::uint64_t> rounding_fallbacks{0};
+      parallel_for(threads, fresh.size(), [&](std::size_t i) {
+        std::uint64_t f = 0;
+        res.points[n_in + i] = coord_path.double_point(fresh[i].p, f);
+        if (f) rounding_fallbacks += f;
+      });
+      st.coordinate_fallbacks = rounding_fallbacks;
       if (o_.exact_coordinates) {
         res.exact_points.resize(n_in + fresh.size());
         for (std::uint32_t i = 0; i < n_in; ++i) res.exact_points[i] = to_rational(mesh_.points[i]);

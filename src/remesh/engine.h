@@ -22,7 +22,10 @@
 //                                              the point of segment xy on test's plane
 //   static Key key(const V&)                   identity of a new vertex
 //   RVec3 exact_offset(const Point&)           P − O exactly (exact output)
-//   Vec3 double_point(const Point&)            P in double (PLY output)
+//   Vec3 double_point(const Point&, uint64_t& fallbacks)
+//                                              P in double (PLY output), the
+//                                              nearest doubles to the exact point
+//                                              (exact paths); counts GMP roundings
 //   sign_evaluations(), exact_fallbacks()      filter counters
 #pragma once
 #include <algorithm>

@@ -66,7 +66,7 @@ class ExactPath {
   static Key key(const V<ExactPath>& x) { return {x.sup, x.p.q}; }
 
   RVec3 exact_offset(const Point& x) const { return x.q; }
-  Vec3 double_point(const Point& x) const {
+  Vec3 double_point(const Point& x, std::uint64_t&) const {
     return to_double(RVec3{x.q[0] + apex_[0], x.q[1] + apex_[1], x.q[2] + apex_[2]});
   }
 

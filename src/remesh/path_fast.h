@@ -95,18 +95,17 @@ class FastPath {
   static Key key(const V<FastPath>& x) { return {x.sup, x.p.q}; }
 
   RVec3 exact_offset(const Point& x) const {
-    const Vec3 p = double_point(x);
+    const Vec3 p = position(x);
     return {Rational(p[0]) - Rational(apex_[0]), Rational(p[1]) - Rational(apex_[1]),
             Rational(p[2]) - Rational(apex_[2])};
   }
-  Vec3 double_point(const Point& x) const {
-    return {apex_[0] + x.q[0], apex_[1] + x.q[1], apex_[2] + x.q[2]};
-  }
+  Vec3 double_point(const Point& x, std::uint64_t&) const { return position(x); }
 
   std::uint64_t sign_evaluations() const { return 0; }
   std::uint64_t exact_fallbacks() const { return 0; }
 
  private:
+  Vec3 position(const Point& x) const { return {apex_[0] + x.q[0], apex_[1] + x.q[1], apex_[2] + x.q[2]}; }
   const Mesh& mesh_;
   Vec3 apex_;
   double eps_;

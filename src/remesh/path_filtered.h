@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "engine.h"
+#include "expansion.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/numbers/vec.h"
 
@@ -204,7 +205,14 @@ class FilteredPath {
     return {};
   }
 
-  Vec3 double_point(const Point& x) const {
+  // P in double, each coordinate the double nearest to the exact one: from
+  // the definition by exact expansions (round_point), or, when that cannot
+  // decide, by rounding the exact rational (counted in `fallbacks`).
+  Vec3 double_point(const Point& x, std::uint64_t& fallbacks) const {
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    Vec3 r;
+    if (round_point(x, r)) return r;
+    ++fallbacks;
     const RVec3 q = exact_offset(x);
     return to_double(RVec3{q[0] + apex_q_[0], q[1] + apex_q_[1], q[2] + apex_q_[2]});
   }
@@ -273,6 +281,65 @@ class FilteredPath {
     }
     sign = n == 0 ? 0 : (e[n - 1] > 0 ? 1 : -1);
     return true;
+  }
+
+  // Correctly rounded coordinates of P from its definition, as quotients of
+  // exact expansions (round_quotient). Magnitude guards make every expansion
+  // operation exact: coordinates of the points involved (and of O) zero or
+  // in [2^-100, 2^100] (so multiples of 2^-152), form and direction entries
+  // at most 2^40. Then, for edge ∩ plane, P_i = (pu_i·fv − pv_i·fu)/(fv − fu)
+  // with fu = f·(pu − O): D's components are multiples of 2^-152 below 2^145
+  // and |N| < 2^250; for line ∩ plane(ABC), P_i = (O_i·D + d_i·M)/D with
+  // n = (B − A)×(C − A), D = n·d, M = n·(A − O): D multiples of 2^-304
+  // below 2^250, |N| < 2^350. Both meet round_quotient's precondition.
+  // False (caller uses GMP) outside the guards or when undecided.
+  bool round_point(const Point& x, Vec3& out) const {
+    switch (x.def) {
+      case Def::input: out = mesh_.points[x.u]; return true;
+      case Def::apex: out = apex_; return true;
+      case Def::edge_plane: {
+        const Vec3 &pu = mesh_.points[x.u], &pv = mesh_.points[x.v];
+        if (!safe(pu) || !safe(pv) || !safe(apex_) || !small(x.f)) return false;
+        const Expansion fo = form(x.f, apex_);
+        const Expansion fu = difference(form(x.f, pu), fo), fv = difference(form(x.f, pv), fo);
+        const Expansion den = difference(fv, fu);
+        for (int i = 0; i < 3; ++i)
+          if (!round_quotient(difference(scale(fv, pu[i]), scale(fu, pv[i])), den, out[i])) return false;
+        return true;
+      }
+      case Def::line: {
+        const Tri& T = mesh_.triangles[x.u];
+        const Vec3 &a = mesh_.points[T[0]], &b = mesh_.points[T[1]], &c = mesh_.points[T[2]];
+        if (!safe(a) || !safe(b) || !safe(c) || !safe(apex_) || !small(x.f)) return false;
+        std::array<Expansion, 3> e1, e2;
+        for (int i = 0; i < 3; ++i) e1[i] = difference(b[i], a[i]), e2[i] = difference(c[i], a[i]);
+        Expansion den, m;
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3, k = (i + 2) % 3;
+          const Expansion n = difference(product(e1[j], e2[k]), product(e1[k], e2[j]));
+          den = sum(den, scale(n, static_cast<double>(x.f[i])));
+          m = sum(m, product(n, difference(a[i], apex_[i])));
+        }
+        for (int i = 0; i < 3; ++i)
+          if (!round_quotient(sum(scale(den, apex_[i]), scale(m, static_cast<double>(x.f[i]))), den, out[i]))
+            return false;
+        return true;
+      }
+    }
+    return false;
+  }
+  static bool safe(const Vec3& p) {
+    return in_safe_range(p[0], 100, 100) && in_safe_range(p[1], 100, 100) && in_safe_range(p[2], 100, 100);
+  }
+  static bool small(const IVec3& f) {
+    constexpr std::int64_t kMax = std::int64_t(1) << 40;
+    return std::abs(f[0]) <= kMax && std::abs(f[1]) <= kMax && std::abs(f[2]) <= kMax;
+  }
+  // Σ f_i·p_i exactly.
+  static Expansion form(const IVec3& f, const Vec3& p) {
+    Expansion r;
+    for (int i = 0; i < 3; ++i) r = sum(r, scale(Expansion(p[i]), static_cast<double>(f[i])));
+    return r;
   }
 
   IBox edge_plane_box(std::uint32_t u, std::uint32_t v, const IVec3& f) const {

@@ -128,6 +128,24 @@ TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
   }
 }
 
+// The PLY's doubles come from the definitions by exact expansions, without
+// rationals: they must be the nearest doubles to the oracle's exact points.
+TEST(Remesh, OutputDoublesAreTheNearestDoublesToTheExactPoints) {
+  for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
+    const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);
+    for (int d : {1, 3, 5}) {
+      RemeshOptions o;
+      o.tree.depth = d;
+      o.exact_coordinates = false;
+      const Model f = remesh(mesh, o);
+      EXPECT_TRUE(f.exact_points.empty());
+      const Model e = run(mesh, Arithmetic::exact, d);
+      EXPECT_EQ(doubles_round_exact(f, e), "") << name << " depth " << d;
+      EXPECT_EQ(f.stats.coordinate_fallbacks, 0u) << name << " depth " << d;
+    }
+  }
+}
+
 TEST(RemeshSlow, FilteredIsIdenticalToTheExactOracleOnEveryMeshAtDepths1To4) {
   for (const auto& path : all_test_meshes()) {
     const Mesh mesh = read_mesh(path);

@@ -28,6 +28,7 @@ void check_family(const std::string& name, RootKind roots, int max_depth, std::s
     EXPECT_TRUE(rep.ok()) << name << " depth " << d << "\n" << rep.text();
     const Model e = run(c.mesh, Arithmetic::exact, d, c.tree);
     EXPECT_EQ(compare_models(f, e), "") << name << " depth " << d;
+    EXPECT_EQ(doubles_round_exact(f, e), "") << name << " depth " << d;
     // The fast path must not crash on any of them (it may be wrong).
     RemeshOptions fo;
     fo.tree = c.tree;
@@ -117,7 +118,9 @@ TEST(LimitCases, ExtremeMagnitudesAreExact) {
       EXPECT_EQ(r.stats.degenerate_input_triangles, 0u);
       const VerifyReport rep = verify_result(r, m);
       EXPECT_TRUE(rep.ok()) << "scale " << scale << " depth " << d << "\n" << rep.text();
-      EXPECT_EQ(compare_models(r, run(m, Arithmetic::exact, d)), "") << scale;
+      const Model e = run(m, Arithmetic::exact, d);
+      EXPECT_EQ(compare_models(r, e), "") << scale;
+      EXPECT_EQ(doubles_round_exact(r, e), "") << scale;
     }
   }
 }

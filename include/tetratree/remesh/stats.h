@@ -23,6 +23,10 @@ struct RemeshStats {
   std::array<std::uint64_t, kCaseCodeCount> cases{};  // pairs per case code
   // Filter statistics (filtered path): sign evaluations and exact fallbacks.
   std::uint64_t sign_evaluations = 0, exact_fallbacks = 0;
+  // Output doubles rounded from exact rationals because the expansion
+  // rounding could not decide (or was out of its range); the others were
+  // rounded from the definitions without GMP.
+  std::uint64_t coordinate_fallbacks = 0;
   double seconds_tree = 0, seconds_split = 0, seconds_assemble = 0, seconds_coordinates = 0, seconds_total = 0;
   Arithmetic arithmetic = Arithmetic::filtered;
   int threads = 1;
