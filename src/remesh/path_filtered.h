@@ -2,11 +2,13 @@
 //
 // A new vertex is kept symbolic, as the primitives that define it (STYLE,
 // indirect predicates): an input edge ∩ a plane through O, or a line through O
-// ∩ the input triangle's plane, or O itself, with a cached interval box of
-// P − O. A sign is first taken on the box (CGAL::Interval_nt, rounding mode
-// set by the caller) and recomputed exactly from the definition only when the
-// interval contains zero. Points known to lie on a line through O get their
-// signs from integer arithmetic alone.
+// ∩ the input triangle's plane, or O itself, with a cached box of P − O
+// (computed by CGAL::Interval_nt, rounding mode set by the caller, and kept
+// as centre and radius: Ball). A sign is first taken on the ball with a
+// semi-static error bound on plain doubles (Ball::sign), then exactly
+// (expansions for input vertices, rationals for implicit points) only when
+// that cannot decide (counted: exact_fallbacks). Points known to lie on a
+// line through O get their signs from integer arithmetic alone.
 //
 // Vertex identity is combinatorial: (support, plane) for a point on one tree
 // plane only, (support, line direction) for a point on a line through O, or
@@ -27,6 +29,47 @@
 
 namespace tetratree::detail {
 
+// A box around P − O as centre and radius on plain doubles (semi-static
+// filter, as Shewchuk's and Geogram's predicates): sign(g·q) for an integer
+// form g and any q with |q_i − c_i| <= r_i, without interval arithmetic.
+struct Ball {
+  Vec3 c, r;
+
+  // From an interval box; valid in any rounding mode (the radius is
+  // inflated by (1 + 2^-50) to cover its own rounding).
+  static Ball from(const std::array<CGAL::Interval_nt<false>, 3>& box) {
+    Ball b;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = box[i].inf(), hi = box[i].sup();
+      b.c[i] = 0.5 * (lo + hi);
+      b.r[i] = std::max(hi - b.c[i], b.c[i] - lo) * (1 + 0x1p-50);
+    }
+    return b;
+  }
+
+  // +1 or −1 when certain, 0 when undecided. Error bound (any rounding mode,
+  // ε = 2^-52 per operation, no underflow or overflow: guarded): with
+  // R = Σ|g_i| r_i and M = Σ|g_i||c_i|, the exact value lies within R of
+  // Σ g_i c_i, whose computed value s is within γ_3·M of it (one product and
+  // two sums per term, γ_3 = 3ε/(1 − 3ε) < 2^-50). The computed R̃ and M̃
+  // are at least (1 − γ_3) times the true ones, so
+  //   |s − g·q| <= (R̃ + 2^-50·M̃)/(1 − γ_3)^2 <= (R̃ + 2^-50·M̃)(1 + 2^-48)
+  // with room (10ε) for the rounding of the bound's own three operations.
+  // Guards: R̃ + M̃ in [2^-900, 2^1000] (products that underflow then err
+  // by at most 2^-1074 each, far below the bound's slack); NaN fails them.
+  int sign(const IVec3& g) const {
+    const double g0 = static_cast<double>(g[0]), g1 = static_cast<double>(g[1]), g2 = static_cast<double>(g[2]);
+    const double s = g0 * c[0] + g1 * c[1] + g2 * c[2];
+    const double a0 = std::fabs(g0), a1 = std::fabs(g1), a2 = std::fabs(g2);
+    const double R = a0 * r[0] + a1 * r[1] + a2 * r[2];
+    const double M = a0 * std::fabs(c[0]) + a1 * std::fabs(c[1]) + a2 * std::fabs(c[2]);
+    const double size = R + M;
+    if (!(size >= 0x1p-900 && size <= 0x1p1000)) return 0;
+    const double bound = (R + 0x1p-50 * M) * (1 + 0x1p-48);
+    return s > bound ? 1 : (s < -bound ? -1 : 0);
+  }
+};
+
 class FilteredPath {
  public:
   using I = CGAL::Interval_nt<false>;
@@ -43,7 +86,7 @@ class FilteredPath {
     std::uint32_t u, v;  // input: u; edge_plane: edge (u, v), u < v; line: triangle u
     IVec3 f;             // edge_plane: the plane's form; line: the direction
     IVec3 kdir;          // plane key: canonical normal; line key: canonical direction
-    IBox box;            // encloses P − O
+    Ball ball;           // encloses P − O
   };
   static constexpr bool kApproximate = false;  // signs may be inconsistent
   using Rounding = CGAL::Protect_FPU_rounding<true>;
@@ -66,6 +109,8 @@ class FilteredPath {
     boxes_.reserve(mesh.points.size());
     for (const Vec3& p : mesh.points)
       boxes_.push_back({I(p[0]) - I(apex[0]), I(p[1]) - I(apex[1]), I(p[2]) - I(apex[2])});
+    balls_.reserve(boxes_.size());
+    for (const IBox& b : boxes_) balls_.push_back(Ball::from(b));
   }
 
   void begin_triangle(std::uint32_t t) {
@@ -103,7 +148,7 @@ class FilteredPath {
     p.ssign = 0;
     p.u = p.v = i;
     p.f = p.kdir = {0, 0, 0};
-    p.box = boxes_[i];
+    p.ball = balls_[i];
     return p;
   }
 
@@ -121,7 +166,7 @@ class FilteredPath {
       r.u = sup.a;
       r.v = sup.b;
       r.f = t.g;
-      r.box = edge_plane_box(r.u, r.v, r.f);
+      r.ball = Ball::from(edge_plane_box(r.u, r.v, r.f));
       r.kk = KeyKind::plane;
       r.kdir = lex_normalized(t.g);  // test forms are reduced
       // Zero pattern against the active planes: on a second plane means on a
@@ -156,7 +201,7 @@ class FilteredPath {
       r.kk = KeyKind::apex;
       r.kdir = {0, 0, 0};
       r.def = Def::apex;
-      r.box = {I(0), I(0), I(0)};
+      r.ball = Ball{{0, 0, 0}, {0, 0, 0}};
       return r;
     }
     const I nd = vec::dot(nT_, d);
@@ -173,7 +218,9 @@ class FilteredPath {
     r.kdir = d;
     r.ssign = static_cast<std::int8_t>(orient_ * snd);
     const I scale = vec::dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
-    for (int i = 0; i < 3; ++i) r.box[i] = I(static_cast<double>(d[i])) * scale;
+    IBox box;
+    for (int i = 0; i < 3; ++i) box[i] = I(static_cast<double>(d[i])) * scale;
+    r.ball = Ball::from(box);
     return r;
   }
 
@@ -240,8 +287,7 @@ class FilteredPath {
         break;
       case KeyKind::input: break;
     }
-    const auto s = CGAL::sign(vec::dot(x.box, g));
-    if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    if (const int s = x.ball.sign(g)) return s;
     ++fallbacks_;
     if (x.def == Def::input) {
       // Input vertices (often exactly on a plane: symmetric or gridded
@@ -368,6 +414,7 @@ class FilteredPath {
   Vec3 apex_;
   RVec3 apex_q_;
   std::vector<IBox> boxes_;
+  std::vector<Ball> balls_;
   std::uint32_t tri_ = 0;
   IBox nT_;
   int orient_ = 0;
