@@ -44,6 +44,7 @@ nlohmann::json stats_to_json(const Model& r) {
                   {"fallback_rate", s.sign_evaluations ? static_cast<double>(s.exact_fallbacks) / static_cast<double>(s.sign_evaluations) : 0.0},
                   {"coordinate_fallbacks", s.coordinate_fallbacks}}},
       {"timings", {{"tree", s.seconds_tree}, {"split", s.seconds_split}, {"assemble", s.seconds_assemble},
+                   {"number", s.seconds_number}, {"t_junctions", s.seconds_t_junctions}, {"triangulate", s.seconds_triangulate},
                    {"coordinates", s.seconds_coordinates}, {"total", s.seconds_total}}},
   };
   return j;

@@ -25,189 +25,65 @@ class Driver {
 
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
+  // The phases in order, each timed in the stats: split, number_vertices,
+  // exact_offsets (for T-junctions or exact output), t_junctions (adaptive
+  // trees), triangulate, coordinates. (build_tree runs before, in remesh.)
   Model run(const Tree& given) {
     using clock = std::chrono::steady_clock;
+    auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
     const auto t0 = clock::now();
     Model res;
     res.tree = given;
     const Tree& tree = res.tree;
-    const Vec3 apex = tree.apex();
-    ConeCache cache(tree.roots(), std::min(tree.max_depth(), 6));
-
-    // Split, in parallel over triangle ranges.
-    const std::size_t nt = mesh_.triangles.size();
-    const int threads = std::max(1, o_.threads);
-    const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(threads) * 16) + 1);
-    const std::size_t n_chunks = (nt + chunk_size - 1) / chunk_size;
-    std::vector<Chunk<Path>> chunks(n_chunks);
-    std::atomic<std::size_t> next{0}, done{0};
-    std::atomic<std::uint64_t> evals{0}, fallbacks{0};
-    std::mutex progress_mutex;
-    auto worker = [&]() {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, tree, path, cache);
-      for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
-        const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
-        for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), chunks[c]);
-        const std::size_t d = ++done;
-        if (o_.progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          o_.progress(static_cast<double>(d) / static_cast<double>(n_chunks));
-        }
-      }
-      evals += path.sign_evaluations();
-      fallbacks += path.exact_fallbacks();
-    };
-    run_threads(threads, worker);
-    const auto t1 = clock::now();
-
-    // Merge in chunk order: vertex numbers by first appearance.
-    const std::uint32_t n_in = static_cast<std::uint32_t>(mesh_.points.size());
-    std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> global;
-    std::vector<V<Path>> fresh;
-    std::vector<PieceRef> pieces;
-    std::vector<std::uint32_t> refs;
     RemeshStats& st = res.stats;
-    // Vertex numbers, serially in chunk order (this is what makes the output
-    // independent of the thread count) ...
-    std::size_t fresh_total = 0, edge_total = 0;
-    for (const auto& ch : chunks) {
-      fresh_total += ch.fresh.size();
-      for (const auto& x : ch.fresh) edge_total += x.sup.kind == Support::edge;
-    }
-    fresh.reserve(fresh_total);
-    global.reserve(edge_total / 2 + 1);  // most edge vertices are made twice
-    std::vector<std::vector<std::uint32_t>> local(chunks.size());
-    std::vector<std::size_t> piece_at(chunks.size() + 1, 0), ref_at(chunks.size() + 1, 0);
-    for (std::size_t c = 0; c < chunks.size(); ++c) {
-      Chunk<Path>& ch = chunks[c];
-      local[c].resize(ch.fresh.size());
-      for (std::size_t i = 0; i < ch.fresh.size(); ++i) {
-        // A vertex inside input triangle t is made only by t, in t's chunk,
-        // where it is already unique: only edge vertices (shared by the
-        // triangles of an edge, maybe in other chunks) need the global map.
-        if (ch.fresh[i].sup.kind == Support::face) {
-          local[c][i] = n_in + static_cast<std::uint32_t>(fresh.size());
-          fresh.push_back(ch.fresh[i]);
-          continue;
-        }
-        auto key = Path::key(ch.fresh[i]);
-        auto it = global.find(key);
-        if (it == global.end()) {
-          it = global.emplace(std::move(key), n_in + static_cast<std::uint32_t>(fresh.size())).first;
-          fresh.push_back(ch.fresh[i]);
-        }
-        local[c][i] = it->second;
-      }
-      piece_at[c + 1] = piece_at[c] + ch.pieces.size();
-      ref_at[c + 1] = ref_at[c] + ch.refs.size();
+    Work w;
+    w.n_in = static_cast<std::uint32_t>(mesh_.points.size());
+    w.threads = std::max(1, o_.threads);
+
+    auto t = clock::now();
+    split(tree, w);
+    st.seconds_split = since(t);
+
+    t = clock::now();
+    number_vertices(w);
+    for (const auto& ch : w.chunks) {
       for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
       st.degenerate_input_triangles += ch.degenerate;
     }
-    // ... then the pieces renumbered in parallel, each chunk at its offset.
-    pieces.resize(piece_at.back());
-    refs.resize(ref_at.back());
-    parallel_for(threads, chunks.size(), [&](std::size_t c) {
-      Chunk<Path>& ch = chunks[c];
-      std::size_t at = ref_at[c];
-      for (std::size_t j = 0; j < ch.pieces.size(); ++j) {
-        PieceRef p = ch.pieces[j];
-        const std::uint32_t first = static_cast<std::uint32_t>(at);
-        for (std::uint32_t k = 0; k < p.count; ++k) {
-          const std::uint32_t r = ch.refs[p.first + k];
-          refs[at++] = r < n_in ? r : local[c][r - n_in];
-        }
-        p.first = first;
-        pieces[piece_at[c] + j] = p;
-      }
-      ch = Chunk<Path>();
-    });
+    w.chunks.clear();
+    st.seconds_number = since(t);
 
-    // Coordinates (exact ones are needed by the T-junction pass too).
-    Path coord_path = make_();
+    t = clock::now();
     const bool need_exact = (o_.coordinates && o_.exact_coordinates) || !tree.is_uniform();
-    std::vector<RVec3> exact_new;
-    if (need_exact) {
-      exact_new.resize(fresh.size());
-      parallel_for(threads, fresh.size(), [&](std::size_t i) { exact_new[i] = coord_path.exact_offset(fresh[i].p); });
-    }
-    if (!tree.is_uniform()) insert_t_junction_vertices(tree, n_in, threads, fresh, exact_new, pieces, refs);
+    if (need_exact) exact_offsets(w);
+    st.seconds_coordinates = since(t);
 
-    // Triangulate each piece: k − 2 triangles.
-    const auto t2 = clock::now();
-    const RVec3 apex_q = to_rational(apex);
-    auto exact_point = [&](std::uint32_t id) -> RVec3 {
-      if (id < n_in) return to_rational(mesh_.points[id]);
-      const RVec3& q = exact_new[id - n_in];
-      return {q[0] + apex_q[0], q[1] + apex_q[1], q[2] + apex_q[2]};
-    };
-    // Piece i's k − 2 triangles start at offset[i]: filled in parallel.
-    std::vector<std::size_t> offset(pieces.size() + 1, 0);
-    for (std::size_t i = 0; i < pieces.size(); ++i) offset[i + 1] = offset[i] + pieces[i].count - 2;
-    res.triangles.resize(offset.back());
-    res.node.resize(offset.back());
-    res.source.resize(offset.back());
-    res.kase.resize(offset.back());
-    parallel_for(threads, pieces.size(), [&](std::size_t i) {
-      const PieceRef& p = pieces[i];
-      const std::uint32_t* v = refs.data() + p.first;
-      const std::size_t at = offset[i];
-      if (p.count == 3 || !p.flats) {
-        for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
-      } else {
-        std::vector<Tri> tris;
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), exact_point, tris);
-        TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
-        std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
-      }
-      for (std::size_t k = at; k < offset[i + 1]; ++k) {
-        res.node[k] = p.leaf;
-        res.source[k] = p.tri;
-        res.kase[k] = static_cast<std::int32_t>(p.code);
-      }
-    });
-    res.input_points = n_in;
-    res.input = fingerprint(mesh_);
-    res.new_vertices.reserve(fresh.size());
-    for (const auto& x : fresh)
-      res.new_vertices.push_back({{x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b}, x.dir});
+    t = clock::now();
+    if (!tree.is_uniform()) insert_t_junction_vertices(tree, w.n_in, w.threads, w.fresh, w.exact_new, w.pieces, w.refs);
+    st.seconds_t_junctions = since(t);
 
-    if (o_.coordinates) {
-      res.points = mesh_.points;
-      res.points.resize(n_in + fresh.size());
-      std::atomic<std::uint64_t> rounding_fallbacks{0};
-      parallel_for(threads, fresh.size(), [&](std::size_t i) {
-        std::uint64_t f = 0;
-        res.points[n_in + i] = coord_path.double_point(fresh[i].p, f);
-        if (f) rounding_fallbacks += f;
-      });
-      st.coordinate_fallbacks = rounding_fallbacks;
-      if (o_.exact_coordinates) {
-        res.exact_points.resize(n_in + fresh.size());
-        for (std::uint32_t i = 0; i < n_in; ++i) res.exact_points[i] = to_rational(mesh_.points[i]);
-        for (std::size_t i = 0; i < fresh.size(); ++i) res.exact_points[n_in + i] = exact_point(n_in + static_cast<std::uint32_t>(i));
-      }
-    }
-    const auto t3 = clock::now();
+    t = clock::now();
+    triangulate(tree, w, res);
+    st.seconds_triangulate = since(t);
+
+    t = clock::now();
+    coordinates(w, res);
+    st.seconds_coordinates += since(t);
+    st.seconds_assemble = st.seconds_number + st.seconds_t_junctions + st.seconds_triangulate;
 
     st.arithmetic = o_.arithmetic;
-    st.threads = threads;
-    st.input_triangles = nt;
-    st.input_points = n_in;
+    st.threads = w.threads;
+    st.input_triangles = mesh_.triangles.size();
+    st.input_points = w.n_in;
     st.final_triangles = res.triangles.size();
-    st.final_points = n_in + fresh.size();
+    st.final_points = w.n_in + w.fresh.size();
     st.nodes = tree.node_count();
     st.leaves = tree.leaf_count();
     st.depth = tree.max_depth();
-    st.pieces = pieces.size();
-    st.sign_evaluations = evals;
-    st.exact_fallbacks = fallbacks;
-    st.seconds_split = std::chrono::duration<double>(t1 - t0).count();
-    st.seconds_assemble = std::chrono::duration<double>(t2 - t1).count();
-    st.seconds_coordinates = std::chrono::duration<double>(t3 - t2).count();
-    st.seconds_total = std::chrono::duration<double>(t3 - t0).count();
+    st.pieces = w.pieces.size();
+    st.sign_evaluations = w.evals;
+    st.exact_fallbacks = w.fallbacks;
+    st.seconds_total = since(t0);
     return res;
   }
 
@@ -245,6 +121,208 @@ class Driver {
   }
 
  private:
+  // The state passed from phase to phase.
+  struct Work {
+    std::uint32_t n_in = 0;
+    int threads = 1;
+    std::vector<Chunk<Path>> chunks;  // split: one per range of input triangles
+    std::uint64_t evals = 0, fallbacks = 0;
+    std::vector<V<Path>> fresh;       // new vertices, by number − n_in
+    std::vector<PieceRef> pieces;     // refs: input vertex or n_in + new vertex number
+    std::vector<std::uint32_t> refs;
+    std::vector<RVec3> exact_new;     // P − O exactly, when needed
+  };
+
+  // Split, in parallel over triangle ranges (chunks, taken in any order by
+  // the threads; each chunk's output depends only on its triangles).
+  void split(const Tree& tree, Work& w) {
+    ConeCache cache(tree.roots(), std::min(tree.max_depth(), 6));
+    const std::size_t nt = mesh_.triangles.size();
+    const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(w.threads) * 16) + 1);
+    const std::size_t n_chunks = (nt + chunk_size - 1) / chunk_size;
+    w.chunks.resize(n_chunks);
+    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<std::uint64_t> evals{0}, fallbacks{0};
+    std::mutex progress_mutex;
+    auto worker = [&]() {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, tree, path, cache);
+      for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
+        const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
+        for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), w.chunks[c]);
+        const std::size_t d = ++done;
+        if (o_.progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          o_.progress(static_cast<double>(d) / static_cast<double>(n_chunks));
+        }
+      }
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    };
+    run_threads(w.threads, worker);
+    w.evals = evals;
+    w.fallbacks = fallbacks;
+  }
+
+  // Vertex numbers by first appearance in chunk order, whatever the thread
+  // count, computed in parallel: a vertex inside input triangle t is made
+  // only by t, in t's chunk, where it is already unique; an edge vertex may
+  // be made in several chunks, and its first occurrence owns it. Owners are
+  // found per hash bucket (each bucket visits its occurrences in chunk
+  // order), numbers by per-chunk counts of owned vertices and a prefix sum,
+  // then the pieces are renumbered, each chunk at its offset.
+  void number_vertices(Work& w) {
+    const std::size_t nc = w.chunks.size();
+    constexpr std::size_t kBuckets = 64;
+    constexpr std::uint64_t kOwner = ~std::uint64_t(0);
+    typename Path::KeyHash hash;
+    // Edge-vertex occurrences of each chunk, by bucket.
+    std::vector<std::array<std::vector<std::uint32_t>, kBuckets>> by_bucket(nc);
+    std::vector<std::vector<std::uint64_t>> owner(nc);  // (chunk << 32 | index) of the owner, or kOwner
+    parallel_for(w.threads, nc, [&](std::size_t c) {
+      const auto& fresh = w.chunks[c].fresh;
+      owner[c].assign(fresh.size(), kOwner);
+      for (std::size_t i = 0; i < fresh.size(); ++i)
+        if (fresh[i].sup.kind == Support::edge)
+          by_bucket[c][hash(Path::key(fresh[i])) % kBuckets].push_back(static_cast<std::uint32_t>(i));
+    });
+    parallel_for(w.threads, kBuckets, [&](std::size_t b) {
+      std::size_t n = 0;
+      for (std::size_t c = 0; c < nc; ++c) n += by_bucket[c][b].size();
+      std::unordered_map<typename Path::Key, std::uint64_t, typename Path::KeyHash> first;
+      first.reserve(n / 2 + 1);  // most edge vertices are made twice
+      for (std::size_t c = 0; c < nc; ++c)
+        for (std::uint32_t i : by_bucket[c][b]) {
+          const std::uint64_t here = static_cast<std::uint64_t>(c) << 32 | i;
+          const auto it = first.emplace(Path::key(w.chunks[c].fresh[i]), here).first;
+          if (it->second != here) owner[c][i] = it->second;
+        }
+    });
+    // Per-chunk counts of owned vertices, prefix sum, numbers.
+    std::vector<std::size_t> fresh_at(nc + 1, 0), piece_at(nc + 1, 0), ref_at(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) {
+      fresh_at[c + 1] = fresh_at[c] + static_cast<std::size_t>(std::count(owner[c].begin(), owner[c].end(), kOwner));
+      piece_at[c + 1] = piece_at[c] + w.chunks[c].pieces.size();
+      ref_at[c + 1] = ref_at[c] + w.chunks[c].refs.size();
+    }
+    w.fresh.resize(fresh_at.back());
+    std::vector<std::vector<std::uint32_t>> number(nc);
+    parallel_for(w.threads, nc, [&](std::size_t c) {
+      const auto& fresh = w.chunks[c].fresh;
+      number[c].resize(fresh.size());
+      std::size_t at = fresh_at[c];
+      for (std::size_t i = 0; i < fresh.size(); ++i)
+        if (owner[c][i] == kOwner) {
+          number[c][i] = w.n_in + static_cast<std::uint32_t>(at);
+          w.fresh[at++] = fresh[i];
+        }
+    });
+    parallel_for(w.threads, nc, [&](std::size_t c) {
+      for (std::size_t i = 0; i < owner[c].size(); ++i)
+        if (owner[c][i] != kOwner) number[c][i] = number[owner[c][i] >> 32][owner[c][i] & 0xffffffffu];
+    });
+    w.pieces.resize(piece_at.back());
+    w.refs.resize(ref_at.back());
+    parallel_for(w.threads, nc, [&](std::size_t c) {
+      Chunk<Path>& ch = w.chunks[c];
+      std::size_t at = ref_at[c];
+      for (std::size_t j = 0; j < ch.pieces.size(); ++j) {
+        PieceRef p = ch.pieces[j];
+        const std::uint32_t first = static_cast<std::uint32_t>(at);
+        for (std::uint32_t k = 0; k < p.count; ++k) {
+          const std::uint32_t r = ch.refs[p.first + k];
+          w.refs[at++] = r < w.n_in ? r : number[c][r - w.n_in];
+        }
+        p.first = first;
+        w.pieces[piece_at[c] + j] = p;
+      }
+      ch.pieces = {};
+      ch.refs = {};
+      ch.fresh = {};
+      ch.index = {};
+    });
+  }
+
+  // P − O exactly for every new vertex (T-junction pass, exact output).
+  void exact_offsets(Work& w) {
+    Path path = make_();
+    w.exact_new.resize(w.fresh.size());
+    parallel_for(w.threads, w.fresh.size(), [&](std::size_t i) { w.exact_new[i] = path.exact_offset(w.fresh[i].p); });
+  }
+
+  RVec3 exact_point(const Work& w, const RVec3& apex_q, std::uint32_t id) const {
+    if (id < w.n_in) return to_rational(mesh_.points[id]);
+    const RVec3& q = w.exact_new[id - w.n_in];
+    return {q[0] + apex_q[0], q[1] + apex_q[1], q[2] + apex_q[2]};
+  }
+
+  // Each piece of k vertices becomes k − 2 triangles (a fan, or ear clipping
+  // when the T-junction pass put flat vertices on it), with its leaf, source
+  // and case; piece i's triangles start at offset[i], filled in parallel.
+  void triangulate(const Tree& tree, const Work& w, Model& res) {
+    const RVec3 apex_q = to_rational(tree.apex());
+    const auto& pieces = w.pieces;
+    std::vector<std::size_t> offset(pieces.size() + 1, 0);
+    for (std::size_t i = 0; i < pieces.size(); ++i) offset[i + 1] = offset[i] + pieces[i].count - 2;
+    res.triangles.resize(offset.back());
+    res.node.resize(offset.back());
+    res.source.resize(offset.back());
+    res.kase.resize(offset.back());
+    parallel_for(w.threads, pieces.size(), [&](std::size_t i) {
+      const PieceRef& p = pieces[i];
+      const std::uint32_t* v = w.refs.data() + p.first;
+      const std::size_t at = offset[i];
+      if (p.count == 3 || !p.flats) {
+        for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
+      } else {
+        std::vector<Tri> tris;
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count),
+                               [&](std::uint32_t id) { return exact_point(w, apex_q, id); }, tris);
+        TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
+        std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
+      }
+      for (std::size_t k = at; k < offset[i + 1]; ++k) {
+        res.node[k] = p.leaf;
+        res.source[k] = p.tri;
+        res.kase[k] = static_cast<std::int32_t>(p.code);
+      }
+    });
+  }
+
+  // The model's vertex records, and, when asked, the output doubles (the
+  // nearest doubles to the exact points, from the definitions) and the
+  // exact points.
+  void coordinates(const Work& w, Model& res) {
+    const auto& fresh = w.fresh;
+    const std::uint32_t n_in = w.n_in;
+    res.input_points = n_in;
+    res.input = fingerprint(mesh_);
+    res.new_vertices.resize(fresh.size());
+    parallel_for(w.threads, fresh.size(), [&](std::size_t i) {
+      const auto& x = fresh[i];
+      res.new_vertices[i] = {{x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b}, x.dir};
+    });
+    if (!o_.coordinates) return;
+    Path path = make_();
+    res.points = mesh_.points;
+    res.points.resize(n_in + fresh.size());
+    std::atomic<std::uint64_t> rounding_fallbacks{0};
+    parallel_for(w.threads, fresh.size(), [&](std::size_t i) {
+      std::uint64_t f = 0;
+      res.points[n_in + i] = path.double_point(fresh[i].p, f);
+      if (f) rounding_fallbacks += f;
+    });
+    res.stats.coordinate_fallbacks = rounding_fallbacks;
+    if (o_.exact_coordinates) {
+      const RVec3 apex_q = to_rational(res.tree.apex());
+      res.exact_points.resize(n_in + fresh.size());
+      parallel_for(w.threads, n_in + fresh.size(), [&](std::size_t i) {
+        res.exact_points[i] = exact_point(w, apex_q, static_cast<std::uint32_t>(i));
+      });
+    }
+  }
 
   template <class F>
   static void run_threads(int threads, F&& f) {

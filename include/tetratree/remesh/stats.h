@@ -27,7 +27,12 @@ struct RemeshStats {
   // rounding could not decide (or was out of its range); the others were
   // rounded from the definitions without GMP.
   std::uint64_t coordinate_fallbacks = 0;
-  double seconds_tree = 0, seconds_split = 0, seconds_assemble = 0, seconds_coordinates = 0, seconds_total = 0;
+  // Phase timings (Driver::run): tree, split, number (vertex numbering and
+  // piece renumbering), t_junctions (adaptive trees), triangulate,
+  // coordinates (output doubles, exact points when asked or needed);
+  // assemble = number + t_junctions + triangulate.
+  double seconds_tree = 0, seconds_split = 0, seconds_number = 0, seconds_t_junctions = 0, seconds_triangulate = 0;
+  double seconds_assemble = 0, seconds_coordinates = 0, seconds_total = 0;
   Arithmetic arithmetic = Arithmetic::filtered;
   int threads = 1;
 };
