@@ -97,6 +97,15 @@ def cell(r):
     return f"{ms(r['seconds'])} ms · {mb(r['maxrss_kb'])} MB"
 
 
+def ply_cell(r):
+    """'in-process ms / wall ms' of a run with output written."""
+    if r is None:
+        return "—"
+    if not r["ok"]:
+        return status_text(r)
+    return f"{ms(r['seconds'])} / {ms(r['wall_s'])} ms"
+
+
 def status_text(r):
     if r is None:
         return "not run"
@@ -141,13 +150,17 @@ def endtoend(runs, out, machine):
               "baseline_b_s", "baseline_b_wall_s", "baseline_b_mem_mb", "baseline_b_triangles",
               "baseline_b_status",
               "filtered_over_fast", "baseline_a_over_filtered", "baseline_b_over_filtered",
-              "filtered_over_fast_wall", "baseline_a_over_filtered_wall", "baseline_b_over_filtered_wall"]
-    rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "mismatch": []}
+              "filtered_over_fast_wall", "baseline_a_over_filtered_wall", "baseline_b_over_filtered_wall",
+              "fast_ply_s", "fast_ply_wall_s", "filtered_ply_s", "filtered_ply_wall_s",
+              "filtered_over_fast_ply", "filtered_over_fast_ply_wall", "filtered_coordinate_fallbacks"]
+    rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "ffo": [], "ffow": [],
+                             "mismatch": [], "target75k": []}
     for mesh, setting in keys:
         group = [r for r in rs if r["mesh"] == mesh and r["setting"] == setting]
         pick = lambda tool, arith: best([r for r in group if r["tool"] == tool and r["arith"] == arith])
         anyrun = lambda tool, arith: next((r for r in group if r["tool"] == tool and r["arith"] == arith), None)
         fast, filt, exact = pick("tetratree", "fast"), pick("tetratree", "filtered"), pick("tetratree", "exact")
+        fast_o, filt_o = pick("tetratree_out", "fast"), pick("tetratree_out", "filtered")
         ba, bb = pick("baseline_a", "exact"), pick("baseline_b", "exact")
         ba = ba or anyrun("baseline_a", "exact")
         bb = bb or anyrun("baseline_b", "exact")
@@ -168,7 +181,11 @@ def endtoend(runs, out, machine):
         r_bf = ratio(sec(bb), sec(filt)) if bb and bb["ok"] else None
         r_ffw, r_afw = ratio(wall(filt), wall(fast)), ratio(wall(ba), wall(filt))
         r_bfw = ratio(wall(bb), wall(filt)) if bb and bb["ok"] else None
-        for k, v in (("ff", r_ff), ("af", r_af), ("bf", r_bf), ("ffw", r_ffw), ("afw", r_afw), ("bfw", r_bfw)):
+        r_ffo, r_ffow = ratio(sec(filt_o), sec(fast_o)), ratio(wall(filt_o), wall(fast_o))
+        if mesh == "camel_x1" and filt_o and filt_o["ok"]:
+            agg["target75k"].append((filt_o["wall_s"], filt_o["seconds"], n_in.get(mesh)))
+        for k, v in (("ff", r_ff), ("af", r_af), ("bf", r_bf), ("ffw", r_ffw), ("afw", r_afw), ("bfw", r_bfw),
+                     ("ffo", r_ffo), ("ffow", r_ffow)):
             if v:
                 agg[k].append((v, mesh, setting))
         memmb = lambda r: round(r["maxrss_kb"] / 1024, 1) if r and r["maxrss_kb"] else None
@@ -182,7 +199,9 @@ def endtoend(runs, out, machine):
                      ba["final_points"] if ba else None, a_same,
                      sec(bb), wall(bb), memmb(bb), bb["final_triangles"] if bb and bb["ok"] else None,
                      status_text(bb) if bb else "skipped",
-                     fnum(r_ff, 3), fnum(r_af, 2), fnum(r_bf, 2), fnum(r_ffw, 3), fnum(r_afw, 2), fnum(r_bfw, 2)])
+                     fnum(r_ff, 3), fnum(r_af, 2), fnum(r_bf, 2), fnum(r_ffw, 3), fnum(r_afw, 2), fnum(r_bfw, 2),
+                     sec(fast_o), wall(fast_o), sec(filt_o), wall(filt_o), fnum(r_ffo, 3), fnum(r_ffow, 3),
+                     filt_o["filter"].get("coordinate_fallbacks") if filt_o else None])
         a_counts = "—"
         if ba and ba["ok"]:
             a_counts = f"{ba['final_triangles']} / {ba['final_points']} " + ("✓" if a_same else "✗")
@@ -190,7 +209,8 @@ def endtoend(runs, out, machine):
         md.append(f"| {mesh} | {SETTING_LABEL.get(setting, setting)} | {n_in.get(mesh, '')} | {ft} / {fp} | "
                   f"{cell(fast)} | {fast['final_triangles'] if fast else '—'} | {cell(filt)} | "
                   f"{cell(ex_run) if ex_run else 'not run'} | {cell(ba)} | {a_counts} | "
-                  f"{cell(bb) if bb else 'skipped'} | {b_tris} | {fnum(r_ff)} | {fnum(r_af, 1)} | {fnum(r_bf, 1)} |")
+                  f"{cell(bb) if bb else 'skipped'} | {b_tris} | {fnum(r_ff)} | {fnum(r_af, 1)} | {fnum(r_bf, 1)} | "
+                  f"{ply_cell(fast_o)} | {ply_cell(filt_o)} | {fnum(r_ffow)} |")
     write_csv(os.path.join(out, "endtoend.csv"), header, rows)
     with open(os.path.join(out, "endtoend.md"), "w") as f:
         f.write("# End to end: tetratree remesh vs. two CGAL baselines\n\n")
@@ -202,10 +222,14 @@ def endtoend(runs, out, machine):
                 "clipping, same exact model (✓ = same triangle and point counts as ours). Baseline (b): "
                 "PMP::clip of a Surface_mesh copy per leaf cone (not conforming across leaves, vertices "
                 "duplicated; triangle count of all the clipped copies). Ratios are of in-process times.\n\n")
+        f.write("The last three columns are runs as a user sees them: `-o OUT.ply` (output coordinates built "
+                "and a binary PLY written), in-process ms / wall ms of the whole process (reading the OFF and "
+                "writing the PLY included), and filtered/fast of those wall times.\n\n")
         f.write("| mesh | setting | input tris | final tris / pts | fast | fast tris | filtered | exact | "
                 "baseline (a) | (a) tris / pts | baseline (b) | (b) tris | filtered/fast | (a)/filtered | "
-                "(b)/filtered |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "(b)/filtered | fast -o PLY (in-process / wall) | filtered -o PLY (in-process / wall) | "
+                "filtered/fast with PLY (wall) |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(md) + "\n")
     return agg
 
@@ -305,7 +329,8 @@ def parallel(runs, out, machine):
         f.write(machine_block(machine))
         f.write("Best of the repetitions per thread count. Seconds are in-process (timings.total); wall includes reading the mesh (serial). "
                 "\"split\" is the parallel phase (timings.split: for adaptive trees it includes building the "
-                "tree); \"rest\" = assemble + coordinates (merge, T-junction pass, triangulation), serial. CPU % is "
+                "tree); \"rest\" = assemble + coordinates (vertex numbering, T-junction pass, triangulation: in "
+                "parallel too). CPU % is "
                 "/usr/bin/time's %P of the whole process (a 2-thread run far below 200% in its split phase "
                 "means serial work or another process on the other core).\n\n")
         f.write("| mesh | setting | input tris | 1 thread s | 2 threads s | speedup | 1 thread wall s | "
@@ -377,8 +402,22 @@ def summary(out, machine, e2e, scal, par):
                 L.append(f"  Depth 4 and adaptive rows only: {spread(big)}.")
             if e2e["ffw"]:
                 L.append(f"  Wall time (includes start-up and reading): {spread(e2e['ffw'])}.")
+        if e2e["ffow"]:
+            fo = e2e["ffow"]
+            g = geomean([v for v, *_ in fo])
+            worst = max(v for v, *_ in fo)
+            L.append(f"- **filtered within 1.2x of fast end to end with output written** (wall, `-o OUT.ply`; "
+                     f"geometric mean <= 1.2, no row above 1.5): {'met' if g <= 1.2 and worst <= 1.5 else 'missed'}; "
+                     f"{spread(fo)}; {sum(v > 1.5 for v, *_ in fo)} of {len(fo)} rows above 1.5.")
+            if e2e["ffo"]:
+                L.append(f"  In-process with output coordinates: {spread(e2e['ffo'])}.")
+        for wall_s, sec_s, n in e2e["target75k"]:
+            L.append(f"- **75,000-triangle mesh at depth 4 with the PLY written under 0.15 s wall, remesh under "
+                     f"0.1 s** (camel subdivided once, {n} triangles, filtered, one thread): wall {wall_s:.3f} s "
+                     f"({'met' if wall_s < 0.15 else 'missed'}), remesh {sec_s:.3f} s "
+                     f"({'met' if sec_s < 0.1 else 'missed'}).")
         for key, keyw, name, target in (("af", "afw", "baseline (a)** (all-Epeck clipping)", 50),
-                                        ("bf", "bfw", "baseline (b)** (PMP::clip per leaf)", 10)):
+                                        ("bf", "bfw", "baseline (b)** (PMP::clip per leaf)", 100)):
             items = e2e[key]
             if not items:
                 continue
@@ -413,8 +452,8 @@ def summary(out, machine, e2e, scal, par):
             L.append(f"- filtered/fast on the scaling meshes (in-process): {spread(ratios)}.")
     if par:
         best_ = max(par)
-        ok = sum(s >= 1.7 for s, *_ in par)
-        L.append(f"- **parallel speedup >= 1.7x on 2 cores** (in-process total): {ok} of {len(par)} rows met; "
+        ok = sum(s >= 1.8 for s, *_ in par)
+        L.append(f"- **parallel speedup >= 1.8x on 2 cores** (in-process total): {ok} of {len(par)} rows met; "
                  f"speedups " + ", ".join(f"{m} {s}: {v:.2f} (wall {w:.2f}, split phase {sp:.2f})"
                                           for v, w, m, s, sp in par) + f"; best {best_[0]:.2f}.")
     with open(os.path.join(out, "summary.md"), "w") as f:

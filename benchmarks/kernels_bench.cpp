@@ -22,6 +22,21 @@
 //   triangles/s, output triangles, sign evaluations, exact fallbacks and
 //   filter-failure rate (RemeshStats). Set TETRATREE_BENCH_MESH to use another
 //   mesh.
+//
+// BM_Remesh{FastPly,FilteredPly,FilteredExactCoordinates}
+//   The same with output coordinates: doubles only (what `-o OUT.ply` asks
+//   for; filtered rounds them from the definitions by expansions), or with
+//   exact rational coordinates too (`--exact-out`, verify).
+//
+// BM_RoundEdgePoint{Expansion,Rational}
+//   Correctly rounded doubles of edge ∩ plane points of the bench mesh: by
+//   exact expansions (round_quotient, the filtered path's output rounding)
+//   or by building the exact rational and rounding it with MPFR (before).
+//
+// BM_Sign{SemiStatic,Interval}
+//   Sign of g·p for the bench mesh's vertices and six small integer forms:
+//   the filtered path's semi-static bound on plain doubles (Ball::sign) or
+//   an interval dot product (CGAL::Interval_nt, as before).
 #include <CGAL/FPU.h>
 #include <CGAL/Gmpq.h>
 #include <CGAL/Interval_nt.h>
@@ -37,6 +52,8 @@
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/tree/node_key.h"
 #include "tetratree/remesh/remesh.h"
+#include "tetratree/numbers/exact.h"
+#include "../src/remesh/path_filtered.h"
 
 namespace {
 
@@ -209,8 +226,162 @@ void BM_RemeshFast(benchmark::State& state) { remesh_bench(state, tetratree::Ari
 void BM_RemeshFiltered(benchmark::State& state) { remesh_bench(state, tetratree::Arithmetic::filtered); }
 void BM_RemeshExact(benchmark::State& state) { remesh_bench(state, tetratree::Arithmetic::exact); }
 
+// The same with output coordinates as the CLI's `-o OUT.ply` asks for them
+// (doubles only: the filtered path rounds them from the definitions), and
+// with exact coordinates too (`--exact-out`, verify: rationals built).
+void remesh_coordinates_bench(benchmark::State& state, tetratree::Arithmetic arith, bool exact) {
+  const tetratree::Mesh& mesh = bench_mesh();
+  tetratree::RemeshOptions o;
+  o.tree.depth = static_cast<int>(state.range(0));
+  o.arithmetic = arith;
+  o.coordinates = true;
+  o.exact_coordinates = exact;
+  tetratree::RemeshStats st;
+  for (auto _ : state) {
+    const tetratree::Model r = tetratree::remesh(mesh, o);
+    st = r.stats;
+    benchmark::DoNotOptimize(r.points.data());
+  }
+  state.counters["out_tri"] = static_cast<double>(st.final_triangles);
+  state.counters["coordinates_ms"] = st.seconds_coordinates * 1e3;
+  state.counters["coordinate_fallbacks"] = static_cast<double>(st.coordinate_fallbacks);
+}
+void BM_RemeshFastPly(benchmark::State& state) { remesh_coordinates_bench(state, tetratree::Arithmetic::fast, false); }
+void BM_RemeshFilteredPly(benchmark::State& state) {
+  remesh_coordinates_bench(state, tetratree::Arithmetic::filtered, false);
+}
+void BM_RemeshFilteredExactCoordinates(benchmark::State& state) {
+  remesh_coordinates_bench(state, tetratree::Arithmetic::filtered, true);
+}
+
+// Output rounding of one new vertex: an edge ∩ plane point of the bench
+// mesh, x = ((pu·fv − pv·fu)/(fv − fu)) with f a tree-like integer form,
+// rounded to the nearest doubles by exact expansions (FilteredPath's
+// round_point, through round_quotient) or by building the rational and
+// rounding it (MPFR), as before.
+struct EdgePoint {
+  tetratree::Vec3 u, v;
+  tetratree::IVec3 f;
+};
+std::vector<EdgePoint> edge_points() {
+  const tetratree::Mesh& mesh = bench_mesh();
+  std::vector<EdgePoint> out;
+  const tetratree::IVec3 forms[4] = {{1, -1, 0}, {0, 1, -1}, {2, -1, -1}, {1, 1, -3}};
+  for (std::size_t t = 0; t < mesh.triangles.size() && out.size() < 4096; ++t) {
+    const auto& T = mesh.triangles[t];
+    const tetratree::Vec3 &a = mesh.points[T[0]], &b = mesh.points[T[1]];
+    for (const auto& f : forms) {
+      const double fa = f[0] * a[0] + f[1] * a[1] + f[2] * a[2], fb = f[0] * b[0] + f[1] * b[1] + f[2] * b[2];
+      if ((fa > 0 && fb < 0) || (fa < 0 && fb > 0)) out.push_back({a, b, f});
+    }
+  }
+  return out;
+}
+tetratree::detail::Expansion form_of(const tetratree::IVec3& f, const tetratree::Vec3& p) {
+  using namespace tetratree::detail;
+  Expansion r;
+  for (int i = 0; i < 3; ++i) add(r, scale(Expansion(p[i]), static_cast<double>(f[i])));
+  return r;
+}
+void BM_RoundEdgePointExpansion(benchmark::State& state) {
+  using namespace tetratree::detail;
+  const auto pts = edge_points();
+  std::size_t undecided = 0, done = 0;
+  for (auto _ : state) {
+    for (const auto& e : pts) {
+      const Expansion fu = form_of(e.f, e.u), fv = form_of(e.f, e.v), den = difference(fv, fu);
+      for (int i = 0; i < 3; ++i) {
+        double x;
+        if (!round_quotient(difference(scale(fv, e.u[i]), scale(fu, e.v[i])), den, x)) ++undecided;
+        benchmark::DoNotOptimize(x);
+      }
+    }
+    done += pts.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+  state.counters["undecided"] = benchmark::Counter(static_cast<double>(undecided) / (3.0 * static_cast<double>(done)));
+}
+void BM_RoundEdgePointRational(benchmark::State& state) {
+  const auto pts = edge_points();
+  std::size_t done = 0;
+  for (auto _ : state) {
+    for (const auto& e : pts) {
+      const tetratree::RVec3 qu = tetratree::to_rational(e.u), qv = tetratree::to_rational(e.v);
+      Q fu(0), fv(0);
+      for (int i = 0; i < 3; ++i) {
+        fu += Q(static_cast<double>(e.f[i])) * qu[i];
+        fv += Q(static_cast<double>(e.f[i])) * qv[i];
+      }
+      const Q den = fv - fu;
+      for (int i = 0; i < 3; ++i) benchmark::DoNotOptimize(tetratree::rational_to_double((qu[i] * fv - qv[i] * fu) / den));
+    }
+    done += pts.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+}
+BENCHMARK(BM_RoundEdgePointExpansion)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RoundEdgePointRational)->Unit(benchmark::kMicrosecond);
+
+// Sign of g·(P − O) for input vertices and small integer forms: the
+// semi-static filter on plain doubles (FilteredPath's Ball::sign) against an
+// interval dot product (CGAL::Interval_nt under Protect_FPU_rounding, as
+// before). undecided: share the filter leaves to the exact stage.
+struct SignCase {
+  tetratree::detail::Ball ball;
+  std::array<I, 3> box;
+};
+std::vector<SignCase> sign_cases() {
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::vector<SignCase> out;
+  for (const Vec3& p : bench_mesh().points) {
+    std::array<I, 3> box{I(p[0]), I(p[1]), I(p[2])};
+    out.push_back({tetratree::detail::Ball::from(box), box});
+  }
+  return out;
+}
+const tetratree::IVec3 kForms[6] = {{1, -1, 0}, {0, 1, -1}, {1, 0, -1}, {2, -1, -1}, {1, 1, -3}, {3, -1, -1}};
+void BM_SignSemiStatic(benchmark::State& state) {
+  const auto cs = sign_cases();
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::size_t undecided = 0, done = 0;
+  for (auto _ : state) {
+    for (const auto& c : cs)
+      for (const auto& g : kForms) {
+        const int s = c.ball.sign(g);
+        undecided += s == 0;
+        benchmark::DoNotOptimize(s);
+      }
+    done += cs.size() * 6;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+  state.counters["undecided"] = benchmark::Counter(static_cast<double>(undecided) / static_cast<double>(done));
+}
+void BM_SignInterval(benchmark::State& state) {
+  const auto cs = sign_cases();
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::size_t undecided = 0, done = 0;
+  for (auto _ : state) {
+    for (const auto& c : cs)
+      for (const auto& g : kForms) {
+        const I v = c.box[0] * I(static_cast<double>(g[0])) + c.box[1] * I(static_cast<double>(g[1])) +
+                    c.box[2] * I(static_cast<double>(g[2]));
+        const auto s = CGAL::sign(v);
+        undecided += !CGAL::is_certain(s);
+        benchmark::DoNotOptimize(s);
+      }
+    done += cs.size() * 6;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+  state.counters["undecided"] = benchmark::Counter(static_cast<double>(undecided) / static_cast<double>(done));
+}
+BENCHMARK(BM_SignSemiStatic)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SignInterval)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_RemeshFast)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RemeshFiltered)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RemeshExact)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshFastPly)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshFilteredPly)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshFilteredExactCoordinates)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
 
 }  // namespace

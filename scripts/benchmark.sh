@@ -7,7 +7,9 @@
 #   kernels   Google Benchmark kernels (benchmarks/kernels_bench.cpp)
 #   endtoend  every mesh of MESH_DIR (default ../shared/meshes, else
 #             data/meshes) at uniform depths 1-4 and adaptive 64 / max depth 6:
-#             tetratree remesh --arith fast|filtered|exact, baseline (a)
+#             tetratree remesh --arith fast|filtered|exact (fast and filtered
+#             also with -o OUT.ply: coordinates built and a PLY written; and
+#             camel subdivided once at depth 4), baseline (a)
 #             tetratree_baseline_epeck and baseline (b) tetratree_baseline_pmp
 #             (small meshes only), wall time and peak memory by /usr/bin/time
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
@@ -190,6 +192,10 @@ if has endtoend; then
       for r in $(seq 1 "$REPS"); do
         for a in fast filtered; do
           measure endtoend "$name" "$s" tetratree "$a" 1 "$r" 600 -- "$TT" remesh "$m" $args --arith "$a" >/dev/null
+          # As a user runs it: output coordinates built and a binary PLY written.
+          measure endtoend "$name" "$s" tetratree_out "$a" 1 "$r" 600 -- "$TT" remesh "$m" $args --arith "$a" \
+            -o "$WORK/out.ply" >/dev/null
+          rm -f "$WORK/out.ply"
         done
       done
       [ $NO_EXACT = 1 ] || measure endtoend "$name" "$s" tetratree exact 1 1 900 -- "$TT" remesh "$m" $args --arith exact >/dev/null
@@ -200,6 +206,22 @@ if has endtoend; then
         # Adaptive runs are not a "next depth": keep them even after a slow d4.
         [ "$s" != adaptive ] && awk -v w="$w" -v l="$PMP_SKIP_AFTER" 'BEGIN {exit !(w > l)}' && pmp_skip=1
       fi
+    done
+  done
+fi
+
+# The issue-14 target mesh: camel subdivided once (about 78,000 triangles),
+# depth 4, with and without a PLY written.
+if has endtoend && [ -f "$MESHDIR/camel.off" ]; then
+  f="$WORK/camel_x1.off"
+  log "endtoend camel_x1 d4 (camel subdivided once)"
+  "$BIN/tetratree_subdivide" "$MESHDIR/camel.off" "$f" 1 >/dev/null
+  for r in $(seq 1 "$REPS"); do
+    for a in fast filtered; do
+      measure endtoend camel_x1 d4 tetratree "$a" 1 "$r" 600 -- "$TT" remesh "$f" --depth 4 --arith "$a" >/dev/null
+      measure endtoend camel_x1 d4 tetratree_out "$a" 1 "$r" 600 -- "$TT" remesh "$f" --depth 4 --arith "$a" \
+        -o "$WORK/out.ply" >/dev/null
+      rm -f "$WORK/out.ply"
     done
   done
 fi
