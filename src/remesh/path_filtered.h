@@ -5,9 +5,10 @@
 // ∩ the input triangle's plane, or O itself, with a cached box of P − O
 // (computed by CGAL::Interval_nt, rounding mode set by the caller, and kept
 // as centre and radius: Ball). A sign is first taken on the ball with a
-// semi-static error bound on plain doubles (Ball::sign), then exactly
-// (expansions for input vertices, rationals for implicit points) only when
-// that cannot decide (counted: exact_fallbacks). Points known to lie on a
+// semi-static error bound on plain doubles (Ball::sign), then, for input
+// vertices, on their interval box, then exactly (expansions for input
+// vertices, rationals for implicit points) only when that cannot decide
+// (counted: exact_fallbacks). Points known to lie on a
 // line through O get their signs from integer arithmetic alone.
 //
 // Vertex identity is combinatorial: (support, plane) for a point on one tree
@@ -288,6 +289,12 @@ class FilteredPath {
       case KeyKind::input: break;
     }
     if (const int s = x.ball.sign(g)) return s;
+    if (x.def == Def::input) {
+      // Interval stage (input vertices keep their box): decides the exact
+      // zeros of vertices on a plane when p − O is a double.
+      const auto s = CGAL::sign(vec::dot(boxes_[x.u], g));
+      if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    }
     ++fallbacks_;
     if (x.def == Def::input) {
       // Input vertices (often exactly on a plane: symmetric or gridded
