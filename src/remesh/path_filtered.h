@@ -2,11 +2,14 @@
 //
 // A new vertex is kept symbolic, as the primitives that define it (STYLE,
 // indirect predicates): an input edge ∩ a plane through O, or a line through O
-// ∩ the input triangle's plane, or O itself, with a cached interval box of
-// P − O. A sign is first taken on the box (CGAL::Interval_nt, rounding mode
-// set by the caller) and recomputed exactly from the definition only when the
-// interval contains zero. Points known to lie on a line through O get their
-// signs from integer arithmetic alone.
+// ∩ the input triangle's plane, or O itself, with a cached box of P − O
+// (computed by CGAL::Interval_nt, rounding mode set by the caller, and kept
+// as centre and radius: Ball). A sign is first taken on the ball with a
+// semi-static error bound on plain doubles (Ball::sign), then, for input
+// vertices, on their interval box, then exactly (expansions for input
+// vertices, rationals for implicit points) only when that cannot decide
+// (counted: exact_fallbacks). Points known to lie on a
+// line through O get their signs from integer arithmetic alone.
 //
 // Vertex identity is combinatorial: (support, plane) for a point on one tree
 // plane only, (support, line direction) for a point on a line through O, or
@@ -21,10 +24,52 @@
 #include <optional>
 
 #include "engine.h"
+#include "expansion.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/numbers/vec.h"
 
 namespace tetratree::detail {
+
+// A box around P − O as centre and radius on plain doubles (semi-static
+// filter, as Shewchuk's and Geogram's predicates): sign(g·q) for an integer
+// form g and any q with |q_i − c_i| <= r_i, without interval arithmetic.
+struct Ball {
+  Vec3 c, r;
+
+  // From an interval box; valid in any rounding mode (the radius is
+  // inflated by (1 + 2^-50) to cover its own rounding).
+  static Ball from(const std::array<CGAL::Interval_nt<false>, 3>& box) {
+    Ball b;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = box[i].inf(), hi = box[i].sup();
+      b.c[i] = 0.5 * (lo + hi);
+      b.r[i] = std::max(hi - b.c[i], b.c[i] - lo) * (1 + 0x1p-50);
+    }
+    return b;
+  }
+
+  // +1 or −1 when certain, 0 when undecided. Error bound (any rounding mode,
+  // ε = 2^-52 per operation, no underflow or overflow: guarded): with
+  // R = Σ|g_i| r_i and M = Σ|g_i||c_i|, the exact value lies within R of
+  // Σ g_i c_i, whose computed value s is within γ_3·M of it (one product and
+  // two sums per term, γ_3 = 3ε/(1 − 3ε) < 2^-50). The computed R̃ and M̃
+  // are at least (1 − γ_3) times the true ones, so
+  //   |s − g·q| <= (R̃ + 2^-50·M̃)/(1 − γ_3)^2 <= (R̃ + 2^-50·M̃)(1 + 2^-48)
+  // with room (10ε) for the rounding of the bound's own three operations.
+  // Guards: R̃ + M̃ in [2^-900, 2^1000] (products that underflow then err
+  // by at most 2^-1074 each, far below the bound's slack); NaN fails them.
+  int sign(const IVec3& g) const {
+    const double g0 = static_cast<double>(g[0]), g1 = static_cast<double>(g[1]), g2 = static_cast<double>(g[2]);
+    const double s = g0 * c[0] + g1 * c[1] + g2 * c[2];
+    const double a0 = std::fabs(g0), a1 = std::fabs(g1), a2 = std::fabs(g2);
+    const double R = a0 * r[0] + a1 * r[1] + a2 * r[2];
+    const double M = a0 * std::fabs(c[0]) + a1 * std::fabs(c[1]) + a2 * std::fabs(c[2]);
+    const double size = R + M;
+    if (!(size >= 0x1p-900 && size <= 0x1p1000)) return 0;
+    const double bound = (R + 0x1p-50 * M) * (1 + 0x1p-48);
+    return s > bound ? 1 : (s < -bound ? -1 : 0);
+  }
+};
 
 class FilteredPath {
  public:
@@ -42,7 +87,7 @@ class FilteredPath {
     std::uint32_t u, v;  // input: u; edge_plane: edge (u, v), u < v; line: triangle u
     IVec3 f;             // edge_plane: the plane's form; line: the direction
     IVec3 kdir;          // plane key: canonical normal; line key: canonical direction
-    IBox box;            // encloses P − O
+    Ball ball;           // encloses P − O
   };
   static constexpr bool kApproximate = false;  // signs may be inconsistent
   using Rounding = CGAL::Protect_FPU_rounding<true>;
@@ -65,6 +110,8 @@ class FilteredPath {
     boxes_.reserve(mesh.points.size());
     for (const Vec3& p : mesh.points)
       boxes_.push_back({I(p[0]) - I(apex[0]), I(p[1]) - I(apex[1]), I(p[2]) - I(apex[2])});
+    balls_.reserve(boxes_.size());
+    for (const IBox& b : boxes_) balls_.push_back(Ball::from(b));
   }
 
   void begin_triangle(std::uint32_t t) {
@@ -102,7 +149,7 @@ class FilteredPath {
     p.ssign = 0;
     p.u = p.v = i;
     p.f = p.kdir = {0, 0, 0};
-    p.box = boxes_[i];
+    p.ball = balls_[i];
     return p;
   }
 
@@ -120,7 +167,7 @@ class FilteredPath {
       r.u = sup.a;
       r.v = sup.b;
       r.f = t.g;
-      r.box = edge_plane_box(r.u, r.v, r.f);
+      r.ball = Ball::from(edge_plane_box(r.u, r.v, r.f));
       r.kk = KeyKind::plane;
       r.kdir = lex_normalized(t.g);  // test forms are reduced
       // Zero pattern against the active planes: on a second plane means on a
@@ -155,7 +202,7 @@ class FilteredPath {
       r.kk = KeyKind::apex;
       r.kdir = {0, 0, 0};
       r.def = Def::apex;
-      r.box = {I(0), I(0), I(0)};
+      r.ball = Ball{{0, 0, 0}, {0, 0, 0}};
       return r;
     }
     const I nd = vec::dot(nT_, d);
@@ -172,7 +219,9 @@ class FilteredPath {
     r.kdir = d;
     r.ssign = static_cast<std::int8_t>(orient_ * snd);
     const I scale = vec::dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
-    for (int i = 0; i < 3; ++i) r.box[i] = I(static_cast<double>(d[i])) * scale;
+    IBox box;
+    for (int i = 0; i < 3; ++i) box[i] = I(static_cast<double>(d[i])) * scale;
+    r.ball = Ball::from(box);
     return r;
   }
 
@@ -204,7 +253,14 @@ class FilteredPath {
     return {};
   }
 
-  Vec3 double_point(const Point& x) const {
+  // P in double, each coordinate the double nearest to the exact one: from
+  // the definition by exact expansions (round_point), or, when that cannot
+  // decide, by rounding the exact rational (counted in `fallbacks`).
+  Vec3 double_point(const Point& x, std::uint64_t& fallbacks) const {
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    Vec3 r;
+    if (round_point(x, r)) return r;
+    ++fallbacks;
     const RVec3 q = exact_offset(x);
     return to_double(RVec3{q[0] + apex_q_[0], q[1] + apex_q_[1], q[2] + apex_q_[2]});
   }
@@ -232,8 +288,13 @@ class FilteredPath {
         break;
       case KeyKind::input: break;
     }
-    const auto s = CGAL::sign(vec::dot(x.box, g));
-    if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    if (const int s = x.ball.sign(g)) return s;
+    if (x.def == Def::input) {
+      // Interval stage (input vertices keep their box): decides the exact
+      // zeros of vertices on a plane when p − O is a double.
+      const auto s = CGAL::sign(vec::dot(boxes_[x.u], g));
+      if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    }
     ++fallbacks_;
     if (x.def == Def::input) {
       // Input vertices (often exactly on a plane: symmetric or gridded
@@ -275,6 +336,65 @@ class FilteredPath {
     return true;
   }
 
+  // Correctly rounded coordinates of P from its definition, as quotients of
+  // exact expansions (round_quotient). Magnitude guards make every expansion
+  // operation exact: coordinates of the points involved (and of O) zero or
+  // in [2^-100, 2^100] (so multiples of 2^-152), form and direction entries
+  // at most 2^40. Then, for edge ∩ plane, P_i = (pu_i·fv − pv_i·fu)/(fv − fu)
+  // with fu = f·(pu − O): D's components are multiples of 2^-152 below 2^145
+  // and |N| < 2^250; for line ∩ plane(ABC), P_i = (O_i·D + d_i·M)/D with
+  // n = (B − A)×(C − A), D = n·d, M = n·(A − O): D multiples of 2^-304
+  // below 2^250, |N| < 2^350. Both meet round_quotient's precondition.
+  // False (caller uses GMP) outside the guards or when undecided.
+  bool round_point(const Point& x, Vec3& out) const {
+    switch (x.def) {
+      case Def::input: out = mesh_.points[x.u]; return true;
+      case Def::apex: out = apex_; return true;
+      case Def::edge_plane: {
+        const Vec3 &pu = mesh_.points[x.u], &pv = mesh_.points[x.v];
+        if (!safe(pu) || !safe(pv) || !safe(apex_) || !small(x.f)) return false;
+        const Expansion fo = form(x.f, apex_);
+        const Expansion fu = difference(form(x.f, pu), fo), fv = difference(form(x.f, pv), fo);
+        const Expansion den = difference(fv, fu);
+        for (int i = 0; i < 3; ++i)
+          if (!round_quotient(difference(scale(fv, pu[i]), scale(fu, pv[i])), den, out[i])) return false;
+        return true;
+      }
+      case Def::line: {
+        const Tri& T = mesh_.triangles[x.u];
+        const Vec3 &a = mesh_.points[T[0]], &b = mesh_.points[T[1]], &c = mesh_.points[T[2]];
+        if (!safe(a) || !safe(b) || !safe(c) || !safe(apex_) || !small(x.f)) return false;
+        std::array<Expansion, 3> e1, e2;
+        for (int i = 0; i < 3; ++i) e1[i] = difference(b[i], a[i]), e2[i] = difference(c[i], a[i]);
+        Expansion den, m;
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3, k = (i + 2) % 3;
+          const Expansion n = difference(product(e1[j], e2[k]), product(e1[k], e2[j]));
+          den = sum(den, scale(n, static_cast<double>(x.f[i])));
+          m = sum(m, product(n, difference(a[i], apex_[i])));
+        }
+        for (int i = 0; i < 3; ++i)
+          if (!round_quotient(sum(scale(den, apex_[i]), scale(m, static_cast<double>(x.f[i]))), den, out[i]))
+            return false;
+        return true;
+      }
+    }
+    return false;
+  }
+  static bool safe(const Vec3& p) {
+    return in_safe_range(p[0], 100, 100) && in_safe_range(p[1], 100, 100) && in_safe_range(p[2], 100, 100);
+  }
+  static bool small(const IVec3& f) {
+    constexpr std::int64_t kMax = std::int64_t(1) << 40;
+    return std::abs(f[0]) <= kMax && std::abs(f[1]) <= kMax && std::abs(f[2]) <= kMax;
+  }
+  // Σ f_i·p_i exactly.
+  static Expansion form(const IVec3& f, const Vec3& p) {
+    Expansion r;
+    for (int i = 0; i < 3; ++i) r = sum(r, scale(Expansion(p[i]), static_cast<double>(f[i])));
+    return r;
+  }
+
   IBox edge_plane_box(std::uint32_t u, std::uint32_t v, const IVec3& f) const {
     const IBox &qu = boxes_[u], &qv = boxes_[v];
     const I fu = vec::dot(qu, f), fv = vec::dot(qv, f);
@@ -301,6 +421,7 @@ class FilteredPath {
   Vec3 apex_;
   RVec3 apex_q_;
   std::vector<IBox> boxes_;
+  std::vector<Ball> balls_;
   std::uint32_t tri_ = 0;
   IBox nT_;
   int orient_ = 0;
