@@ -56,6 +56,18 @@ target_link_libraries(tetratree_study PUBLIC tetratree_core)
 set_target_properties(tetratree_study PROPERTIES OUTPUT_NAME tetratree_study EXPORT_NAME study
                                                 POSITION_INDEPENDENT_CODE ON)
 
+# --- pictures: tetratree::render (rasterizer, colourings, PNG through libpng) -
+# Its own small library so that the core does not depend on libpng; no CGAL
+# in its headers.
+find_package(PNG REQUIRED)
+file(GLOB TETRATREE_RENDER_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/src/render/*.cpp)
+add_library(tetratree_render STATIC ${TETRATREE_RENDER_SOURCES})
+add_library(tetratree::render ALIAS tetratree_render)
+target_compile_options(tetratree_render PRIVATE ${TETRATREE_WARNINGS})
+target_link_libraries(tetratree_render PUBLIC tetratree_core PRIVATE PNG::PNG)
+set_target_properties(tetratree_render PROPERTIES OUTPUT_NAME tetratree_render EXPORT_NAME render
+                                                 POSITION_INDEPENDENT_CODE ON)
+
 # --- the command-line tool (JSON and CLI11 live here only) -------------------
 if(TETRATREE_BUILD_CLI OR TETRATREE_BUILD_TESTS)
   find_package(nlohmann_json REQUIRED)
@@ -63,7 +75,7 @@ if(TETRATREE_BUILD_CLI OR TETRATREE_BUILD_TESTS)
   file(GLOB TETRATREE_CLI_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/src/cli/*.cpp)
   add_executable(tetratree ${TETRATREE_CLI_SOURCES})
   target_compile_options(tetratree PRIVATE ${TETRATREE_WARNINGS})
-  target_link_libraries(tetratree PRIVATE tetratree_core tetratree_study nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_link_libraries(tetratree PRIVATE tetratree_core tetratree_study tetratree_render nlohmann_json::nlohmann_json CLI11::CLI11)
   target_compile_definitions(tetratree PRIVATE TETRATREE_DATA_DIR="${TT_DIR}/data/meshes")
 endif()
 
@@ -78,7 +90,7 @@ if(TETRATREE_BUILD_TESTS)
   target_compile_definitions(tetratree_tests PRIVATE
     TETRATREE_SOURCE_DIR="${TT_DIR}"
     TETRATREE_CLI="$<TARGET_FILE:tetratree>")
-  target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study GTest::gtest GTest::gtest_main)
+  target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study tetratree_render GTest::gtest GTest::gtest_main)
   add_dependencies(tetratree_tests tetratree)
   # Tests whose name contains "Slow" (depth-4 reference figures, the oracle on
   # every mesh) carry the label "slow": `ctest -LE slow` skips them.
@@ -113,7 +125,7 @@ endif()
 if(TETRATREE_INSTALL)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS tetratree_core tetratree_study EXPORT tetratreeTargets
+  install(TARGETS tetratree_core tetratree_study tetratree_render EXPORT tetratreeTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -23,8 +23,6 @@
 
 namespace tetratree::cli {
 
-namespace {
-
 std::string lower_ext(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -43,6 +41,8 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
+
+namespace {
 
 std::size_t count_degenerate(const Mesh& m) {
   std::size_t n = 0;

@@ -50,7 +50,18 @@ struct StudyArgs {
   bool no_oracle = false;
 };
 
+struct RenderArgs {
+  std::string input, output, color = "leaf", view = "30,20", size = "800x600", mesh_input, arith = "filtered";
+  bool edges = false, before_after = false;
+  TreeArgs tree;
+};
+
 Vec3 parse_point(const std::string& text);
+// Lower-case extension of a path, with its dot ("" if none).
+std::string lower_ext(const std::string& path);
+// Checks an output path before any work: its extension among `exts` (any if
+// empty; UsageError) and its directory existing (OutputError).
+void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
 TreeOptions tree_options(const TreeArgs& a);
 std::function<void(double)> progress_reporter(const std::string& what);
 
@@ -60,5 +71,6 @@ int run_remesh(const RemeshArgs& a);
 int run_verify(const VerifyArgs& a);
 int run_table(const TableArgs& a);
 int run_study(const StudyArgs& a);
+int run_render(const RenderArgs& a);
 
 }  // namespace tetratree::cli

@@ -134,6 +134,20 @@ int main(int argc, char** argv) {
   c_st->add_option("--epsilon", st.epsilon, "fast path: relative zero tolerance")->capture_default_str();
   c_st->add_flag("--no-oracle", st.no_oracle, "skip the exact-path run of each family");
 
+  RenderArgs rd;
+  auto* c_rd = app.add_subcommand("render", "draw a model (or a mesh's model) as a PNG picture, headless");
+  c_rd->add_option("input", rd.input, "model (.ttx, tetratree PLY) or mesh (remeshed with the tree options)")->required();
+  c_rd->add_option("-o,--output", rd.output, "picture (.png)")->required();
+  c_rd->add_option("--color", rd.color, "colour by leaf, root, case, source, layer or shared")->capture_default_str();
+  c_rd->add_option("--view", rd.view, "AZIMUTH,ELEVATION in degrees (y up)")->capture_default_str();
+  c_rd->add_option("--size", rd.size, "picture size WxH (each panel with --before-after)")->capture_default_str();
+  c_rd->add_flag("--edges", rd.edges, "draw the triangles' edges");
+  c_rd->add_flag("--before-after", rd.before_after,
+                 "the paper's Figure 5: the input with its shared triangles in green, beside the model");
+  c_rd->add_option("--input", rd.mesh_input, "the mesh a model file was made from (for --before-after)");
+  c_rd->add_option("--arith", rd.arith, "arithmetic when remeshing a mesh: fast, filtered or exact")->capture_default_str();
+  add_tree_options(c_rd, rd.tree);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -154,6 +168,7 @@ int main(int argc, char** argv) {
     if (c_vf->parsed()) return run_verify(vf);
     if (c_tb->parsed()) return run_table(tb);
     if (c_st->parsed()) return run_study(st);
+    if (c_rd->parsed()) return run_render(rd);
   } catch (const UsageError& e) {
     std::cerr << "tetratree: " << e.what() << "\n";
     return 2;
