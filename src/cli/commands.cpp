@@ -16,6 +16,7 @@
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
+#include "plot.h"
 #include "stats_json.h"
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
@@ -238,25 +239,34 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
-  const Mesh mesh = read_mesh(a.input);
-  std::vector<TableRow> rows;
-  for (int d : depths) {
-    RemeshOptions o;
-    TreeArgs t = a.tree;
-    t.depth = d;
-    o.tree = tree_options(t);
-    o.arithmetic = arithmetic_from_name(a.arith);
-    o.coordinates = false;
-    const Model r = remesh(mesh, o);
-    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
-  }
-  const std::string name = std::filesystem::path(a.input).filename().string();
+  check_output_path(a.plot, {".png"}, "plot");
+  std::vector<MeshTable> tables;
   std::string text;
-  if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
-  else if (a.format == "csv") text = table_csv(name, rows);
-  else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
+  nlohmann::json all = nlohmann::json::array();
+  for (const std::string& input : a.inputs) {
+    const Mesh mesh = read_mesh(input);
+    MeshTable t{std::filesystem::path(input).filename().string(), {}};
+    for (int d : depths) {
+      RemeshOptions o;
+      TreeArgs ta = a.tree;
+      ta.depth = d;
+      o.tree = tree_options(ta);
+      o.arithmetic = arithmetic_from_name(a.arith);
+      o.coordinates = false;
+      const Model r = remesh(mesh, o);
+      t.rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    }
+    if (a.format == "markdown") text += (text.empty() ? "" : "\n") + table_markdown(t.name, mesh.triangles.size(), mesh.points.size(), t.rows);
+    else if (a.format == "csv") text += table_csv(t.name, t.rows, text.empty());
+    else all.push_back(table_json(t.name, mesh.triangles.size(), mesh.points.size(), t.rows));
+    tables.push_back(std::move(t));
+  }
+  // One mesh: one JSON object, as before; several: an array of them.
+  if (a.format == "json") text = (all.size() == 1 ? all[0] : all).dump(2) + "\n";
   if (a.output.empty()) std::cout << text;
   else write_text_file(a.output, text);
+  if (!a.plot.empty())
+    for (const std::string& f : plot_table(a.plot, tables)) std::cerr << "table: wrote " << f << "\n";
   return 0;
 }
 
@@ -267,6 +277,7 @@ int run_study(const StudyArgs& a) {
   if (a.size < 1 || a.size > 100000) throw UsageError("--size must be in 1..100000");
   check_output_path(a.output, {}, "table");
   check_output_path(a.csv, {}, "csv");
+  check_output_path(a.plot, {".png"}, "plot");
   StudyOptions o;
   o.seed = a.seed;
   o.depth = a.depth;
@@ -286,6 +297,8 @@ int run_study(const StudyArgs& a) {
   if (a.output.empty()) std::cout << text;
   else write_text_file(a.output, text);
   if (!a.csv.empty()) write_text_file(a.csv, study_csv(rows));
+  if (!a.plot.empty())
+    for (const std::string& f : plot_study(a.plot, rows)) std::cerr << "study: wrote " << f << "\n";
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";

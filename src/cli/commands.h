@@ -36,13 +36,14 @@ struct VerifyArgs {
   std::string model, input;
 };
 struct TableArgs {
-  std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
+  std::vector<std::string> inputs;
+  std::string depths = "1-4", format = "markdown", output, arith = "filtered", plot;
   TreeArgs tree;
 };
 
 struct StudyArgs {
   std::vector<std::string> meshes;
-  std::string format = "markdown", output, csv;
+  std::string format = "markdown", output, csv, plot;
   std::uint64_t seed = 1;
   int depth = 3;
   std::size_t size = 200;

@@ -114,11 +114,14 @@ int main(int argc, char** argv) {
 
   TableArgs tb;
   auto* c_tb = app.add_subcommand("table", "the paper's Figure 4 table: counts and case distribution per depth");
-  c_tb->add_option("input", tb.input, "mesh")->required();
+  c_tb->add_option("input", tb.inputs, "one or more meshes (one table each)")->required();
   c_tb->add_option("--depths", tb.depths, "depths, e.g. 1-4 or 1,3,5")->capture_default_str();
   c_tb->add_option("--format", tb.format, "markdown, csv or json")->capture_default_str();
   c_tb->add_option("-o,--output", tb.output, "write to a file instead of standard output");
   c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
+  c_tb->add_option("--plot", tb.plot,
+                  "also draw Figure 9 (growth with the depth) to this PNG, the case distribution to <stem>_cases.png, "
+                  "with the data as CSV beside them");
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
 
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
   c_st->add_option("--format", st.format, "markdown or csv")->capture_default_str();
   c_st->add_option("-o,--output", st.output, "write the table to a file");
   c_st->add_option("--csv", st.csv, "also write the table as CSV to this file");
+  c_st->add_option("--plot", st.plot, "also plot the fast path's wrong shares per family to this PNG (data in <stem>.csv)");
   c_st->add_option("--seed", st.seed, "random seed of the synthetic families")->capture_default_str();
   c_st->add_option("--depth", st.depth, "tree depth")->capture_default_str();
   c_st->add_option("--size", st.size, "triangles per synthetic family")->capture_default_str();

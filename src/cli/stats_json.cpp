@@ -69,12 +69,14 @@ std::string table_markdown(const std::string& mesh, std::size_t in_tris, std::si
   return s.str();
 }
 
-std::string table_csv(const std::string& mesh, const std::vector<TableRow>& rows) {
+std::string table_csv(const std::string& mesh, const std::vector<TableRow>& rows, bool header) {
   std::ostringstream s;
-  s << "mesh,depth,tt_generated,final_triangles,final_points";
   const auto codes = table_codes();
-  for (int c : codes) s << ",case_" << case_name(static_cast<Case>(c));
-  s << "\n";
+  if (header) {
+    s << "mesh,depth,tt_generated,final_triangles,final_points";
+    for (int c : codes) s << ",case_" << case_name(static_cast<Case>(c));
+    s << "\n";
+  }
   for (const auto& r : rows) {
     s << mesh << ',' << r.depth << ',' << r.nodes << ',' << r.final_triangles << ',' << r.final_points;
     for (int c : codes) s << ',' << r.cases[c];

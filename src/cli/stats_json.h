@@ -28,7 +28,8 @@ struct TableRow {
   std::array<std::uint64_t, kCaseCodeCount> cases;
 };
 std::string table_markdown(const std::string& mesh, std::size_t in_tris, std::size_t in_pts, const std::vector<TableRow>& rows);
-std::string table_csv(const std::string& mesh, const std::vector<TableRow>& rows);
+// CSV rows of one mesh, after the header line when `header`.
+std::string table_csv(const std::string& mesh, const std::vector<TableRow>& rows, bool header = true);
 nlohmann::json table_json(const std::string& mesh, std::size_t in_tris, std::size_t in_pts, const std::vector<TableRow>& rows);
 
 }  // namespace tetratree

@@ -135,6 +135,8 @@ Rgb palette(std::size_t i) {
           static_cast<std::uint8_t>(std::lround(b))};
 }
 
+Rgb case_color(std::int32_t code) { return code <= 0 ? kUnsharedGrey : palette(static_cast<std::size_t>(code - 1)); }
+
 std::vector<bool> shared_sources(std::size_t input_triangles, const std::vector<std::uint32_t>& source,
                                  const std::vector<NodeKey>& node) {
   TETRATREE_CHECK(source.size() == node.size(), "shared_sources: one source and node per triangle");
@@ -174,10 +176,7 @@ std::vector<Rgb> face_colors(ColorBy by, const FaceColorInput& in) {
     }
     case ColorBy::kase:
       need(in.kase, "the case codes");
-      for (std::size_t t = 0; t < n; ++t) {
-        const std::int32_t c = (*in.kase)[t];
-        out[t] = c <= 0 ? kUnsharedGrey : palette(static_cast<std::size_t>(c - 1));
-      }
+      for (std::size_t t = 0; t < n; ++t) out[t] = case_color((*in.kase)[t]);
       break;
     case ColorBy::source:
       need(in.source, "the source triangles");

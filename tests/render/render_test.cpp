@@ -270,5 +270,51 @@ TEST(Render, CommandLine) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
 }
 
+std::vector<std::string> csv_lines(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+// The plots of `table` and `study` (gnuplot): the PNGs and their CSV data.
+TEST(Plots, TableDrawsGrowthAndCasesForSeveralMeshes) {
+  const std::string dir = test::scratch_dir("plot_table");
+  const std::string a = test::repo_mesh_dir() + "/sphere966.off", b = test::repo_mesh_dir() + "/mesh_with_border.off";
+  const auto r = test::run_cli({"table", a, b, "--depths", "1-3", "--format", "csv", "--plot", dir + "/growth.png"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The table itself: one header, three rows per mesh; DESIGN §5's figures.
+  const auto lines = csv_lines(dir + "/growth.csv");
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[0], "mesh,depth,tt_generated,final_triangles,final_points");
+  EXPECT_EQ(lines[3], "sphere966.off,3,504,8576,4290");
+  EXPECT_EQ(lines[6], "mesh_with_border.off,3,504,3950,2044");
+  EXPECT_NE(r.out.find("mesh_with_border.off,2,120,2400,1255"), std::string::npos) << r.out;
+  const auto cases = csv_lines(dir + "/growth_cases.csv");
+  ASSERT_EQ(cases.size(), 7u);
+  EXPECT_EQ(cases[0].rfind("mesh,depth,pairs,percent_whole", 0), 0u) << cases[0];
+  for (const char* png : {"/growth.png", "/growth_cases.png"}) {
+    const Image im = read_png(dir + png);
+    EXPECT_GT(im.width, 400) << png;
+    EXPECT_GT(im.height, 300) << png;
+  }
+  EXPECT_EQ(test::run_cli({"table", a, "--plot", dir + "/growth.svg"}).status, 2);
+}
+
+TEST(Plots, StudyDrawsTheFastPathsWrongShares) {
+  const std::string dir = test::scratch_dir("plot_study");
+  const auto r = test::run_cli({"study", "--size", "20", "--depth", "2", "--no-oracle", "--meshes",
+                                test::repo_mesh_dir() + "/mesh_with_border.off", "--plot", dir + "/study.png"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = csv_lines(dir + "/study.csv");
+  ASSERT_GE(lines.size(), 13u);
+  EXPECT_EQ(lines[0], "family,input_vertices,wrongly_located,percent_vertices,pairs,classified_differently,percent_pairs");
+  EXPECT_EQ(lines[1].rfind("vertices_on_faces,60,", 0), 0u) << lines[1];
+  const Image im = read_png(dir + "/study.png");
+  EXPECT_EQ(im.width, 1000);
+  EXPECT_EQ(im.height, 600);
+}
+
 }  // namespace
 }  // namespace tetratree

@@ -38,6 +38,10 @@ Rgb palette(std::size_t i);
 constexpr Rgb kSharedGreen{40, 170, 60};
 constexpr Rgb kUnsharedGrey{200, 200, 200};
 
+// The colour of a case code (cases.h): grey for 0 (whole), palette(code − 1)
+// otherwise; `render --color case` and the case plot of `table` use it.
+Rgb case_color(std::int32_t code);
+
 // Which input triangles are shared: their pieces lie in more than one leaf.
 // `source` and `node` per output triangle; result has `input_triangles` entries.
 std::vector<bool> shared_sources(std::size_t input_triangles, const std::vector<std::uint32_t>& source,
