@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "tetratree/remesh/cross_check.h"
@@ -15,6 +16,8 @@
 #include "tetratree/model/exact_model.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/vtp.h"
+#include "tetratree/render/colors.h"
 #include "tetratree/remesh/remesh.h"
 #include "plot.h"
 #include "stats_json.h"
@@ -132,7 +135,16 @@ int run_locate(const LocateArgs& a) {
 }
 
 int run_remesh(const RemeshArgs& a) {
-  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.output, {".ply", ".vtp", ".off", ".obj"}, "output mesh");
+  std::optional<ColorBy> face_colors_by;
+  if (!a.face_colors.empty()) {
+    face_colors_by = color_by_from_name(a.face_colors);
+    if (*face_colors_by == ColorBy::source)
+      throw UsageError("--face-colors takes leaf, root, case, shared or layer");
+    if (*face_colors_by == ColorBy::layer)
+      throw UsageError("--face-colors layer needs the depth layers of the query component, not in this build yet");
+    if (lower_ext(a.output) != ".ply") throw UsageError("--face-colors needs a .ply output (-o OUT.ply)");
+  }
   check_output_path(a.exact_out, {}, "exact model");
   check_output_path(a.stats, {}, "stats");
   if (a.threads < 1) throw UsageError("--threads must be >= 1");
@@ -153,9 +165,15 @@ int run_remesh(const RemeshArgs& a) {
       fp.node.assign(r.node.begin(), r.node.end());
       fp.source = r.source;
       fp.kase = r.kase;
+      if (face_colors_by) {
+        const FaceColorInput in{&r.tree, &r.node, &r.source, &r.kase, nullptr};
+        for (const Rgb& c : face_colors(*face_colors_by, in)) fp.color.push_back(c);
+      }
       std::vector<std::string> comments = tree_comments(r.tree);
       comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
       write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+    } else if (lower_ext(a.output) == ".vtp") {
+      write_vtp(a.output, r);
     } else {
       write_mesh(a.output, r.points, r.triangles);
     }

@@ -26,7 +26,7 @@ struct LocateArgs {
   TreeArgs tree;
 };
 struct RemeshArgs {
-  std::string input, output, stats, exact_out, arith = "filtered";
+  std::string input, output, stats, exact_out, arith = "filtered", face_colors;
   double epsilon = 0;
   int threads = 1;
   bool ascii = false, cross_check = false;

@@ -96,7 +96,11 @@ int main(int argc, char** argv) {
   RemeshArgs rm;
   auto* c_rm = app.add_subcommand("remesh", "make the exact model of a mesh: split every triangle at the leaf cones");
   c_rm->add_option("input", rm.input, "mesh (OFF, OBJ, PLY, STL)")->required();
-  c_rm->add_option("-o,--output", rm.output, "output mesh: .ply (with per-face node, source, case), .off or .obj");
+  c_rm->add_option("-o,--output", rm.output,
+                   "output: .ply (per-face node, source, case), .vtp (VTK PolyData: those as cell data, vertex support "
+                   "as point data), .off or .obj");
+  c_rm->add_option("--face-colors", rm.face_colors,
+                   "PLY: also per-face colours (uchar red green blue) by leaf, root, case, shared or layer");
   c_rm->add_option("--stats", rm.stats, "write statistics as JSON");
   c_rm->add_option("--exact-out", rm.exact_out, "write the exact model (rational coordinates, .ttx)");
   c_rm->add_option("--arith", rm.arith, "arithmetic: fast, filtered or exact")->capture_default_str();

@@ -840,7 +840,8 @@ PlyContent read_ply_body(const PlyHeader& h, std::string_view data, const std::s
 
 // tetratree's own PLY family (what write_ply writes): elements vertex then
 // face; vertex x y z as float or double; face "list uchar uint vertex_indices"
-// (or vertex_index), then any of node (uint), source (uint), case (int).
+// (or vertex_index), then any of node (uint), source (uint), case (int),
+// red green blue (uchar, together).
 void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
   auto fail = [&](const std::string& what) { return InputError(path, "not a tetratree PLY: " + what); };
   if (h.format == PlyFormat::binary_big_endian)
@@ -859,12 +860,15 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
     throw fail("the first face property must be 'list uchar uint vertex_indices'");
   for (std::size_t i = 1; i < fp.size(); ++i) {
     const PlyProperty& p = fp[i];
-    if (p.name != "node" && p.name != "source" && p.name != "case")
+    const bool colour = p.name == "red" || p.name == "green" || p.name == "blue";
+    if (p.name != "node" && p.name != "source" && p.name != "case" && !colour)
       throw fail("unexpected face property '" + p.name + "'");
-    const PlyType expected = p.name == "case" ? PlyType::int32 : PlyType::uint32;
+    const PlyType expected = colour ? PlyType::uint8 : p.name == "case" ? PlyType::int32 : PlyType::uint32;
     if (p.is_list || p.type != expected)
-      throw fail("face property '" + p.name + "' must be " + (p.name == "case" ? "int" : "uint"));
+      throw fail("face property '" + p.name + "' must be " + (colour ? "uchar" : p.name == "case" ? "int" : "uint"));
   }
+  const int colours = (h.elements[1].find("red") >= 0) + (h.elements[1].find("green") >= 0) + (h.elements[1].find("blue") >= 0);
+  if (colours != 0 && colours != 3) throw fail("face colours need all of red, green and blue");
 }
 
 // ---------------------------------------------------------------------------
@@ -960,7 +964,7 @@ PlyModel read_ply_model(const std::string& path) {
   const std::string data = load_file(path);
   PlyHeader header = parse_ply_header(data, path);
   check_tetratree_ply(header, path);
-  PlyContent content = read_ply_body(header, data, path, {"node", "source", "case"});
+  PlyContent content = read_ply_body(header, data, path, {"node", "source", "case", "red", "green", "blue"});
   const Soup& soup = content.soup;
   for (std::size_t f = 0; f < soup.faces(); ++f)
     if (soup.face_start[f + 1] - soup.face_start[f] != 3)
@@ -975,6 +979,10 @@ PlyModel read_ply_model(const std::string& path) {
   for (double v : content.face_scalars[0]) model.faces.node.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[1]) model.faces.source.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[2]) model.faces.kase.push_back(static_cast<std::int32_t>(v));
+  for (std::size_t f = 0; f < content.face_scalars[3].size(); ++f)
+    model.faces.color.push_back({static_cast<std::uint8_t>(content.face_scalars[3][f]),
+                                 static_cast<std::uint8_t>(content.face_scalars[4][f]),
+                                 static_cast<std::uint8_t>(content.face_scalars[5][f])});
   model.comments = std::move(header.comments);
   return model;
 }
@@ -988,6 +996,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   TETRATREE_CHECK(faces.source.empty() || faces.source.size() == nt,
                   "write_ply: source needs one value per triangle");
   TETRATREE_CHECK(faces.kase.empty() || faces.kase.size() == nt, "write_ply: case needs one value per triangle");
+  TETRATREE_CHECK(faces.color.empty() || faces.color.size() == nt, "write_ply: color needs one value per triangle");
   for (const std::string& c : comments)
     TETRATREE_CHECK(c.find_first_of("\r\n") == std::string::npos, "write_ply: comment with a line break");
 
@@ -1001,6 +1010,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   if (!faces.node.empty()) out += "property uint node\n";
   if (!faces.source.empty()) out += "property uint source\n";
   if (!faces.kase.empty()) out += "property int case\n";
+  if (!faces.color.empty()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out += "end_header\n";
 
   if (binary) {
@@ -1013,6 +1023,8 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
       if (!faces.node.empty()) put_le(out, faces.node[t], 4);
       if (!faces.source.empty()) put_le(out, faces.source[t], 4);
       if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
+      if (!faces.color.empty())
+        for (std::uint8_t c : faces.color[t]) put_le(out, c, 1);
     }
   } else {
     for (const Vec3& p : points) {
@@ -1028,6 +1040,8 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
       if (!faces.node.empty()) out += ' ', append_int(out, faces.node[t]);
       if (!faces.source.empty()) out += ' ', append_int(out, faces.source[t]);
       if (!faces.kase.empty()) out += ' ', append_int(out, faces.kase[t]);
+      if (!faces.color.empty())
+        for (std::uint8_t c : faces.color[t]) out += ' ', append_int(out, static_cast<unsigned>(c));
       out += '\n';
     }
   }

@@ -304,6 +304,9 @@ TEST(Cli, BadInputsFailWithOneLineNamingTheFile) {
     EXPECT_TRUE(fails_with_one_line(run_cli({"info", b.path}), name)) << "info";
     EXPECT_TRUE(fails_with_one_line(run_cli({"locate", b.path, "--point", "0,0,0"}), name)) << "locate";
     EXPECT_TRUE(fails_with_one_line(run_cli({"verify", sphere(), "--input", b.path}), name)) << "verify --input";
+    EXPECT_TRUE(fails_with_one_line(run_cli({"render", b.path, "-o", dir + "/pic.png"}), name)) << "render";
+    EXPECT_TRUE(fails_with_one_line(run_cli({"table", sphere(), b.path, "--depths", "1"}), name)) << "table";
+    EXPECT_FALSE(fs::exists(dir + "/pic.png"));
   }
 }
 
@@ -391,7 +394,7 @@ TEST(Cli, OptionParseErrorsFailWithOneLine) {
 }
 
 TEST(Cli, HelpForEverySubcommandExitsZero) {
-  for (const std::string sub : {"info", "locate", "remesh", "verify", "table"}) {
+  for (const std::string sub : {"info", "locate", "remesh", "verify", "table", "study", "render"}) {
     SCOPED_TRACE(sub);
     const RunResult r = run_cli({sub, "--help"});
     EXPECT_EQ(r.status, 0) << describe(r);

@@ -270,6 +270,28 @@ TEST(Render, CommandLine) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
 }
 
+// `remesh --face-colors leaf` writes the colours render() uses, read back
+// with the PLY (binary and ASCII).
+TEST(Render, PlyFaceColoursAreTheLeafColours) {
+  const std::string dir = test::scratch_dir("ply_colours");
+  const std::string mesh = test::repo_mesh_dir() + "/sphere966.off";
+  const Model m = sphere_model(2);
+  const FaceColorInput in{&m.tree, &m.node, &m.source, &m.kase, nullptr};
+  const std::vector<Rgb> want = face_colors(ColorBy::leaf, in);
+  for (const bool ascii : {false, true}) {
+    std::vector<std::string> args{"remesh", mesh, "--depth", "2", "-o", dir + "/c.ply", "--face-colors", "leaf"};
+    if (ascii) args.push_back("--ascii");
+    const auto r = test::run_cli(args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const PlyModel ply = read_ply_model(dir + "/c.ply");
+    ASSERT_EQ(ply.faces.color.size(), m.triangles.size());
+    EXPECT_EQ(std::vector<NodeKey>(ply.faces.node.begin(), ply.faces.node.end()), m.node);
+    for (std::size_t t = 0; t < want.size(); ++t) ASSERT_EQ(ply.faces.color[t], want[t]) << "triangle " << t;
+  }
+  EXPECT_EQ(test::run_cli({"remesh", mesh, "-o", dir + "/c.off", "--face-colors", "leaf"}).status, 2);
+  EXPECT_EQ(test::run_cli({"remesh", mesh, "-o", dir + "/c.ply", "--face-colors", "bogus"}).status, 2);
+}
+
 std::vector<std::string> csv_lines(const std::string& path) {
   std::vector<std::string> out;
   std::ifstream in(path);

@@ -8,6 +8,7 @@
 // writes a temporary file beside the target and renames it at the end, so a
 // failed run never leaves a partial file.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,7 @@ struct FaceProperties {
   std::vector<std::uint32_t> node;    // leaf key (tree.h), written as uint
   std::vector<std::uint32_t> source;  // input triangle index, written as uint
   std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
+  std::vector<std::array<std::uint8_t, 3>> color;  // written as uchar red, green, blue (viewers show it)
 };
 
 // A PLY as tetratree writes it, read back: geometry, face properties, and the
@@ -48,7 +50,8 @@ struct PlyModel {
 };
 
 // Writes a PLY: vertex x y z as double, face vertex_indices (uchar count, uint
-// indices) followed by the non-empty properties among node, source, case.
+// indices) followed by the non-empty properties among node, source, case,
+// red green blue.
 // `comments` become header comment lines (they must not contain newlines).
 // Throws OutputError on failure; the target is untouched then.
 void write_ply(const std::string& path, const std::vector<Vec3>& points,
@@ -56,7 +59,8 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points,
                const std::vector<std::string>& comments, bool binary = true);
 
 // Reads a PLY written by write_ply (binary or ASCII; vertex x y z as float or
-// double; optional uint/int face properties node, source, case).
+// double; optional uint/int face properties node, source, case; optional
+// uchar red, green, blue).
 // Throws InputError on anything else.
 PlyModel read_ply_model(const std::string& path);
 
