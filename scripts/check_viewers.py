@@ -77,7 +77,7 @@ def main(d):
     kinds = [int(pd.GetArray("support_kind").GetTuple1(i)) for i in range(nv)]
     print("vtp (vtkXMLPolyDataReader): %d points, %d triangles, cell data %s, point data %s; %d input, %d edge, %d face vertices"
           % (nv, len(faces), [cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())],
-             [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())], kinds.count(-1), kinds.count(0), kinds.count(1)))
+             [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())], kinds.count(0), kinds.count(1), kinds.count(2)))
 
     # Face colours of the PLY as VTK and MeshLab see them.
     def colours(path, who):

@@ -1,10 +1,13 @@
 // The subcommands of the CLI: each takes its parsed arguments and returns the
 // exit status; library errors propagate to main().
 #pragma once
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/model/model.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
@@ -15,6 +18,8 @@ struct TreeArgs {
   std::string apex = "bbox";
   int adaptive_max = 0;
   int max_depth = 6;
+  std::string tree_model;  // --tree MODEL: reuse that model's exact tree
+  bool shape_given = false;  // any of --depth, --roots, --apex, --adaptive, --max-depth
 };
 
 struct InfoArgs {
@@ -38,6 +43,7 @@ struct VerifyArgs {
 struct TableArgs {
   std::vector<std::string> inputs;
   std::string depths = "1-4", format = "markdown", output, arith = "filtered", plot;
+  bool depths_given = false;
   TreeArgs tree;
 };
 
@@ -64,6 +70,13 @@ std::string lower_ext(const std::string& path);
 // empty; UsageError) and its directory existing (OutputError).
 void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
 TreeOptions tree_options(const TreeArgs& a);
+// The tree of --tree MODEL (apex and leaves of that model's tree), or none.
+// Throws UsageError when --tree is combined with options it overrides.
+std::optional<Tree> given_tree(const TreeArgs& a);
+// Throws InputError unless `model` was made from `input` (its fingerprint;
+// for version-1 files, which have none, its point count).
+void check_model_input(const Model& model, const std::string& model_path, const Mesh& input,
+                       const std::string& input_path);
 std::function<void(double)> progress_reporter(const std::string& what);
 
 int run_info(const InfoArgs& a);

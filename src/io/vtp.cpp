@@ -61,14 +61,17 @@ void write_vtp(const std::string& path, const Model& m, const std::vector<std::i
   if (supports) {
     out += "      <PointData Scalars=\"support_kind\">\n";
     const std::size_t in = m.input_points;
+    // Coded as the PLY's vertex properties (io/model_io.h).
     data_array(out, "Int32", "support_kind", 1, np, [&](std::string& o, std::size_t i) {
-      append_number(o, i < in ? -1 : m.new_vertices[i - in].support.kind == VertexSupport::edge ? 0 : 1);
+      if (i < in) return append_number(o, 0);
+      const auto k = m.new_vertices[i - in].support.kind;
+      append_number(o, k == VertexSupport::edge ? 1 : k == VertexSupport::face ? 2 : 3);
     });
     data_array(out, "Int64", "support_a", 1, np, [&](std::string& o, std::size_t i) {
-      append_number(o, i < in ? std::int64_t{-1} : std::int64_t{m.new_vertices[i - in].support.a});
+      append_number(o, i < in ? std::int64_t(i) : std::int64_t{m.new_vertices[i - in].support.a});
     });
     data_array(out, "Int64", "support_b", 1, np, [&](std::string& o, std::size_t i) {
-      append_number(o, i < in ? std::int64_t{-1} : std::int64_t{m.new_vertices[i - in].support.b});
+      append_number(o, i < in ? std::int64_t{0} : std::int64_t{m.new_vertices[i - in].support.b});
     });
     out += "      </PointData>\n";
   }

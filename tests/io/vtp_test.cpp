@@ -69,12 +69,13 @@ TEST(Vtp, HoldsTheModelAsCellAndPointData) {
   ASSERT_EQ(b.size(), np);
   for (std::size_t i = 0; i < np; ++i) {
     if (i < m.input_points) {
-      EXPECT_EQ(kind[i], "-1");
-      EXPECT_EQ(a[i], "-1");
+      EXPECT_EQ(kind[i], "0");
+      EXPECT_EQ(a[i], std::to_string(i));
+      EXPECT_EQ(b[i], "0");
       continue;
     }
     const VertexSupport& s = m.new_vertices[i - m.input_points].support;
-    EXPECT_EQ(kind[i], s.kind == VertexSupport::edge ? "0" : "1");
+    EXPECT_EQ(kind[i], s.kind == VertexSupport::edge ? "1" : "2");
     EXPECT_EQ(a[i], std::to_string(s.a));
     EXPECT_EQ(b[i], std::to_string(s.b));
   }

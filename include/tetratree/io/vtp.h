@@ -8,10 +8,10 @@
 //   cell data:  node (UInt32 leaf key, node_key.h), root (Int32 root index),
 //               source (UInt32 input triangle), case (Int32 case code),
 //               layer (Int32 depth layer; only when given);
-//   point data: support_kind (Int32: -1 input vertex, 0 on an input edge,
-//               1 inside an input triangle), support_a, support_b (Int64:
-//               the edge's vertices, or the triangle and 0; -1 for input
-//               vertices), as model.h's VertexSupport.
+//   point data: support_kind, support_a, support_b coded as the model PLY's
+//               vertex properties (io/model_io.h): kind 0 input vertex (a =
+//               its index, b = 0), 1 on input edge (a, b), 2 inside input
+//               triangle a (b = 0), 3 unknown (a version-1 model file).
 // Point data are written when the model has its new vertices' supports
 // (new_vertices, as remesh makes it); a model read back from a PLY has not.
 #pragma once
