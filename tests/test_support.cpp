@@ -12,6 +12,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/io/model_io.h"
+#include "tetratree/error.h"
+
 namespace fs = std::filesystem;
 
 namespace tetratree::test {
@@ -92,8 +96,21 @@ RunResult run_cli(const std::vector<std::string>& args) {
 namespace tetratree::test {
 
 VerifyReport verify_result(const Model& r, const Mesh& input) {
-  ModelView v{&r.exact_points, &r.triangles, &r.node, &r.source, &r.kase};
-  return verify_model(v, r.tree, input, false);
+  VerifyOptions o;
+  o.threads = 2;
+  return verify(r, input, o);
+}
+
+void write_model_ply(const std::string& path, const Model& r, bool binary) {
+  ModelWriteOptions o;
+  o.ascii = !binary;
+  write_model(path, r, o);
+}
+
+Model read_approximate_model(const std::string& path, const Mesh& input) {
+  Model m = read_model(path);
+  TETRATREE_CHECK(m.approximate && m.input_points == input.points.size(), "read_approximate_model: not a PLY of this input");
+  return m;
 }
 
 Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles) {

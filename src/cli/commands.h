@@ -39,6 +39,7 @@ struct RemeshArgs {
 };
 struct VerifyArgs {
   std::string model, input;
+  int threads = 1;
 };
 struct TableArgs {
   std::vector<std::string> inputs;
