@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "tetratree/remesh/cross_check.h"
@@ -16,15 +17,16 @@
 #include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/vtp.h"
+#include "tetratree/render/colors.h"
 #include "tetratree/remesh/remesh.h"
+#include "plot.h"
 #include "stats_json.h"
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/verify/verify.h"
 
 namespace tetratree::cli {
-
-namespace {
 
 std::string lower_ext(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
@@ -45,16 +47,12 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
-}  // namespace
-
 std::optional<Tree> given_tree(const TreeArgs& a) {
   if (a.tree_model.empty()) return std::nullopt;
   if (a.shape_given)
     throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
   return read_model(a.tree_model).tree;
 }
-
-namespace {
 
 // A model names the mesh it was made from by its fingerprint (model.h);
 // version-1 files carry none, so only their point count is compared.
@@ -73,6 +71,8 @@ void check_model_input(const Model& m, const std::string& model_path, const Mesh
                                      std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
                                      fingerprint_hex(f.hash) + ")");
 }
+
+namespace {
 
 std::size_t count_degenerate(const Mesh& m) {
   std::size_t n = 0;
@@ -170,7 +170,16 @@ int run_locate(const LocateArgs& a) {
 
 int run_remesh(const RemeshArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.output, {".ply", ".vtp", ".off", ".obj"}, "output mesh");
+  std::optional<ColorBy> face_colors_by;
+  if (!a.face_colors.empty()) {
+    face_colors_by = color_by_from_name(a.face_colors);
+    if (*face_colors_by == ColorBy::source)
+      throw UsageError("--face-colors takes leaf, root, case, shared or layer");
+    if (*face_colors_by == ColorBy::layer)
+      throw UsageError("--face-colors layer needs the depth layers of the query component, not in this build yet");
+    if (lower_ext(a.output) != ".ply") throw UsageError("--face-colors needs a .ply output (-o OUT.ply)");
+  }
   check_output_path(a.exact_out, {}, "exact model");
   check_output_path(a.stats, {}, "stats");
   if (a.threads < 1 || a.threads > kMaxThreads)
@@ -214,7 +223,13 @@ int run_remesh(const RemeshArgs& a) {
       if (tree.adaptive && !o.given_tree)  // what was asked; the tree line says what was reached
         wo.comments.push_back("tetratree-asked max_depth=" + std::to_string(tree.max_depth) +
                               " max_triangles=" + std::to_string(tree.max_triangles));
+      if (face_colors_by) {
+        const FaceColorInput in{&r.tree, &r.node, &r.source, &r.kase, nullptr};
+        for (const Rgb& c : face_colors(*face_colors_by, in)) wo.face_colors.push_back(c);
+      }
       write_model(path, r, wo);
+    } else if (lower_ext(a.output) == ".vtp") {
+      write_vtp(path, r);
     } else {
       write_mesh(path, r.points, r.triangles);
     }
@@ -292,40 +307,47 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  check_output_path(a.plot, {".png"}, "plot");
   const Arithmetic arithmetic = arithmetic_from_name(a.arith);
   const std::optional<Tree> given = given_tree(a.tree);
   if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
   OutputSet outputs;
-  outputs.add_input(a.input);
+  for (const std::string& input : a.inputs) outputs.add_input(input);
   outputs.add_input(a.tree.tree_model);
   outputs.add_output(a.output);
-  const Mesh mesh = read_mesh(a.input);
-  // One row per tree: the given one, or per depth (uniform: depth d; adaptive: maximum depth d).
+  std::vector<Mesh> meshes;
+  for (const std::string& input : a.inputs) meshes.push_back(read_mesh(input));
+  // One row per tree and mesh: the given tree, or per depth (uniform: depth d;
+  // adaptive: maximum depth d).
   struct Row {
+    std::size_t mesh;
     int depth;
     TreeOptions options;
     RemeshEstimate estimate;
   };
   std::vector<Row> trees;
-  if (given) {
-    trees.push_back({given->max_depth(), {}, estimate_remesh(mesh, static_cast<double>(given->leaf_count()), false)});
-  } else {
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    if (given) {
+      trees.push_back({m, given->max_depth(), {}, estimate_remesh(meshes[m], static_cast<double>(given->leaf_count()), false)});
+      continue;
+    }
     for (int d : depths) {
       TreeArgs t = a.tree;
       t.depth = d;
       t.max_depth = d;
       t.depth_given = t.max_depth_given = false;  // set here, not by the user
       const TreeOptions o = tree_options(t);
-      check_apex(mesh, o, a.input);
-      trees.push_back({d, o, estimate_remesh(mesh, o, false)});
+      check_apex(meshes[m], o, a.inputs[m]);
+      trees.push_back({m, d, o, estimate_remesh(meshes[m], o, false)});
     }
   }
-  for (const Row& t : trees) check_limits(t.estimate, 0.0, a.force, a.input);
+  for (const Row& t : trees) check_limits(t.estimate, 0.0, a.force, a.inputs[t.mesh]);
   // Progress by row, each weighted by its estimated output.
   const auto progress = progress_reporter("table");
   double total = 0, done = 0;
   for (const Row& t : trees) total += t.estimate.triangles;
-  std::vector<TableRow> rows;
+  std::vector<MeshTable> tables;
+  for (std::size_t m = 0; m < meshes.size(); ++m) tables.push_back({std::filesystem::path(a.inputs[m]).filename().string(), {}});
   for (const Row& t : trees) {
     RemeshOptions o;
     o.tree = t.options;
@@ -334,22 +356,31 @@ int run_table(const TableArgs& a) {
     o.coordinates = false;
     const double weight = t.estimate.triangles / total;
     if (progress) o.progress = [&](double f) { progress(std::min(0.999, done + weight * f)); };
-    const Model r = remesh(mesh, o);
+    const Model r = remesh(meshes[t.mesh], o);
     done += weight;
-    rows.push_back({t.depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    tables[t.mesh].rows.push_back({t.depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
   }
   if (progress) progress(1.0);
-  const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;
-  if (a.format == "markdown") text = table_markdown(name, mesh.triangles.size(), mesh.points.size(), rows);
-  else if (a.format == "csv") text = table_csv(name, rows);
-  else text = table_json(name, mesh.triangles.size(), mesh.points.size(), rows).dump(2) + "\n";
+  nlohmann::json all = nlohmann::json::array();
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const MeshTable& t = tables[m];
+    const Mesh& mesh = meshes[m];
+    if (a.format == "markdown") text += (text.empty() ? "" : "\n") + table_markdown(t.name, mesh.triangles.size(), mesh.points.size(), t.rows);
+    else if (a.format == "csv") text += table_csv(t.name, t.rows, text.empty());
+    else all.push_back(table_json(t.name, mesh.triangles.size(), mesh.points.size(), t.rows));
+  }
+  // One mesh: one JSON object, as before; several: an array of them.
+  if (a.format == "json") text = (all.size() == 1 ? all[0] : all).dump(2) + "\n";
   if (a.output.empty()) {
     std::cout << text;
   } else {
     write_text_file(outputs.path(a.output), text);
     outputs.commit();
   }
+  // The plots (PNG and CSV beside them) come after the table.
+  if (!a.plot.empty())
+    for (const std::string& f : plot_table(a.plot, tables)) std::cerr << "table: wrote " << f << "\n";
   return 0;
 }
 
@@ -364,6 +395,7 @@ int run_study(const StudyArgs& a) {
   for (const auto& m : a.meshes) outputs.add_input(m);
   outputs.add_output(a.output);
   outputs.add_output(a.csv);
+  check_output_path(a.plot, {".png"}, "plot");
   StudyOptions o;
   o.seed = a.seed;
   o.depth = a.depth;
@@ -384,6 +416,8 @@ int run_study(const StudyArgs& a) {
   else write_text_file(outputs.path(a.output), text);
   if (!a.csv.empty()) write_text_file(outputs.path(a.csv), study_csv(rows));
   outputs.commit();
+  if (!a.plot.empty())
+    for (const std::string& f : plot_study(a.plot, rows)) std::cerr << "study: wrote " << f << "\n";
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";

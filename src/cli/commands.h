@@ -8,6 +8,7 @@
 
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/remesh/estimate.h"
+#include "tetratree/model/model.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
@@ -37,7 +38,7 @@ struct LocateArgs {
   TreeArgs tree;
 };
 struct RemeshArgs {
-  std::string input, output, stats, exact_out, arith = "filtered";
+  std::string input, output, stats, exact_out, arith = "filtered", face_colors;
   double epsilon = 0;
   int threads = 1;
   bool ascii = false, cross_check = false, force = false, epsilon_given = false;
@@ -48,7 +49,8 @@ struct VerifyArgs {
   int threads = 1;
 };
 struct TableArgs {
-  std::string input, depths = "1-4", format = "markdown", output, arith = "filtered";
+  std::vector<std::string> inputs;
+  std::string depths = "1-4", format = "markdown", output, arith = "filtered", plot;
   bool depths_given = false;
   bool force = false;
   TreeArgs tree;
@@ -56,7 +58,7 @@ struct TableArgs {
 
 struct StudyArgs {
   std::vector<std::string> meshes;
-  std::string format = "markdown", output, csv;
+  std::string format = "markdown", output, csv, plot;
   std::uint64_t seed = 1;
   int depth = 3;
   std::size_t size = 200;
@@ -64,7 +66,18 @@ struct StudyArgs {
   bool no_oracle = false;
 };
 
+struct RenderArgs {
+  std::string input, output, color = "leaf", view = "30,20", size = "800x600", mesh_input, arith = "filtered";
+  bool edges = false, before_after = false;
+  TreeArgs tree;
+};
+
 Vec3 parse_point(const std::string& text);
+// Lower-case extension of a path, with its dot ("" if none).
+std::string lower_ext(const std::string& path);
+// Checks an output path before any work: its extension among `exts` (any if
+// empty; UsageError) and its directory existing (OutputError).
+void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
 TreeOptions tree_options(const TreeArgs& a);
 // The tree of --tree MODEL (apex and leaves of that model's tree), or none.
 // Throws UsageError when --tree is combined with options it overrides.
@@ -74,6 +87,10 @@ std::optional<Tree> given_tree(const TreeArgs& a);
 void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input);
 // Shows "WHAT: P% (S s)" on a terminal once a run has lasted two seconds, and
 // the final 100% line when it is called with 1 after having shown anything.
+// Throws InputError unless `model` was made from `input` (its fingerprint;
+// for version-1 files, which have none, its point count).
+void check_model_input(const Model& model, const std::string& model_path, const Mesh& input,
+                       const std::string& input_path);
 std::function<void(double)> progress_reporter(const std::string& what);
 
 // Guards (README "Limits"), from estimate_remesh (remesh/estimate.h) and the
@@ -90,5 +107,6 @@ int run_remesh(const RemeshArgs& a);
 int run_verify(const VerifyArgs& a);
 int run_table(const TableArgs& a);
 int run_study(const StudyArgs& a);
+int run_render(const RenderArgs& a);
 
 }  // namespace tetratree::cli

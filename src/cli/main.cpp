@@ -148,7 +148,11 @@ int main(int argc, char** argv) {
   RemeshArgs rm;
   auto* c_rm = app.add_subcommand("remesh", "make the exact model of a mesh: split every triangle at the leaf cones");
   c_rm->add_option("input", rm.input, "mesh (OFF, OBJ, PLY, STL)")->required();
-  c_rm->add_option("-o,--output", rm.output, "output mesh: .ply (with per-face node, source, case), .off or .obj");
+  c_rm->add_option("-o,--output", rm.output,
+                   "output: .ply (per-face node, source, case), .vtp (VTK PolyData: those as cell data, vertex support "
+                   "as point data), .off or .obj");
+  c_rm->add_option("--face-colors", rm.face_colors,
+                   "PLY: also per-face colours (uchar red green blue) by leaf, root, case, shared or layer");
   c_rm->add_option("--stats", rm.stats, "write statistics as JSON");
   c_rm->add_option("--exact-out", rm.exact_out, "write the exact model (rational coordinates, .ttx)");
   c_rm->add_option("--arith", rm.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
@@ -169,11 +173,14 @@ int main(int argc, char** argv) {
 
   TableArgs tb;
   auto* c_tb = app.add_subcommand("table", "the paper's Figure 4 table: counts and case distribution per depth");
-  c_tb->add_option("input", tb.input, "mesh")->required();
+  c_tb->add_option("input", tb.inputs, "one or more meshes (one table each)")->required();
   c_tb->add_option("--depths", tb.depths, "depths, e.g. 1-4 or 1,3,5")->capture_default_str();
   c_tb->add_option("--format", tb.format, "markdown, csv or json")->capture_default_str();
   c_tb->add_option("-o,--output", tb.output, "write to a file instead of standard output");
   c_tb->add_option("--arith", tb.arith, "arithmetic: fast, filtered or exact")->capture_default_str();
+  c_tb->add_option("--plot", tb.plot,
+                  "also draw Figure 9 (growth with the depth) to this PNG, the case distribution to <stem>_cases.png, "
+                  "with the data as CSV beside them");
   c_tb->add_option("--roots", tb.tree.roots, "root cones: cube or octahedron")->capture_default_str();
   c_tb->add_option("--apex", tb.tree.apex, "apex: bbox, centroid or x,y,z")->capture_default_str();
   c_tb->add_flag("--force", tb.force, "run even beyond the memory limit (README \"Limits\")");
@@ -187,11 +194,26 @@ int main(int argc, char** argv) {
   c_st->add_option("--format", st.format, "markdown or csv")->capture_default_str();
   c_st->add_option("-o,--output", st.output, "write the table to a file");
   c_st->add_option("--csv", st.csv, "also write the table as CSV to this file");
+  c_st->add_option("--plot", st.plot, "also plot the fast path's wrong shares per family to this PNG (data in <stem>.csv)");
   c_st->add_option("--seed", st.seed, "random seed of the synthetic families")->capture_default_str();
   c_st->add_option("--depth", st.depth, "tree depth")->capture_default_str();
   c_st->add_option("--size", st.size, "triangles per synthetic family")->capture_default_str();
   c_st->add_option("--epsilon", st.epsilon, "fast path: relative zero tolerance")->capture_default_str();
   c_st->add_flag("--no-oracle", st.no_oracle, "skip the exact-path run of each family");
+
+  RenderArgs rd;
+  auto* c_rd = app.add_subcommand("render", "draw a model (or a mesh's model) as a PNG picture, headless");
+  c_rd->add_option("input", rd.input, "model (.ttx, tetratree PLY) or mesh (remeshed with the tree options)")->required();
+  c_rd->add_option("-o,--output", rd.output, "picture (.png)")->required();
+  c_rd->add_option("--color", rd.color, "colour by leaf, root, case, source, layer or shared")->capture_default_str();
+  c_rd->add_option("--view", rd.view, "AZIMUTH,ELEVATION in degrees (y up)")->capture_default_str();
+  c_rd->add_option("--size", rd.size, "picture size WxH (each panel with --before-after)")->capture_default_str();
+  c_rd->add_flag("--edges", rd.edges, "draw the triangles' edges");
+  c_rd->add_flag("--before-after", rd.before_after,
+                 "the paper's Figure 5: the input with its shared triangles in green, beside the model");
+  c_rd->add_option("--input", rd.mesh_input, "the mesh a model file was made from (for --before-after)");
+  c_rd->add_option("--arith", rd.arith, "arithmetic when remeshing a mesh: fast, filtered or exact")->capture_default_str();
+  add_tree_options(c_rd, rd.tree);
 
   try {
     app.parse(argc, argv);
@@ -209,6 +231,7 @@ int main(int argc, char** argv) {
   note_tree_options(c_loc, loc.tree);
   note_tree_options(c_rm, rm.tree);
   note_tree_options(c_tb, tb.tree);
+  note_tree_options(c_rd, rd.tree);
   if (c_tb->count("--depths") > 0) tb.depths_given = true;
   rm.epsilon_given = c_rm->count("--epsilon") > 0;
   // The input a run works on, for the one message that has no file of its own.
@@ -216,7 +239,7 @@ int main(int argc, char** argv) {
                             : c_loc->parsed() ? loc.input
                             : c_rm->parsed()  ? rm.input
                             : c_vf->parsed()  ? vf.model
-                            : c_tb->parsed()  ? tb.input
+                            : c_tb->parsed()  ? tb.inputs.front()
                                               : std::string("study");
   try {
     if (c_info->parsed()) return run_info(info);
@@ -225,6 +248,7 @@ int main(int argc, char** argv) {
     if (c_vf->parsed()) return run_verify(vf);
     if (c_tb->parsed()) return run_table(tb);
     if (c_st->parsed()) return run_study(st);
+    if (c_rd->parsed()) return run_render(rd);
   } catch (const UsageError& e) {
     std::cerr << "tetratree: " << e.what() << "\n";
     return 2;

@@ -98,6 +98,7 @@ void write_model_ply(const std::string& path, const Model& m, const ModelWriteOp
   for (NodeKey k : m.node) f.node.push_back(static_cast<std::uint32_t>(k));
   f.source = m.source;
   f.kase = m.kase;
+  f.color = o.face_colors;
   std::vector<std::string> comments = model_comments(m);
   // Its doubles are the deformed points, its tree comments the original tree.
   if (m.deformed) comments.push_back("tetratree-deformed (exact deformed tree in the .ttx/.ttb)");

@@ -365,12 +365,15 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
     throw fail("the first face property must be 'list uchar uint vertex_indices'");
   for (std::size_t i = 1; i < fp.size(); ++i) {
     const PlyProperty& p = fp[i];
-    if (p.name != "node" && p.name != "source" && p.name != "case")
+    const bool colour = p.name == "red" || p.name == "green" || p.name == "blue";
+    if (p.name != "node" && p.name != "source" && p.name != "case" && !colour)
       throw fail("unexpected face property " + shown(p.name));
-    const PlyType expected = p.name == "case" ? PlyType::int32 : PlyType::uint32;
+    const PlyType expected = colour ? PlyType::uint8 : p.name == "case" ? PlyType::int32 : PlyType::uint32;
     if (p.is_list || p.type != expected)
-      throw fail("face property " + shown(p.name) + " must be " + (p.name == "case" ? "int" : "uint"));
+      throw fail("face property " + shown(p.name) + " must be " + (colour ? "uchar" : p.name == "case" ? "int" : "uint"));
   }
+  const int colours = (h.elements[1].find("red") >= 0) + (h.elements[1].find("green") >= 0) + (h.elements[1].find("blue") >= 0);
+  if (colours != 0 && colours != 3) throw fail("face colours need all of red, green and blue");
 }
 
 // Little-endian bytes whatever the host's order.
@@ -436,7 +439,7 @@ PlyModel read_ply_model(const std::string& path) {
   InputFile file(path);
   PlyHeader header = read_ply_header(file);
   check_tetratree_ply(header, path);
-  PlyContent content = read_ply_body(header, file.all(), path, {"node", "source", "case"},
+  PlyContent content = read_ply_body(header, file.all(), path, {"node", "source", "case", "red", "green", "blue"},
                                      {"support_kind", "support_a", "support_b"});
   const Soup& soup = content.soup;
   for (std::size_t f = 0; f < soup.faces(); ++f)
@@ -452,6 +455,10 @@ PlyModel read_ply_model(const std::string& path) {
   for (double v : content.face_scalars[0]) model.faces.node.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[1]) model.faces.source.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[2]) model.faces.kase.push_back(static_cast<std::int32_t>(v));
+  for (std::size_t f = 0; f < content.face_scalars[3].size(); ++f)
+    model.faces.color.push_back({static_cast<std::uint8_t>(content.face_scalars[3][f]),
+                                 static_cast<std::uint8_t>(content.face_scalars[4][f]),
+                                 static_cast<std::uint8_t>(content.face_scalars[5][f])});
   for (double v : content.vertex_scalars[0]) model.vertices.support_kind.push_back(static_cast<std::uint8_t>(v));
   for (double v : content.vertex_scalars[1]) model.vertices.support_a.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.vertex_scalars[2]) model.vertices.support_b.push_back(static_cast<std::uint32_t>(v));
@@ -475,6 +482,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
   TETRATREE_CHECK(faces.source.empty() || faces.source.size() == nt,
                   "write_ply: source needs one value per triangle");
   TETRATREE_CHECK(faces.kase.empty() || faces.kase.size() == nt, "write_ply: case needs one value per triangle");
+  TETRATREE_CHECK(faces.color.empty() || faces.color.size() == nt, "write_ply: color needs one value per triangle");
   for (const std::string& c : comments)
     TETRATREE_CHECK(c.find_first_of("\r\n") == std::string::npos, "write_ply: comment with a line break");
 
@@ -491,6 +499,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
   if (!faces.node.empty()) out += "property uint node\n";
   if (!faces.source.empty()) out += "property uint source\n";
   if (!faces.kase.empty()) out += "property int case\n";
+  if (!faces.color.empty()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out += "end_header\n";
 
   if (binary) {
@@ -507,6 +516,8 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
       if (!faces.node.empty()) put_le(out, faces.node[t], 4);
       if (!faces.source.empty()) put_le(out, faces.source[t], 4);
       if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
+      if (!faces.color.empty())
+        for (std::uint8_t c : faces.color[t]) put_le(out, c, 1);
     }
   } else {
     for (std::size_t i = 0; i < np; ++i) {
@@ -525,6 +536,8 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
       if (!faces.node.empty()) out += ' ', append_uint(out, faces.node[t]);
       if (!faces.source.empty()) out += ' ', append_uint(out, faces.source[t]);
       if (!faces.kase.empty()) out += ' ', append_int(out, faces.kase[t]);
+      if (!faces.color.empty())
+        for (std::uint8_t c : faces.color[t]) out += ' ', append_int(out, static_cast<unsigned>(c));
       out += '\n';
     }
   }

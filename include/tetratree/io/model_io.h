@@ -39,6 +39,8 @@
 // throw OutputError; UsageError for a model that cannot be written in that
 // format (no exact coordinates for .ttx/.ttb).
 #pragma once
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,8 @@ bool is_model_path(const std::string& path);  // .ttx, .ttb or .ply
 struct ModelWriteOptions {
   bool ascii = false;                      // .ply: ASCII instead of binary little-endian
   std::vector<std::string> comments;       // .ply: extra header comments
+  // .ply: per-face colours (uchar red green blue), one per triangle or none.
+  std::vector<std::array<std::uint8_t, 3>> face_colors;
 };
 
 Model read_model(const std::string& path);

@@ -4,6 +4,7 @@
 // family, with per-face node, source and case). The header is read and its
 // counts checked against the file's size before the rest is read.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ struct FaceProperties {
   std::vector<std::uint32_t> node;    // leaf key (tree.h), written as uint
   std::vector<std::uint32_t> source;  // input triangle index, written as uint
   std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
+  std::vector<std::array<std::uint8_t, 3>> color;  // written as uchar red, green, blue (viewers show it)
 };
 
 // Per-vertex integer properties of an output PLY (each empty or one per
