@@ -31,8 +31,8 @@ set(TETRATREE_FP_FLAGS -ffp-contract=off -frounding-math -fno-fast-math)
 set(TETRATREE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 # --- the core library: tetratree::tetratree ----------------------------------
-# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify.
-set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify)
+# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify, deform.
+set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify deform)
 set(TETRATREE_CORE_SOURCES)
 foreach(c ${TETRATREE_CORE_COMPONENTS})
   file(GLOB s CONFIGURE_DEPENDS ${TT_DIR}/src/${c}/*.cpp)
@@ -99,8 +99,9 @@ if(TETRATREE_BUILD_BENCHMARKS)
     endif()
   endif()
   # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):
-  # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide.
-  foreach(tool baseline_epeck baseline_pmp subdivide)
+  # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide,
+  # tetratree_deform_compare.
+  foreach(tool baseline_epeck baseline_pmp subdivide deform_compare)
     if(EXISTS ${TT_DIR}/benchmarks/${tool}.cpp)
       add_executable(tetratree_${tool} ${TT_DIR}/benchmarks/${tool}.cpp)
       target_compile_options(tetratree_${tool} PRIVATE ${TETRATREE_WARNINGS})

@@ -12,13 +12,17 @@
 #             (small meshes only), wall time and peak memory by /usr/bin/time
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
 #   parallel  --threads 1 vs 2 on the largest meshes
+#   deform    deforming the exact model vs rebuilding it (tetratree_deform_compare,
+#             in process): every mesh of MESH_DIR and subdivided meshes from
+#             102k to 3.3M triangles at depths 4 and 6, 100-frame animations,
+#             and the whole CLI run (tetratree deform) timed on its own
 # and writes benchmarks/results/{kernels,endtoend,scaling,parallel,summary}.md,
 # the matching .csv files, scaling.png and raw/runs.csv (one line per run).
 #
 # Options:
 #   --quick            about 2 minutes: three small meshes, one repetition,
 #                      scaling up to 207k triangles
-#   --only LIST        comma-separated sections (default: all four)
+#   --only LIST        comma-separated sections (default: all five)
 #   --build DIR        build directory (default: $TETRATREE_BUILD_DIR, ./build,
 #                      or ../build when it is configured for this source tree)
 #   --out DIR          results directory (default benchmarks/results)
@@ -35,7 +39,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 
 QUICK=0
-SECTIONS="kernels,endtoend,scaling,parallel"
+SECTIONS="kernels,endtoend,scaling,parallel,deform"
 BUILD="${TETRATREE_BUILD_DIR:-}"
 OUT="$ROOT/benchmarks/results"
 REPS=""
@@ -101,7 +105,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 BUILD="$(cd "$BUILD" && pwd)"
-TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide"
+TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide tetratree_deform_compare"
 has kernels && TARGETS="$TARGETS tetratree_bench"
 log "building $TARGETS in $BUILD"
 (cd "$BUILD" && cmake . >/dev/null && make -j"$(nproc)" $TARGETS 2>&1 | grep -E "error|warning: |Error" || true)
@@ -252,6 +256,67 @@ if has parallel; then
       done
     done
   done
+fi
+
+# --- deform ------------------------------------------------------------------
+# In process (model in memory): rebuild (the rotation applied to the input in
+# double, then tree + remesh) vs deform (the tree rotated, correctly rounded
+# double points), the exact points, and 100-frame animations. Then the whole
+# CLI run (read .ttx, deform, write .ply and .ttx) timed on its own.
+if has deform; then
+  DEF="$OUT/deform.md"
+  DEF_MESHES=$(ls -Sr "$MESHDIR"/*.off)
+  [ $QUICK = 1 ] && DEF_MESHES=$(echo "$DEF_MESHES" | head -3)
+  DEF_BIG=()
+  if [ $QUICK = 0 ]; then
+    for spec in knot1:2 fandisk:2 fandisk:3 camel:3 fandisk:4; do
+      m="${spec%%:*}"; l="${spec##*:}"
+      [ -f "$MESHDIR/$m.off" ] || continue
+      f="$WORK/${m}_x$l.off"
+      log "deform: subdividing $m x$l"
+      "$BIN/tetratree_subdivide" "$MESHDIR/$m.off" "$f" "$l" >/dev/null
+      DEF_BIG+=("$f")
+    done
+  fi
+  {
+    echo "# Deforming the exact model vs rebuilding it"
+    echo
+    sed 's/^/    /' "$WORK/machine.txt"
+    echo
+    echo "In process, the model in memory (tetratree_deform_compare). rebuild = a rotation by 30 degrees about"
+    echo "(1,2,3) through the apex applied to the input vertices *in double*, then build_tree + remesh"
+    echo "(filtered, double output). deform = the same rotation applied to the tree (exact) and the"
+    echo "correctly rounded double points of the deformed model. prepare = the per-model work done once"
+    echo "(every vertex's leaf coordinates, exact and double-double). ratio = rebuild / deform."
+    echo "Frames: 100 frames of a rotation / a twist (apply + double points), frames per second."
+    for d in 4 6; do
+      echo
+      echo "## depth $d"
+      echo
+      log "deform: depth $d"
+      "$BIN/tetratree_deform_compare" --depth "$d" --frames 100 $DEF_MESHES "${DEF_BIG[@]}" 2>&1 || true
+    done
+    echo
+    echo "## The whole CLI run"
+    echo
+    echo "| mesh | depth | remesh --exact-out (s) | deform --twist, -o .ply + --exact-out .ttx (s) | deform, -o .ply only (s) |"
+    echo "|---|---|---|---|---|"
+    for m in $(echo "$DEF_MESHES" | tail -2) "${DEF_BIG[@]:0:2}"; do
+      name=$(basename "$m" .off)
+      for d in 4 6; do
+        t0=$(date +%s.%N)
+        "$TT" remesh "$m" --depth "$d" --exact-out "$WORK/m.ttx" >/dev/null
+        t1=$(date +%s.%N)
+        "$TT" deform "$WORK/m.ttx" --input "$m" --twist z,45 -o "$WORK/d.ply" --exact-out "$WORK/d.ttx" >/dev/null
+        t2=$(date +%s.%N)
+        "$TT" deform "$WORK/m.ttx" --input "$m" --twist z,45 -o "$WORK/d.ply" >/dev/null
+        t3=$(date +%s.%N)
+        echo "| $name | $d | $(echo "$t1 - $t0" | bc) | $(echo "$t2 - $t1" | bc) | $(echo "$t3 - $t2" | bc) |"
+        rm -f "$WORK/m.ttx" "$WORK/d.ttx" "$WORK/d.ply"
+      done
+    done
+  } > "$DEF"
+  log "deform: wrote $DEF"
 fi
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$WORK/machine.txt"

@@ -18,6 +18,10 @@ inline RVec3 to_rational(const Vec3& v) { return {Rational(v[0]), Rational(v[1])
 std::string rational_to_string(const Rational& r);
 // Parses "p/q", "p" (decimal integers, optional sign). Returns false on error.
 bool rational_from_string(const std::string& s, Rational& out);
+// Parses an exact number as a user writes it: "p/q", or a decimal with an
+// optional exponent ("0.1" is 1/10, "-2.5e-3" is -1/400). Returns false on
+// anything else (including "inf" and "nan").
+bool exact_from_string(const std::string& s, Rational& out);
 // Nearest double (round to nearest, ties to even).
 double rational_to_double(const Rational& r);
 // Whether triangle abc has zero area, decided exactly.
