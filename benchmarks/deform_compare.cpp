@@ -96,8 +96,9 @@ int main(int argc, char** argv) {
       std::vector<Vec3> pts;
       std::size_t fallbacks = 0;
       RayState target;
+      double apply_s = 0;
       const double deform_s = timed([&] {
-        target = apply(rot, df->rays(), df->state());
+        apply_s = timed([&] { target = apply(rot, df->rays(), df->state()); });
         pts = df->double_points(target, &fallbacks, threads);
       });
       std::vector<RVec3> exact;
@@ -125,6 +126,8 @@ int main(int argc, char** argv) {
       const std::string name = path.substr(path.find_last_of('/') + 1);
       const double ratio = rebuild_s / deform_s, ratio_p = rebuild_s / (deform_s + prepare_s);
       (void)remesh_s;
+      std::cerr << name << ": apply " << apply_s << " s, points " << deform_s - apply_s << " s, " << fallbacks
+                << " exact fallbacks\n";
       if (csv) {
         std::cout << name << ',' << mesh.triangles.size() << ',' << depth << ',' << remesh_s << ',' << rebuild_s << ','
                   << rebuilt.triangles.size() << ',' << rebuilt.vertex_count() << ',' << prepare_s << ',' << deform_s << ','

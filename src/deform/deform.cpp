@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <thread>
 #include <unordered_map>
+
+#include <mpfr.h>
 
 #include "tetratree/error.h"
 #include "tetratree/numbers/vec.h"
@@ -35,6 +38,51 @@ void parallel_for(std::size_t n, int threads, F f) {
   for (auto& t : pool) t.join();
 }
 
+// m·v with m = N / den (N integer) and v = Z / L (Z integer, L the lcm of
+// its denominators): the numerators are integer dot products, and each
+// coordinate is reduced once (the same value as m.linear(v), much cheaper).
+class IntegerMatrix {
+ public:
+  explicit IntegerMatrix(const AffineMap& a) {
+    mpz_set_ui(den_.mpz(), 1);
+    for (const RVec3& row : a.m)
+      for (const Rational& x : row) mpz_lcm(den_.mpz(), den_.mpz(), mpq_denref(x.mpq()));
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j) {
+        const Rational& x = a.m[i][j];
+        mpz_divexact(n_[i][j].mpz(), den_.mpz(), mpq_denref(x.mpq()));
+        mpz_mul(n_[i][j].mpz(), n_[i][j].mpz(), mpq_numref(x.mpq()));
+      }
+  }
+  RVec3 linear(const RVec3& v) const {
+    CGAL::Gmpz l(1), t;
+    std::array<CGAL::Gmpz, 3> z;
+    for (const Rational& x : v) mpz_lcm(l.mpz(), l.mpz(), mpq_denref(x.mpq()));
+    for (std::size_t j = 0; j < 3; ++j) {
+      mpz_divexact(z[j].mpz(), l.mpz(), mpq_denref(v[j].mpq()));
+      mpz_mul(z[j].mpz(), z[j].mpz(), mpq_numref(v[j].mpq()));
+    }
+    mpz_mul(l.mpz(), l.mpz(), den_.mpz());
+    RVec3 out;
+    for (std::size_t i = 0; i < 3; ++i) {
+      mpz_set_ui(t.mpz(), 0);
+      for (std::size_t j = 0; j < 3; ++j) mpz_addmul(t.mpz(), n_[i][j].mpz(), z[j].mpz());
+      mpq_t q;
+      mpq_init(q);
+      mpq_set_num(q, t.mpz());
+      mpq_set_den(q, l.mpz());
+      mpq_canonicalize(q);
+      out[i] = Rational(q);
+      mpq_clear(q);
+    }
+    return out;
+  }
+
+ private:
+  std::array<std::array<CGAL::Gmpz, 3>, 3> n_;
+  CGAL::Gmpz den_;
+};
+
 std::string ray_name(const Vec3& id) { return exact_decimal(id[0]) + "," + exact_decimal(id[1]) + "," + exact_decimal(id[2]); }
 
 // --- double-double arithmetic for the correctly rounded double output ------
@@ -57,21 +105,52 @@ inline DD dd_add(DD a, DD b) {
   s.lo += t.lo;
   return quick_two_sum(s.hi, s.lo);
 }
+// Dekker's product (exact without fused multiply-add; no overflow assumed).
+inline DD two_prod(double a, double b) {
+  const double p = a * b, split = 134217729.0;  // 2^27 + 1
+  const double ta = split * a, ah = ta - (ta - a), al = a - ah;
+  const double tb = split * b, bh = tb - (tb - b), bl = b - bh;
+  return {p, ((ah * bh - p) + ah * bl + al * bh) + al * bl};
+}
 inline DD dd_mul(DD a, DD b) {
-  const double p = a.hi * b.hi;
-  double e = std::fma(a.hi, b.hi, -p);
-  e += a.hi * b.lo + a.lo * b.hi;
-  return quick_two_sum(p, e);
+  DD p = two_prod(a.hi, b.hi);
+  p.lo += a.hi * b.lo + a.lo * b.hi;
+  return quick_two_sum(p.hi, p.lo);
 }
+inline DD dd_div(DD a, double b) {
+  const double q1 = a.hi / b;
+  const DD p = two_prod(q1, b);
+  DD s = two_sum(a.hi, -p.hi);
+  s.lo -= p.lo;
+  s.lo += a.lo;
+  return quick_two_sum(q1, (s.hi + s.lo) / b);
+}
+// x to 128 bits, then hi = round(x), lo = round(x − hi): |x − (hi + lo)| <= 2^-105 |x|.
 DD to_dd(const Rational& x) {
-  const double hi = rational_to_double(x);
-  return {hi, rational_to_double(x - Rational(hi))};
+  struct Scratch {
+    mpfr_t v;
+    Scratch() { mpfr_init2(v, 128); }
+    ~Scratch() { mpfr_clear(v); }
+  };
+  static thread_local Scratch s;
+  mpfr_set_q(s.v, x.mpq(), MPFR_RNDN);
+  const double hi = mpfr_get_d(s.v, MPFR_RNDN);
+  mpfr_sub_d(s.v, s.v, hi, MPFR_RNDN);
+  return {hi, mpfr_get_d(s.v, MPFR_RNDN)};
 }
-// Whether every real in [y − e, y + e] rounds to y.hi (round to nearest).
+// Whether every real in [y − e, y + e] rounds to y.hi (round to nearest):
+// y.lo ± e stays strictly inside the half-gaps to y.hi's two neighbours.
 inline bool rounds_to_hi(DD y, double e) {
   const double d = y.hi;
   if (!std::isfinite(d) || d == 0) return false;
-  const double up = (std::nextafter(d, INFINITY) - d) * 0.5, down = (d - std::nextafter(d, -INFINITY)) * 0.5;
+  std::uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  double away, toward;  // neighbours of d away from and toward zero
+  std::uint64_t b1 = bits + 1, b0 = bits - 1;
+  std::memcpy(&away, &b1, sizeof away);
+  std::memcpy(&toward, &b0, sizeof toward);
+  const double gap_away = std::fabs(away - d) * 0.5, gap_toward = std::fabs(d - toward) * 0.5;
+  const double up = d > 0 ? gap_away : gap_toward, down = d > 0 ? gap_toward : gap_away;
   const double e2 = e * 1.0001;
   return y.lo + e2 < up && y.lo - e2 > -down;
 }
@@ -180,33 +259,92 @@ DeformedTree to_deformed_tree(const TreeRays& rays, const RayState& state) {
 
 // --- validity ----------------------------------------------------------------
 
+namespace {
+
+// Signs of determinants of ray triples, filtered: in double on the rounded
+// vectors first, with an error bound far above the rounding of the inputs and
+// of the six products (about 12 ulps of their absolute sum), exactly when the
+// bound cannot decide.
+class RaySigns {
+ public:
+  using ZVec = std::array<CGAL::Gmpz, 3>;
+  explicit RaySigns(const RayState& s) : s_(s), d_(s.rays.size()), z_(s.rays.size()), have_z_(s.rays.size(), 0) {
+    for (std::size_t i = 0; i < d_.size(); ++i) d_[i] = to_double(s.rays[i]);
+  }
+  int det(std::size_t a, std::size_t b, std::size_t c) const {
+    const Vec3 &x = d_[a], &y = d_[b], &z = d_[c];
+    const double v = x[0] * (y[1] * z[2] - y[2] * z[1]) + x[1] * (y[2] * z[0] - y[0] * z[2]) +
+                     x[2] * (y[0] * z[1] - y[1] * z[0]);
+    const double m = std::fabs(x[0]) * (std::fabs(y[1] * z[2]) + std::fabs(y[2] * z[1])) +
+                     std::fabs(x[1]) * (std::fabs(y[2] * z[0]) + std::fabs(y[0] * z[2])) +
+                     std::fabs(x[2]) * (std::fabs(y[0] * z[1]) + std::fabs(y[1] * z[0]));
+    const double bound = 1e-14 * m + 1e-300;
+    if (v > bound) return 1;
+    if (v < -bound) return -1;
+    return CGAL::sign(vec::dot(zvec(a), vec::cross(zvec(b), zvec(c))));
+  }
+  // Whether u and w point to the same side in the plane normal to r (exact;
+  // only asked when det(r, u, w) = 0).
+  bool same_side(std::size_t r, std::size_t u, std::size_t w) const {
+    const ZVec &rr = zvec(r), &uu = zvec(u), &ww = zvec(w);
+    return vec::dot(uu, ww) * vec::dot(rr, rr) - vec::dot(uu, rr) * vec::dot(rr, ww) > 0;
+  }
+
+ private:
+  // The ray scaled by the lcm of its denominators: an integer vector with the
+  // same direction (signs of determinants and of same_side are unchanged).
+  const ZVec& zvec(std::size_t i) const {
+    if (!have_z_[i]) {
+      CGAL::Gmpz l(1);
+      for (const Rational& x : s_.rays[i]) mpz_lcm(l.mpz(), l.mpz(), mpq_denref(x.mpq()));
+      for (std::size_t j = 0; j < 3; ++j) {
+        mpz_divexact(z_[i][j].mpz(), l.mpz(), mpq_denref(s_.rays[i][j].mpq()));
+        mpz_mul(z_[i][j].mpz(), z_[i][j].mpz(), mpq_numref(s_.rays[i][j].mpq()));
+      }
+      have_z_[i] = 1;
+    }
+    return z_[i];
+  }
+  const RayState& s_;
+  std::vector<Vec3> d_;
+  mutable std::vector<ZVec> z_;
+  mutable std::vector<char> have_z_;
+};
+
+}  // namespace
+
 void check_valid(const TreeRays& rays, const RayState& s) {
+  const RaySigns sign(s);
   for (std::size_t i = 0; i < rays.leaves.size(); ++i) {
     const auto& r = rays.leaf_rays[i];
+    if (sign.det(r[0], r[1], r[2]) > 0) continue;
     const Rational d = det3(s.rays[r[0]], s.rays[r[1]], s.rays[r[2]]);
-    if (d <= 0)
-      throw InputError("deformation", "leaf " + key_to_string(rays.leaves[i]) + ": det(a', b', c') = " +
-                                          rational_to_string(d) +
-                                          (d == 0 ? " (the leaf collapses)" : " < 0 (the leaf is reflected)"));
+    throw InputError("deformation", "leaf " + key_to_string(rays.leaves[i]) + ": det(a', b', c') = " +
+                                        rational_to_string(d) +
+                                        (d == 0 ? " (the leaf collapses)" : " < 0 (the leaf is reflected)"));
   }
   // Winding: with every wedge (u, v) positive (det(r, u, v) > 0, from the
   // leaves' determinants), count the wedges whose half-open angle [u, v)
   // around r holds the direction w = the first wedge's u: the star turns that
   // many times around r.
   for (std::size_t ri = 0; ri < rays.ids.size(); ++ri) {
-    const RVec3& r = s.rays[ri];
     const auto b = rays.wedge_start[ri], e = rays.wedge_start[ri + 1];
     if (b == e) continue;
-    const RVec3& w = s.rays[rays.wedges[b][0]];
-    const Rational rr = vec::dot(r, r), rw = vec::dot(r, w);
+    const std::size_t wi = rays.wedges[b][0];
     int turns = 0;
     for (auto k = b; k < e; ++k) {
-      const RVec3& u = s.rays[rays.wedges[k][0]];
-      const RVec3& v = s.rays[rays.wedges[k][1]];
-      const Rational uw = det3(r, u, w);
+      const std::size_t ui = rays.wedges[k][0], vi = rays.wedges[k][1];
+      if (ui == wi) {  // [w, v) holds w
+        ++turns;
+        continue;
+      }
+      const int uw = sign.det(ri, ui, wi);
       bool in = false;
-      if (uw > 0) in = det3(r, w, v) > 0;
-      else if (uw == 0) in = vec::dot(u, w) * rr - vec::dot(u, r) * rw > 0;  // w along u's side
+      if (uw > 0) {
+        in = sign.det(ri, wi, vi) > 0;
+      } else if (uw == 0) {  // w on u's line: inside iff on u's side of r
+        in = sign.same_side(ri, ui, wi);
+      }
       turns += in;
     }
     if (turns != 1)
@@ -224,7 +362,10 @@ RayState apply(const Deformation& d, const TreeRays& rays, const RayState& state
         throw InputError("deformation", d.name + ": determinant " + rational_to_string(d.affine.det()) +
                                             " <= 0 (a reflection or a collapse)");
       s.apex = d.affine.apply(state.apex);
-      for (auto& r : s.rays) r = d.affine.linear(r);
+      {
+        const IntegerMatrix m(d.affine);
+        for (std::size_t i = 0; i < s.rays.size(); ++i) s.rays[i] = m.linear(state.rays[i]);
+      }
       break;
     case Deformation::Kind::rays:
       for (const auto& [id, v] : d.rays) {
@@ -347,49 +488,84 @@ Deformer::Deformer(const Model& model, const Mesh& input) : model_(model), rays_
     throw InputError("model", "made from a mesh with " + std::to_string(model.input_points) + " points, the input has " +
                                   std::to_string(input.points.size()));
   state_ = current_state(model, rays_);
-  std::vector<RVec3> original;
+  original_ = &model.exact_points;
   if (model.deformed) {
-    original = pull_back(model, rays_);
-  } else if (model.exact_points.size() == model.vertex_count()) {
-    original = model.exact_points;
-  } else {
-    original.reserve(model.vertex_count());
-    for (std::size_t i = 0; i < model.input_points; ++i) original.push_back(to_rational(input.points[i]));
-    for (std::size_t i = 0; i < model.new_vertices.size(); ++i) original.push_back(exact_new_vertex(model, input, i));
+    own_ = pull_back(model, rays_);
+    original_ = &own_;
+  } else if (model.exact_points.size() != model.vertex_count()) {
+    own_.reserve(model.vertex_count());
+    for (std::size_t i = 0; i < model.input_points; ++i) own_.push_back(to_rational(input.points[i]));
+    for (std::size_t i = 0; i < model.new_vertices.size(); ++i) own_.push_back(exact_new_vertex(model, input, i));
+    original_ = &own_;
   }
-  const RVec3 o = to_rational(model.tree.apex());
+  const std::vector<RVec3>& original = *original_;
+  const Vec3 o = model.tree.apex();
   auto unused = [&](std::size_t v) -> std::uint32_t {
-    const auto holders = leaves_holding(model.tree, vec::sub(original[v], o));
+    const auto holders = leaves_holding(model.tree, vec::sub(original[v], to_rational(o)));
     TETRATREE_CHECK(!holders.empty(), "a point in no leaf");
     return static_cast<std::uint32_t>(rays_.leaf_index(holders[0]));
   };
   vertex_leaf_ = vertex_leaves(model, rays_, unused);
-  coords_.resize(original.size());
+  // λ_k = form_k · ray_k per leaf: small integers, exact in double (checked).
+  std::vector<Vec3> lambda(rays_.cones.size());
+  for (std::size_t l = 0; l < rays_.cones.size(); ++l)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Rational x = vec::dot(to_rational(rays_.cones[l].ray[k]), rational_ivec(rays_.cones[l].form[k]));
+      lambda[l][k] = rational_to_double(x);
+      TETRATREE_CHECK(Rational(lambda[l][k]) == x && x > 0, "a cone's scale is not a small positive integer");
+    }
   dd_.resize(original.size());
   for (std::size_t v = 0; v < original.size(); ++v) {
-    const Cone& c = rays_.cones[vertex_leaf_[v]];
-    const RVec3 q = vec::sub(original[v], o);
-    for (int k = 0; k < 3; ++k) {
-      const RVec3 f = rational_ivec(c.form[static_cast<std::size_t>(k)]);
-      const Rational x = vec::dot(q, f) / vec::dot(to_rational(c.ray[static_cast<std::size_t>(k)]), f);
-      coords_[v][static_cast<std::size_t>(k)] = x;
-      const DD d = to_dd(x);
-      dd_[v][static_cast<std::size_t>(2 * k)] = d.hi;
-      dd_[v][static_cast<std::size_t>(2 * k + 1)] = d.lo;
+    const std::size_t l = vertex_leaf_[v];
+    const Cone& c = rays_.cones[l];
+    // q = P − O in double-double: P exact in double for input points, else
+    // rounded from 128 bits; |error| <= 2^-104 (|P| + |O|) per coordinate.
+    std::array<DD, 3> q;
+    Vec3 mag;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const DD p = v < model.input_points ? DD{input.points[v][j], 0} : to_dd(original[v][j]);
+      q[j] = dd_add(p, DD{-o[j], 0});
+      mag[j] = std::fabs(p.hi) + std::fabs(o[j]);
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      DD sum{0, 0};
+      double m = 0;
+      for (std::size_t j = 0; j < 3; ++j) {
+        const auto f = static_cast<double>(c.form[k][j]);
+        sum = dd_add(sum, dd_mul(DD{f, 0}, q[j]));
+        m += std::fabs(f) * mag[j];
+      }
+      const DD x = dd_div(sum, lambda[l][k]);
+      dd_[v][2 * k] = x.hi;
+      dd_[v][2 * k + 1] = x.lo;
+      dd_[v][6 + k] = m / lambda[l][k] * (1 + 0x1p-40);
     }
   }
 }
 
+RVec3 Deformer::exact_coords(std::size_t v) const {
+  const Cone& c = rays_.cones[vertex_leaf_[v]];
+  const RVec3 q = vec::sub((*original_)[v], to_rational(model_.tree.apex()));
+  RVec3 out;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const RVec3 f = rational_ivec(c.form[k]);
+    out[k] = vec::dot(q, f) / vec::dot(to_rational(c.ray[k]), f);
+  }
+  return out;
+}
+
+RVec3 Deformer::exact_image(const RayState& t, std::size_t v) const {
+  const auto& r = rays_.leaf_rays[vertex_leaf_[v]];
+  const RVec3 c = exact_coords(v);
+  RVec3 p = t.apex;
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t j = 0; j < 3; ++j) p[j] += c[k] * t.rays[r[k]][j];
+  return p;
+}
+
 std::vector<RVec3> Deformer::exact_points(const RayState& t, int threads) const {
-  std::vector<RVec3> out(coords_.size());
-  parallel_for(out.size(), threads, [&](std::size_t v) {
-    const auto& r = rays_.leaf_rays[vertex_leaf_[v]];
-    RVec3 p = t.apex;
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 3; ++j)
-        p[static_cast<std::size_t>(j)] += coords_[v][static_cast<std::size_t>(k)] * t.rays[r[static_cast<std::size_t>(k)]][static_cast<std::size_t>(j)];
-    out[v] = std::move(p);
-  });
+  std::vector<RVec3> out(dd_.size());
+  parallel_for(out.size(), threads, [&](std::size_t v) { out[v] = exact_image(t, v); });
   return out;
 }
 
@@ -397,12 +573,12 @@ std::vector<Vec3> Deformer::double_points(const RayState& t, std::size_t* exact_
   // Double-double images of the apex and rays, once per deformation.
   std::vector<std::array<DD, 3>> ray(t.rays.size());
   parallel_for(ray.size(), threads, [&](std::size_t i) {
-    for (int j = 0; j < 3; ++j) ray[i][static_cast<std::size_t>(j)] = to_dd(t.rays[i][static_cast<std::size_t>(j)]);
+    for (std::size_t j = 0; j < 3; ++j) ray[i][j] = to_dd(t.rays[i][j]);
   });
   std::array<DD, 3> apex;
-  for (int j = 0; j < 3; ++j) apex[static_cast<std::size_t>(j)] = to_dd(t.apex[static_cast<std::size_t>(j)]);
-  std::vector<Vec3> out(coords_.size());
-  std::vector<char> redo(coords_.size(), 0);
+  for (std::size_t j = 0; j < 3; ++j) apex[j] = to_dd(t.apex[j]);
+  std::vector<Vec3> out(dd_.size());
+  std::vector<char> redo(dd_.size(), 0);
   parallel_for(out.size(), threads, [&](std::size_t v) {
     const auto& r = rays_.leaf_rays[vertex_leaf_[v]];
     const auto& c = dd_[v];
@@ -410,13 +586,13 @@ std::vector<Vec3> Deformer::double_points(const RayState& t, std::size_t* exact_
       DD y = apex[j];
       double mag = std::fabs(apex[j].hi);
       for (std::size_t k = 0; k < 3; ++k) {
-        const DD ck{c[2 * k], c[2 * k + 1]};
         const DD& rk = ray[r[k]][j];
-        y = dd_add(y, dd_mul(ck, rk));
-        mag += std::fabs(ck.hi * rk.hi);
+        y = dd_add(y, dd_mul(DD{c[2 * k], c[2 * k + 1]}, rk));
+        mag += c[6 + k] * std::fabs(rk.hi);
       }
-      // dd operations err by a few 2^-106 relative to the magnitudes summed;
-      // 2^-96 leaves a wide margin (and 1e-300 covers underflow).
+      // The coordinates err by <= 2^-100 of their magnitude bounds, the rays
+      // and apex by 2^-104, each dd operation by a few 2^-106 of the
+      // magnitudes summed: 2^-96 leaves a wide margin (1e-300: underflow).
       const double e = std::ldexp(mag, -96) + 1e-300;
       if (rounds_to_hi(y, e)) out[v][j] = y.hi;
       else redo[v] = 1;
@@ -425,11 +601,7 @@ std::vector<Vec3> Deformer::double_points(const RayState& t, std::size_t* exact_
   std::size_t n_redo = 0;
   for (std::size_t v = 0; v < out.size(); ++v)
     if (redo[v]) {
-      const auto& r = rays_.leaf_rays[vertex_leaf_[v]];
-      RVec3 p = t.apex;
-      for (std::size_t k = 0; k < 3; ++k)
-        for (std::size_t j = 0; j < 3; ++j) p[j] += coords_[v][k] * t.rays[r[k]][j];
-      out[v] = to_double(p);
+      out[v] = to_double(exact_image(t, v));
       ++n_redo;
     }
   if (exact_fallbacks) *exact_fallbacks = n_redo;

@@ -18,24 +18,26 @@ const double kPi = 3.14159265358979323846;
 // is within 1e-13·max(1, |x|) of it (or the last one before the bound).
 Rational approximate(double x) {
   if (!std::isfinite(x)) throw UsageError("a deformation parameter is not finite");
+  if (std::fabs(x) > 1e15) return Rational(std::nearbyint(x));
   const double tol = 1e-13 * std::max(1.0, std::fabs(x));
-  // p/q convergents with GMP integers (the partial quotients of a double fit).
-  CGAL::Gmpz p0(0), q0(1), p1(1), q1(0);
+  // Convergents p/q in 64-bit integers: |p| <= 1e15·2^24 < 2^63.
+  std::int64_t p0 = 0, q0 = 1, p1 = 1, q1 = 0, bp = static_cast<std::int64_t>(std::floor(x)), bq = 1;
   double r = x;
-  Rational best(std::floor(x));
   for (int it = 0; it < 64; ++it) {
     const double a = std::floor(r);
-    const CGAL::Gmpz ai(a);
-    const CGAL::Gmpz p2 = ai * p1 + p0, q2 = ai * q1 + q0;
-    if (q2 > CGAL::Gmpz(1 << 24)) break;
-    best = Rational(p2, q2);
-    if (std::fabs(rational_to_double(best) - x) <= tol) break;
+    if (std::fabs(a) > 1e15) break;
+    const auto ai = static_cast<std::int64_t>(a);
+    const std::int64_t p2 = ai * p1 + p0, q2 = ai * q1 + q0;
+    if (q2 > (1 << 24)) break;
+    bp = p2;
+    bq = q2;
+    if (std::fabs(static_cast<double>(p2) / static_cast<double>(q2) - x) <= tol) break;
     const double frac = r - a;
     if (frac <= 0) break;
     r = 1.0 / frac;
     p0 = p1; q0 = q1; p1 = p2; q1 = q2;
   }
-  return best;
+  return Rational(CGAL::Gmpz(static_cast<long>(bp)), CGAL::Gmpz(static_cast<long>(bq)));
 }
 
 double norm_d(const RVec3& v) {

@@ -11,6 +11,7 @@
 #include "tetratree/numbers/vec.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/study/limit_cases.h"
+#include "tetratree/tree/locate.h"
 
 namespace tetratree {
 namespace {
@@ -46,26 +47,36 @@ void expect_rounded(const Model& m) {
 }
 
 // Independent of the library's per-vertex coordinates: P' = O' + [a' b' c'][a b c]^-1 (P − O)
-// through the leaf of every triangle holding the vertex.
+// through the leaf of every triangle using the vertex and through every leaf
+// whose closed cone holds the vertex (leaves_holding on the original tree).
 void expect_leaves_agree(const Model& original, const Model& deformed) {
   const TreeRays rays = tree_rays(deformed.tree);
   const RayState s = current_state(deformed, rays);
   const RVec3 o = to_rational(original.tree.apex());
-  for (std::size_t t = 0; t < deformed.triangles.size(); ++t) {
-    const long li = rays.leaf_index(deformed.node[t]);
-    ASSERT_GE(li, 0);
+  auto image = [&](NodeKey leaf, std::uint32_t v) {
+    const long li = rays.leaf_index(leaf);
+    EXPECT_GE(li, 0);
     const auto& r = rays.leaf_rays[static_cast<std::size_t>(li)];
     const RVec3 a = to_rational(rays.ids[r[0]]), b = to_rational(rays.ids[r[1]]), c = to_rational(rays.ids[r[2]]);
     const Rational d = vec::dot(a, vec::cross(b, c));
-    for (std::uint32_t v : deformed.triangles[t]) {
-      const RVec3 q = vec::sub(original.exact_points[v], o);
-      const Rational al = vec::dot(q, vec::cross(b, c)) / d, be = vec::dot(a, vec::cross(q, c)) / d,
-                     ga = vec::dot(a, vec::cross(b, q)) / d;
-      RVec3 p = s.apex;
-      for (int j = 0; j < 3; ++j) p[j] += al * s.rays[r[0]][j] + be * s.rays[r[1]][j] + ga * s.rays[r[2]][j];
-      ASSERT_EQ(p, deformed.exact_points[v]) << "triangle " << t << " vertex " << v;
-    }
+    const RVec3 q = vec::sub(original.exact_points[v], o);
+    const Rational al = vec::dot(q, vec::cross(b, c)) / d, be = vec::dot(a, vec::cross(q, c)) / d,
+                   ga = vec::dot(a, vec::cross(b, q)) / d;
+    RVec3 p = s.apex;
+    for (int j = 0; j < 3; ++j) p[j] += al * s.rays[r[0]][j] + be * s.rays[r[1]][j] + ga * s.rays[r[2]][j];
+    return p;
+  };
+  for (std::size_t t = 0; t < deformed.triangles.size(); ++t)
+    for (std::uint32_t v : deformed.triangles[t])
+      ASSERT_EQ(image(deformed.node[t], v), deformed.exact_points[v]) << "triangle " << t << " vertex " << v;
+  std::size_t shared = 0;
+  for (std::uint32_t v = 0; v < deformed.exact_points.size(); ++v) {
+    const auto holders = leaves_holding(original.tree, vec::sub(original.exact_points[v], o));
+    shared += holders.size() > 1;
+    for (NodeKey leaf : holders)
+      ASSERT_EQ(image(leaf, v), deformed.exact_points[v]) << "vertex " << v << " leaf " << key_to_string(leaf);
   }
+  EXPECT_GT(shared, 0u) << "no vertex on a shared face or ray: the test proves nothing";
 }
 
 void expect_proved(const Model& m, const Mesh& input, const std::string& what) {

@@ -74,10 +74,12 @@ struct DeformOptions {
 };
 
 // A model prepared for deformation: every vertex's leaf (that of the first
-// triangle using it) and its exact cone coordinates in the original tree,
-// plus their double-double approximations for the fast double output.
-// Prepared once per model (O(V) exact operations), then each deformation costs
-// O(rays) exact work plus O(V) for the points.
+// triangle using it) and double-double approximations of its cone coordinates
+// there (with error bounds), for the fast correctly rounded double output.
+// Prepared once per model (O(V) double-double work and one 128-bit rounding of
+// each new vertex coordinate); each deformation then costs O(rays) exact work
+// plus O(V) double-double work for the points, and O(V) exact work for
+// exact_points.
 class Deformer {
  public:
   // Throws InputError("model", ...) if the model's fingerprint does not
@@ -95,12 +97,18 @@ class Deformer {
   Model model(const RayState& target, const DeformOptions& options = {}) const;
 
  private:
+  RVec3 exact_coords(std::size_t v) const;  // (α, β, γ) of vertex v in its original leaf
+  RVec3 exact_image(const RayState& t, std::size_t v) const;
+
   const Model& model_;
   TreeRays rays_;
   RayState state_;
+  std::vector<RVec3> own_;                  // the original points when not model_.exact_points
+  const std::vector<RVec3>* original_;      // original (undeformed) exact points
   std::vector<std::uint32_t> vertex_leaf_;  // index into rays_.leaves
-  std::vector<RVec3> coords_;               // exact (α, β, γ) in the original leaf
-  std::vector<std::array<double, 6>> dd_;   // (hi, lo) of α, β, γ
+  // Per vertex: (hi, lo) of α, β, γ, then a bound on each one's magnitude
+  // terms (Σ|form|·(|P| + |O|) / λ) that scales its approximation error.
+  std::vector<std::array<double, 9>> dd_;
 };
 
 // deform = Deformer(model, input) → apply → model(). Throws as above.
