@@ -20,10 +20,9 @@
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/verify/verify.h"
+#include "tetratree/deform/deform.h"
 
 namespace tetratree::cli {
-
-namespace {
 
 std::string lower_ext(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
@@ -44,16 +43,12 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
-}  // namespace
-
 std::optional<Tree> given_tree(const TreeArgs& a) {
   if (a.tree_model.empty()) return std::nullopt;
   if (a.shape_given)
     throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
   return read_model(a.tree_model).tree;
 }
-
-namespace {
 
 // A model names the mesh it was made from by its fingerprint (model.h);
 // version-1 files carry none, so only their point count is compared.
@@ -72,6 +67,8 @@ void check_model_input(const Model& m, const std::string& model_path, const Mesh
                                      std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
                                      fingerprint_hex(f.hash) + ")");
 }
+
+namespace {
 
 std::size_t count_degenerate(const Mesh& m) {
   std::size_t n = 0;
@@ -117,10 +114,29 @@ int run_info(const InfoArgs& a) {
 }
 
 int run_locate(const LocateArgs& a) {
-  const Mesh mesh = read_mesh(a.input);
-  const TreeOptions to = tree_options(a.tree);
-  const std::optional<Tree> given = given_tree(a.tree);
-  const Tree tree = given ? *given : build_tree(mesh, to);
+  // The input is a mesh (its tree is built) or a model (.ttx, .ttb: its tree,
+  // deformed or not); --tree MODEL gives a model's tree too.
+  std::optional<Model> model;
+  const std::string ext = lower_ext(a.input);
+  if (ext == ".ttx" || ext == ".ttb") {
+    if (a.tree.shape_given || !a.tree.tree_model.empty())
+      throw UsageError("a model given to locate has its tree: tree options cannot be used with it");
+    model = read_model(a.input);
+  } else if (!a.tree.tree_model.empty()) {
+    model = read_model(a.tree.tree_model);
+  }
+  std::optional<Tree> tree_of;
+  if (!model) {
+    const Mesh mesh = read_mesh(a.input);
+    const TreeOptions to = tree_options(a.tree);
+    const std::optional<Tree> given = given_tree(a.tree);
+    tree_of = given ? *given : build_tree(mesh, to);
+  } else {
+    if (a.tree.shape_given)
+      throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+    tree_of = model->tree;
+  }
+  const Tree& tree = *tree_of;
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -145,6 +161,10 @@ int run_locate(const LocateArgs& a) {
     read_stream(in, a.points);
   } else if (a.point_list.empty()) {
     read_stream(std::cin, "<stdin>");
+  }
+  if (model && model->deformed) {
+    print_deformed_locations(*model, pts);
+    return 0;
   }
   std::cout << "tree: " << tree.describe() << "\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -214,7 +234,8 @@ int run_verify(const VerifyArgs& a) {
   const Model m = read_model(a.model);
   check_model_input(m, a.model, input, a.input);
   ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
-  const VerifyReport rep = verify_model(v, m.tree, input, m.approximate);
+  // A deformed model is proved through its pull-back (deform/deform.h).
+  const VerifyReport rep = m.deformed ? verify_deformed(m, input) : verify_model(v, m.tree, input, m.approximate);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/model/model.h"
 #include "tetratree/tree/tree.h"
 
 namespace tetratree::cli {
@@ -61,6 +62,26 @@ TreeOptions tree_options(const TreeArgs& a);
 // Throws UsageError when --tree is combined with options it overrides.
 std::optional<Tree> given_tree(const TreeArgs& a);
 std::function<void(double)> progress_reporter(const std::string& what);
+// Shared by the commands: a path's extension in lower case; an output path's
+// extension and directory checked before any work; a model matched to --input
+// by its fingerprint (InputError naming the model file).
+std::string lower_ext(const std::string& path);
+void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
+void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path);
+
+struct DeformArgs {
+  std::string model, input, output, exact_out, stats;
+  std::string rotate, translate, scale, matrix, rays, twist, bend, taper, bulge;
+  int threads = 1;
+  bool ascii = false;
+};
+struct RaysArgs {
+  std::string model;
+};
+int run_deform(const DeformArgs& a);
+// `locate` in a deformed model's tree: one block per point, as run_locate prints.
+void print_deformed_locations(const Model& model, const std::vector<Vec3>& points);
+int run_rays(const RaysArgs& a);
 
 int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);

@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
 
   LocateArgs loc;
   auto* c_loc = app.add_subcommand("locate", "locate points exactly in the tetra-tree of a mesh");
-  c_loc->add_option("input", loc.input, "mesh whose tree is used (its apex)")->required();
+  c_loc->add_option("input", loc.input, "mesh whose tree is built, or a model (.ttx, .ttb) whose tree is used, deformed or not")->required();
   c_loc->add_option("--points", loc.points, "file of points, one 'x y z' per line (default: standard input)");
   c_loc->add_option("--point,-p", loc.point_list, "a point x,y,z (repeatable)");
   add_tree_options(c_loc, loc.tree);
@@ -118,6 +118,29 @@ int main(int argc, char** argv) {
   auto* c_vf = app.add_subcommand("verify", "prove the exact-model properties of a model with exact arithmetic");
   c_vf->add_option("model", vf.model, "model: an exact output (.ttx) or a tetratree PLY")->required();
   c_vf->add_option("--input", vf.input, "the input mesh the model was made from")->required();
+
+  DeformArgs df;
+  auto* c_df = app.add_subcommand("deform", "deform a model's tree; the exact model follows (no re-splitting)");
+  c_df->add_option("model", df.model, "model (.ttx or .ttb; may be deformed already: deformations compose)")->required();
+  c_df->add_option("--input", df.input, "the input mesh the model was made from")->required();
+  c_df->add_option("-o,--output", df.output, "deformed mesh (doubles, correctly rounded): .ply (with node, source, case), .off or .obj");
+  c_df->add_option("--exact-out", df.exact_out, "the deformed exact model (.ttx or .ttb, with its deformed tree)");
+  c_df->add_option("--stats", df.stats, "write statistics as JSON");
+  c_df->add_option("--matrix", df.matrix, "a 3x4 matrix file (rows 'm0 m1 m2 t'), exact numbers, det > 0");
+  c_df->add_option("--scale", df.scale, "S or SX,SY,SZ about the apex");
+  c_df->add_option("--rotate", df.rotate, "AX,AY,AZ,DEGREES or x|y|z,DEGREES about the apex (exactly orthogonal)");
+  c_df->add_option("--translate", df.translate, "X,Y,Z");
+  c_df->add_option("--rays", df.rays, "new vectors for chosen free rays: lines 'IX,IY,IZ VX,VY,VZ' (see tetratree rays)");
+  c_df->add_option("--twist", df.twist, "AXIS,DEGREES: each ray turned about AXIS by DEGREES times its axial cosine");
+  c_df->add_option("--bend", df.bend, "AXIS,ALONG,DEGREES: each ray turned about AXIS by DEGREES times its cosine along ALONG");
+  c_df->add_option("--taper", df.taper, "AXIS,K: each ray scaled by 1 + K times its axial cosine");
+  c_df->add_option("--bulge", df.bulge, "AXIS,K: each ray scaled by 1 + K (1 - cosine^2) (swells the waist)");
+  c_df->add_option("--threads,-j", df.threads, "worker threads for the points")->capture_default_str();
+  c_df->add_flag("--ascii", df.ascii, "write the PLY in ASCII");
+
+  RaysArgs ry;
+  auto* c_ry = app.add_subcommand("rays", "list every ray of a model's tree: its id and its (deformed) vector");
+  c_ry->add_option("model", ry.model, "model (.ttx, .ttb or .ply)")->required();
 
   TableArgs tb;
   auto* c_tb = app.add_subcommand("table", "the paper's Figure 4 table: counts and case distribution per depth");
@@ -166,6 +189,8 @@ int main(int argc, char** argv) {
     if (c_loc->parsed()) return run_locate(loc);
     if (c_rm->parsed()) return run_remesh(rm);
     if (c_vf->parsed()) return run_verify(vf);
+    if (c_df->parsed()) return run_deform(df);
+    if (c_ry->parsed()) return run_rays(ry);
     if (c_tb->parsed()) return run_table(tb);
     if (c_st->parsed()) return run_study(st);
   } catch (const UsageError& e) {

@@ -7,7 +7,7 @@
 //   u64 fingerprint points, triangles, hash
 //   deformed: rational apex[3], u64 r, then r × (f64 id[3], rational v[3])
 //   u64 input_points, u64 new_vertices, u64 triangles
-//   input vertices: f64[3] each
+//   input vertices: f64[3] each (deformed: f64[3] rounded, then rational[3])
 //   new vertices: u8 kind, u32 a, u32 b, i64 dir[3], f64[3] (the correctly
 //                 rounded doubles), rational[3] each
 //   triangles: u32 v[3], u32 node, u32 source, i32 case each
@@ -167,7 +167,7 @@ std::string ttb_bytes(const Model& m) {
   if (!host_little_endian()) throw UsageError(".ttb needs a little-endian machine");
   const bool have_doubles = m.points.size() == m.vertex_count();
   std::size_t size = 256 + 8 * m.tree.leaf_count() + 24 * m.input_points + 57 * m.new_vertices.size() + 24 * m.triangles.size();
-  for (std::size_t i = m.input_points; i < m.exact_points.size(); ++i)
+  for (std::size_t i = m.deformed ? 0 : m.input_points; i < m.exact_points.size(); ++i)
     for (const Rational& x : m.exact_points[i]) size += Writer::rational_bytes(x);
   Writer w(size);
   w.bytes(kMagic, 4);
@@ -198,8 +198,15 @@ std::string ttb_bytes(const Model& m) {
   w.raw<std::uint64_t>(m.triangles.size());
   // Input vertices are doubles as given (the model's exact points of them are
   // those doubles: Model's contract, checked by the readers).
+  // A deformed model's input vertices are moved: rationals, as new vertices.
   for (std::size_t i = 0; i < m.input_points; ++i) {
     Vec3 d;
+    if (m.deformed) {
+      d = have_doubles ? m.points[i] : to_double(m.exact_points[i]);
+      w.bytes(d.data(), sizeof d);
+      w.rvec(m.exact_points[i]);
+      continue;
+    }
     if (have_doubles) d = m.points[i];
     else
       for (int k = 0; k < 3; ++k) TETRATREE_CHECK(exact_double(m.exact_points[i][k], d[k]), "ttb: an input vertex is not a double point");
@@ -294,6 +301,7 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
       m.points[i][static_cast<std::size_t>(k)] = x;
       m.exact_points[i][static_cast<std::size_t>(k)] = Rational(x);
     }
+    if (m.deformed) m.exact_points[i] = r.rvec();
   }
   for (std::uint64_t i = 0; i < n_new; ++i) {
     NewVertex& v = m.new_vertices[i];

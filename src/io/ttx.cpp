@@ -272,7 +272,8 @@ Model parse_ttx(const std::string& text, const std::string& name) {
       d[static_cast<std::size_t>(k)] = rational_to_double(q[static_cast<std::size_t>(k)]);
       if (!std::isfinite(d[static_cast<std::size_t>(k)])) in.fail("a coordinate is beyond the double range");
     }
-    if (!is_new && (Rational(d[0]) != q[0] || Rational(d[1]) != q[1] || Rational(d[2]) != q[2]))
+    // A deformed model's input vertices are moved: rationals like any other.
+    if (!is_new && !m.deformed && (Rational(d[0]) != q[0] || Rational(d[1]) != q[1] || Rational(d[2]) != q[2]))
       in.fail("an input vertex is not a double point");
     m.points.push_back(d);
     m.exact_points.push_back(std::move(q));

@@ -8,6 +8,7 @@
 #include "test_support.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/numbers/vec.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/study/limit_cases.h"
@@ -327,6 +328,29 @@ TEST(Deform, MatrixFilesAreExact) {
       EXPECT_NE(w.find(name + ": "), std::string::npos) << w;
       EXPECT_NE(w.find(what), std::string::npos) << w;
     }
+  }
+}
+
+TEST(Deform, DeformedModelsRoundTripThroughModelFiles) {
+  const Mesh mesh = sphere();
+  RemeshOptions o;
+  o.tree.adaptive = true;
+  o.tree.max_triangles = 40;
+  o.tree.max_depth = 4;
+  const Model m = remesh(mesh, o);
+  const Model t = deform(m, mesh, field(FieldKind::bulge, 0.4, {Rational(1), Rational(0), Rational(0)}));
+  for (const char* ext : {".ttx", ".ttb"}) {
+    const std::string path = test::scratch_dir("deform_io") + "/t" + ext;
+    write_model(path, t);
+    const Model back = read_model(path);
+    ASSERT_TRUE(back.deformed.has_value()) << ext;
+    EXPECT_EQ(back.deformed->apex, t.deformed->apex) << ext;
+    EXPECT_EQ(back.deformed->rays, t.deformed->rays) << ext;
+    EXPECT_EQ(back.exact_points, t.exact_points) << ext;
+    EXPECT_EQ(back.points, t.points) << ext;
+    expect_proved(back, mesh, std::string("read back from ") + ext);
+    // Composition from the file: deformed again, still proved.
+    expect_proved(deform(back, mesh, field(FieldKind::twist, 30)), mesh, std::string("composed after ") + ext);
   }
 }
 
