@@ -138,8 +138,9 @@ int main(int argc, char** argv) {
                   << std::setprecision(3) << rebuild_s << " | " << rebuilt.triangles.size() << " / " << rebuilt.vertex_count()
                   << " | " << prepare_s << " | " << std::setprecision(4) << deform_s << " | " << model.triangles.size()
                   << " / " << pts.size() << " | " << std::setprecision(1) << ratio << "x | " << ratio_p << "x | "
-                  << std::setprecision(3) << exact_s << " | " << std::setprecision(1) << rot_fps << " | " << twist_fps
-                  << " |\n";
+                  << std::setprecision(3) << exact_s << " | ";
+        if (frames > 0) std::cout << std::setprecision(1) << rot_fps << " | " << twist_fps << " |\n";
+        else std::cout << "- | - |\n";
       }
       std::cout.flush();
     }

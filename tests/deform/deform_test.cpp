@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -415,6 +416,51 @@ TEST(Deform, SharedMeshes) {
     expect_proved(t, mesh, path);
     expect_rounded(t);
   }
+}
+
+TEST(Deform, CliDeformsVerifiesAndLocates) {
+  const std::string dir = test::scratch_dir("deform_cli");
+  const std::string mesh = test::repo_mesh_dir() + "/sphere966.off", model = dir + "/s.ttx";
+  ASSERT_EQ(test::run_cli({"remesh", mesh, "--depth", "2", "--exact-out", model}).status, 0);
+  const auto r = test::run_cli({"deform", model, "--input", mesh, "--twist", "z,45", "--scale", "1.5", "-o", dir + "/t.ply",
+                                "--exact-out", dir + "/t.ttx", "--stats", dir + "/t.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("deform: ", 0), 0u) << r.out;
+  for (const char* f : {"/t.ply", "/t.ttx", "/t.json"}) EXPECT_TRUE(std::filesystem::exists(dir + f)) << f;
+  const auto v = test::run_cli({"verify", dir + "/t.ttx", "--input", mesh});
+  EXPECT_EQ(v.status, 0) << v.out;
+  EXPECT_NE(v.out.find("leaf_agreement"), std::string::npos) << v.out;
+  // Composed from the file, and the rays listed are a valid ray file.
+  const auto rays = test::run_cli({"rays", dir + "/t.ttx"});
+  ASSERT_EQ(rays.status, 0) << rays.err;
+  const std::string ray_file = test::write_scratch("deform_cli_rays.txt", rays.out);
+  const auto again = test::run_cli({"deform", dir + "/t.ttx", "--input", mesh, "--rays", ray_file, "--rotate", "x,10",
+                                    "--exact-out", dir + "/t2.ttb"});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(test::run_cli({"verify", dir + "/t2.ttb", "--input", mesh}).status, 0);
+  const auto loc = test::run_cli({"locate", dir + "/t.ttx", "-p", "0.1,0.2,0.3"});
+  EXPECT_EQ(loc.status, 0) << loc.err;
+  EXPECT_NE(loc.out.find("(deformed)"), std::string::npos) << loc.out;
+  // The error contract: one line naming the file (and line), exit 1, nothing written.
+  const std::string bad = test::write_scratch("deform_cli_bad.txt", "# ok\n1,0,0 1,nan,0\n");
+  for (const auto& [args, what] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--rays", bad}, bad + ": line 2: number 'nan' is not finite"},
+           {{"--rays", test::write_scratch("deform_cli_unk.txt", "0.3,1,0 1,1,1\n")}, "line 1: unknown ray id"},
+           {{"--matrix", test::write_scratch("deform_cli_m.txt", "1 0 0\n")}, "line 1: 3 numbers"},
+           {{"--scale", "-1,1,1"}, "a reflection"},
+           {{"--twist", "z,4000"}, "deformation: leaf r"}}) {
+    std::vector<std::string> cmd{"deform", model, "--input", mesh, "-o", dir + "/x.ply", "--exact-out", dir + "/x.ttx"};
+    cmd.insert(cmd.end(), args.begin(), args.end());
+    const auto e = test::run_cli(cmd);
+    EXPECT_EQ(e.status, 1) << what;
+    EXPECT_NE(e.err.find(what), std::string::npos) << e.err;
+    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.ply") || std::filesystem::exists(dir + "/x.ttx")) << what;
+  }
+  const auto other = test::run_cli({"deform", model, "--input", test::repo_mesh_dir() + "/mesh_with_border.off",
+                                    "--twist", "z,5", "-o", dir + "/x.ply"});
+  EXPECT_EQ(other.status, 1);
+  EXPECT_NE(other.err.find(model + ": made from another mesh"), std::string::npos) << other.err;
 }
 
 TEST(DeformSlow, SharedMeshesDepth4) {
