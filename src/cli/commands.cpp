@@ -25,6 +25,7 @@
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/verify/verify.h"
+#include "tetratree/deform/deform.h"
 
 namespace tetratree::cli {
 
@@ -125,10 +126,29 @@ int run_info(const InfoArgs& a) {
 }
 
 int run_locate(const LocateArgs& a) {
-  const Mesh mesh = read_mesh(a.input);
-  const TreeOptions to = tree_options(a.tree);
-  const std::optional<Tree> given = given_tree(a.tree);
-  const Tree tree = given ? *given : build_tree(mesh, to);
+  // The input is a mesh (its tree is built) or a model (.ttx, .ttb: its tree,
+  // deformed or not); --tree MODEL gives a model's tree too.
+  std::optional<Model> model;
+  const std::string ext = lower_ext(a.input);
+  if (ext == ".ttx" || ext == ".ttb") {
+    if (a.tree.shape_given || !a.tree.tree_model.empty())
+      throw UsageError("a model given to locate has its tree: tree options cannot be used with it");
+    model = read_model(a.input);
+  } else if (!a.tree.tree_model.empty()) {
+    model = read_model(a.tree.tree_model);
+  }
+  std::optional<Tree> tree_of;
+  if (!model) {
+    const Mesh mesh = read_mesh(a.input);
+    const TreeOptions to = tree_options(a.tree);
+    const std::optional<Tree> given = given_tree(a.tree);
+    tree_of = given ? *given : build_tree(mesh, to);
+  } else {
+    if (a.tree.shape_given)
+      throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+    tree_of = model->tree;
+  }
+  const Tree& tree = *tree_of;
   std::vector<Vec3> pts;
   for (const auto& p : a.point_list) pts.push_back(parse_point(p));
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -153,6 +173,10 @@ int run_locate(const LocateArgs& a) {
     read_stream(in, a.points);
   } else if (a.point_list.empty()) {
     read_stream(std::cin, "<stdin>");
+  }
+  if (model && model->deformed) {
+    print_deformed_locations(*model, pts);
+    return 0;
   }
   std::cout << "tree: " << tree.describe() << "\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -271,7 +295,8 @@ int run_verify(const VerifyArgs& a) {
   VerifyOptions vo;
   vo.threads = a.threads;
   vo.progress = progress_reporter("verify");
-  const VerifyReport rep = verify(model, input, vo);
+  // A deformed model is proved through its pull-back (deform/deform.h).
+  const VerifyReport rep = model.deformed ? verify_deformed(model, input, vo) : verify(model, input, vo);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }
