@@ -1106,4 +1106,11 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+std::string read_text_file(const std::string& path) {
+  check_input_path(path);
+  return load_file(path);
+}
+
+bool parse_decimal(std::string_view text, double& out) { return parse_double(text, out); }
+
 }  // namespace tetratree

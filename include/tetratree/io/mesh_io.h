@@ -10,6 +10,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
@@ -88,5 +89,14 @@ class AtomicFile {
 
 // Writes text to a file atomically (AtomicFile); throws OutputError.
 void write_text_file(const std::string& path, const std::string& text);
+
+// The whole content of a text file (throws InputError: missing, a directory,
+// unreadable, empty).
+std::string read_text_file(const std::string& path);
+
+// A decimal number as the mesh readers read coordinates: the nearest double
+// (correctly rounded, locale-independent, a leading '+' allowed; "nan"/"inf"
+// accepted, beyond the double range saturated). False if `text` is not a number.
+bool parse_decimal(std::string_view text, double& out);
 
 }  // namespace tetratree
