@@ -93,6 +93,8 @@ if(TETRATREE_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     file(GLOB TETRATREE_BENCH_SOURCES CONFIGURE_DEPENDS ${TT_DIR}/benchmarks/*_bench.cpp)
+    # update_bench.cpp is a program of its own (tetratree_update_bench, below).
+    list(FILTER TETRATREE_BENCH_SOURCES EXCLUDE REGEX "update_bench\\.cpp$")
     if(TETRATREE_BENCH_SOURCES)
       add_executable(tetratree_bench ${TETRATREE_BENCH_SOURCES})
       target_link_libraries(tetratree_bench PRIVATE tetratree_core benchmark::benchmark benchmark::benchmark_main)
@@ -108,6 +110,10 @@ if(TETRATREE_BUILD_BENCHMARKS)
       target_link_libraries(tetratree_${tool} PRIVATE tetratree_core nlohmann_json::nlohmann_json)
     endif()
   endforeach()
+  # Update vs rebuild in process (scripts/benchmark.sh section "update").
+  add_executable(tetratree_update_bench ${TT_DIR}/benchmarks/update_bench.cpp)
+  target_compile_options(tetratree_update_bench PRIVATE ${TETRATREE_WARNINGS})
+  target_link_libraries(tetratree_update_bench PRIVATE tetratree_core)
 endif()
 
 # --- install and the CMake package: find_package(tetratree) ------------------

@@ -12,13 +12,18 @@
 #             (small meshes only), wall time and peak memory by /usr/bin/time
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
 #   parallel  --threads 1 vs 2 on the largest meshes
-# and writes benchmarks/results/{kernels,endtoend,scaling,parallel,summary}.md,
+#   update    update vs rebuild in process (tetratree_update_bench) on fandisk
+#             subdivided to ~100k, ~800k and ~3.3M triangles at depths 4 and 6,
+#             0.1/1/10% of the vertices moved (random, clustered), one vertex
+#             dragged 1000 times; and the whole `tetratree update` CLI run
+#             timed on its own (1% moved, an edit file)
+# and writes benchmarks/results/{kernels,endtoend,scaling,parallel,update,summary}.md,
 # the matching .csv files, scaling.png and raw/runs.csv (one line per run).
 #
 # Options:
 #   --quick            about 2 minutes: three small meshes, one repetition,
 #                      scaling up to 207k triangles
-#   --only LIST        comma-separated sections (default: all four)
+#   --only LIST        comma-separated sections (default: all five)
 #   --build DIR        build directory (default: $TETRATREE_BUILD_DIR, ./build,
 #                      or ../build when it is configured for this source tree)
 #   --out DIR          results directory (default benchmarks/results)
@@ -35,7 +40,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 
 QUICK=0
-SECTIONS="kernels,endtoend,scaling,parallel"
+SECTIONS="kernels,endtoend,scaling,parallel,update"
 BUILD="${TETRATREE_BUILD_DIR:-}"
 OUT="$ROOT/benchmarks/results"
 REPS=""
@@ -103,6 +108,7 @@ fi
 BUILD="$(cd "$BUILD" && pwd)"
 TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide"
 has kernels && TARGETS="$TARGETS tetratree_bench"
+has update && TARGETS="$TARGETS tetratree_update_bench"
 log "building $TARGETS in $BUILD"
 (cd "$BUILD" && cmake . >/dev/null && make -j"$(nproc)" $TARGETS 2>&1 | grep -E "error|warning: |Error" || true)
 mkdir -p "$OUT/raw"
@@ -206,7 +212,7 @@ fi
 
 # --- scaling -----------------------------------------------------------------
 SCALED=()
-if has scaling || has parallel; then
+if has scaling || has parallel || has update; then
   base=$(basename "$SCALING_MESH" .off)
   SCALED+=("$SCALING_MESH")
   for l in $(seq 1 "$SCALING_LEVELS"); do
@@ -252,6 +258,72 @@ if has parallel; then
       done
     done
   done
+fi
+
+# --- update ------------------------------------------------------------------
+if has update; then
+  # The scaling meshes of at least 50k triangles (fandisk x1 52k, x2 207k,
+  # x3 829k, x4 3.3M); --quick only the smallest.
+  UPD=()
+  for f in "${SCALED[@]}"; do
+    n=$(tri_count "$f")
+    [ "$n" -ge 50000 ] && UPD+=("$f")
+  done
+  [ $QUICK = 1 ] && UPD=("${UPD[@]:0:1}")
+  DRAGS=$([ $QUICK = 1 ] && echo 200 || echo 1000)
+  {
+    echo "# Updates: update vs rebuild in process"
+    echo
+    echo "Each row: the same edit applied by \`update\` (the library call, model in memory) and by a rebuild"
+    echo "(remesh of the edited mesh in the model's tree); best of $REPS. Exact model (exact coordinates)."
+    echo "Engine = the remesher on the touched triangles; splice = merging, renumbering and copying the kept"
+    echo "part (O(model)); fingerprints = hashing the old and the edited mesh (O(mesh))."
+    echo
+    cat "$WORK/machine.txt"
+    echo
+  } > "$OUT/update.md"
+  echo "" > "$OUT/update.csv"
+  first=1
+  for f in "${UPD[@]}"; do
+    name=$(basename "$f" .off)
+    log "update $name"
+    "$BIN/tetratree_update_bench" "$f" --depths 4,6 --reps "$REPS" --drags "$DRAGS" --csv "$WORK/update_$name.csv" \
+      | tee -a "$WORK/log/update_$name.log" | grep -v "^|---\|^| triangles" >> "$WORK/update_rows.md" || true
+    if [ $first = 1 ]; then head -1 "$WORK/update_$name.csv" > "$OUT/update.csv"; first=0; fi
+    tail -n +2 "$WORK/update_$name.csv" >> "$OUT/update.csv"
+  done
+  {
+    echo "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine s | splice s | fingerprints s | same |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    grep "^|" "$WORK/update_rows.md"
+    echo
+    grep "drag:" "$WORK/update_rows.md" | sed 's/^ */- /'
+  } >> "$OUT/update.md"
+  # The whole CLI run on its own: model file in, 1% of the vertices moved, files out.
+  f="${UPD[0]}"
+  name=$(basename "$f" .off)
+  "$TT" remesh "$f" --depth 4 --exact-out "$WORK/upd.ttx" >/dev/null
+  python3 - "$f" "$WORK/upd.edits" <<'PY'
+import random, sys
+pts = []
+with open(sys.argv[1]) as fh:
+    tok = [w for line in fh for w in line.split("#")[0].split()]
+nv = int(tok[1]); i = 4
+for k in range(nv):
+    pts.append(tuple(float(x) for x in tok[i:i+3])); i += 3
+random.seed(1)
+with open(sys.argv[2], "w") as out:
+    for v in random.sample(range(nv), max(1, nv // 100)):
+        x, y, z = pts[v]
+        out.write("v %d %.17g %.17g %.17g\n" % (v, x + 1e-4, y - 1e-4, z + 2e-4))
+PY
+  for r in $(seq 1 "$REPS"); do
+    w=$(measure update "$name" d4 tetratree_update filtered 1 "$r" 900 -- "$TT" update "$WORK/upd.ttx" --input "$f" --edits "$WORK/upd.edits" --exact-out "$WORK/upd2.ttx" -o "$WORK/upd2.ply")
+    echo "- CLI \`tetratree update\` on $name (depth 4, 1% moved, .ttx in, .ttx and .ply out), run $r: $w s wall" >> "$OUT/update.md"
+    w=$(measure update "$name" d4 tetratree_remesh filtered 1 "$r" 900 -- "$TT" remesh "$f" --tree "$WORK/upd.ttx" --exact-out "$WORK/upd3.ttx" -o "$WORK/upd3.ply")
+    echo "- CLI \`tetratree remesh --tree\` (a rebuild, same mesh and outputs), run $r: $w s wall" >> "$OUT/update.md"
+  done
+  rm -f "$WORK"/upd*.ttx "$WORK"/upd*.ply
 fi
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$WORK/machine.txt"

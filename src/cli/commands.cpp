@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -19,6 +20,7 @@
 #include "stats_json.h"
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
+#include "tetratree/update/update.h"
 #include "tetratree/verify/verify.h"
 
 namespace tetratree::cli {
@@ -206,6 +208,53 @@ int run_remesh(const RemeshArgs& a) {
             << arithmetic_name(s.arithmetic) << ", " << std::fixed << std::setprecision(3) << s.seconds_total << " s";
   if (s.degenerate_input_triangles) std::cout << ", " << s.degenerate_input_triangles << " zero-area input triangles dropped";
   std::cout << "\n";
+  return 0;
+}
+
+int run_update(const UpdateArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.exact_out, {".ttx", ".ttb"}, "exact model");
+  check_output_path(a.stats, {}, "stats");
+  const Mesh old_mesh = read_mesh(a.input);
+  const Model model = read_model(a.model);
+  check_model_input(model, a.model, old_mesh, a.input);
+  const Edits edits = a.edits.empty() ? diff_meshes(old_mesh, read_mesh(a.new_input), a.new_input) : read_edits(a.edits);
+  UpdateStats st;
+  Model r;
+  try {
+    r = update(model, old_mesh, edits, &st);
+  } catch (const UsageError& e) {
+    throw InputError(a.model, e.what());  // a model that cannot be updated is a bad input
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!a.output.empty()) {
+    if (lower_ext(a.output) == ".ply") {
+      ModelWriteOptions wo;
+      wo.ascii = a.ascii;
+      write_model(a.output, r, wo);
+    } else {
+      write_mesh(a.output, r.points, r.triangles);
+    }
+  }
+  if (!a.exact_out.empty()) write_model(a.exact_out, r);
+  const double cli_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.stats.empty()) {
+    nlohmann::json j = update_stats_to_json(st);
+    j["model"] = a.model;
+    j["input"] = a.input;
+    j["edits"] = edits.file;
+    j["edit_count"] = edits.list.size();
+    j["final_triangles"] = r.triangles.size();
+    j["final_points"] = r.vertex_count();
+    j["seconds"]["read_and_update"] = std::chrono::duration<double>(t1 - t0).count();
+    j["seconds"]["cli"] = cli_seconds;
+    write_json(a.stats, j);
+  }
+  std::cout << "update: " << edits.list.size() << " edit(s); " << st.resplit_triangles << " input triangles re-split, "
+            << st.kept_triangles << " kept; " << st.kept_output_triangles << " output triangles kept, "
+            << st.new_output_triangles << " made -> " << r.triangles.size() << " triangles / " << r.vertex_count()
+            << " points, " << std::fixed << std::setprecision(3) << st.seconds_total << " s\n";
   return 0;
 }
 

@@ -36,6 +36,10 @@ struct RemeshArgs {
   bool ascii = false, cross_check = false;
   TreeArgs tree;
 };
+struct UpdateArgs {
+  std::string model, input, edits, new_input, output, exact_out, stats;
+  bool ascii = false;
+};
 struct VerifyArgs {
   std::string model, input;
 };
@@ -66,6 +70,7 @@ int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);
 int run_remesh(const RemeshArgs& a);
 int run_verify(const VerifyArgs& a);
+int run_update(const UpdateArgs& a);
 int run_table(const TableArgs& a);
 int run_study(const StudyArgs& a);
 

@@ -115,6 +115,18 @@ int main(int argc, char** argv) {
   add_tree_options(c_rm, rm.tree);
 
   VerifyArgs vf;
+  UpdateArgs up;
+  auto* c_up = app.add_subcommand("update", "edit the mesh, update the model: re-split only the triangles the edits touch");
+  c_up->add_option("model", up.model, "the model of the old mesh (.ttx or .ttb, with its new vertex supports)")->required();
+  c_up->add_option("--input", up.input, "the old mesh the model was made from")->required();
+  auto* o_edits = c_up->add_option("--edits", up.edits, "edit file: 'v I X Y Z', 'a X Y Z', 'f I J K', 'r F' per line");
+  auto* o_new = c_up->add_option("--new-input", up.new_input, "the edited mesh (same vertex and face counts, faces by position)");
+  o_edits->excludes(o_new);
+  c_up->add_option("-o,--output", up.output, "output mesh: .ply (with per-face node, source, case), .off or .obj");
+  c_up->add_option("--exact-out", up.exact_out, "write the updated exact model (.ttx or .ttb)");
+  c_up->add_option("--stats", up.stats, "write update statistics as JSON");
+  c_up->add_flag("--ascii", up.ascii, "write the PLY as ASCII");
+
   auto* c_vf = app.add_subcommand("verify", "prove the exact-model properties of a model with exact arithmetic");
   c_vf->add_option("model", vf.model, "model: an exact output (.ttx) or a tetratree PLY")->required();
   c_vf->add_option("--input", vf.input, "the input mesh the model was made from")->required();
@@ -166,6 +178,13 @@ int main(int argc, char** argv) {
     if (c_loc->parsed()) return run_locate(loc);
     if (c_rm->parsed()) return run_remesh(rm);
     if (c_vf->parsed()) return run_verify(vf);
+    if (c_up->parsed()) {
+      if (up.edits.empty() == up.new_input.empty()) {
+        std::cerr << "tetratree: update: give one of --edits and --new-input\n";
+        return 2;
+      }
+      return run_update(up);
+    }
     if (c_tb->parsed()) return run_table(tb);
     if (c_st->parsed()) return run_study(st);
   } catch (const UsageError& e) {

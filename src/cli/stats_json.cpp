@@ -114,4 +114,27 @@ nlohmann::json cross_check_to_json(const CrossCheckReport& r) {
           {"exact_model_ok", r.exact_verify.ok()}};
 }
 
+nlohmann::json update_stats_to_json(const UpdateStats& s) {
+  nlohmann::json j;
+  j["moved_vertices"] = s.moved_vertices;
+  j["added_vertices"] = s.added_vertices;
+  j["added_triangles"] = s.added_triangles;
+  j["removed_triangles"] = s.removed_triangles;
+  j["changed_triangles"] = s.changed_triangles;
+  j["resplit_triangles"] = s.resplit_triangles;
+  j["neighbour_triangles"] = s.neighbour_triangles;
+  j["engine_triangles"] = s.engine_triangles;
+  j["kept_triangles"] = s.kept_triangles;
+  j["kept_output_triangles"] = s.kept_output_triangles;
+  j["new_output_triangles"] = s.new_output_triangles;
+  j["dropped_output_triangles"] = s.dropped_output_triangles;
+  j["kept_new_vertices"] = s.kept_new_vertices;
+  j["made_new_vertices"] = s.made_new_vertices;
+  j["dropped_new_vertices"] = s.dropped_new_vertices;
+  j["seconds"] = {{"apply", s.seconds_apply},   {"select", s.seconds_select},
+                  {"engine", s.seconds_engine}, {"splice", s.seconds_splice},
+                  {"fingerprint", s.seconds_fingerprint}, {"total", s.seconds_total}};
+  return j;
+}
+
 }  // namespace tetratree

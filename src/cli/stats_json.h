@@ -6,6 +6,7 @@
 
 #include "tetratree/remesh/cross_check.h"
 #include "tetratree/remesh/remesh.h"
+#include "tetratree/update/update.h"
 
 namespace tetratree {
 
@@ -13,6 +14,11 @@ namespace tetratree {
 // depth, tree, cases {name: count} (pairs per case code), filter counters and
 // timings in seconds.
 nlohmann::json stats_to_json(const Model& result);
+
+// UpdateStats (update/update.h) as JSON: edit counts, triangles re-split and
+// kept (input and output), new vertices kept, made and dropped, and the
+// seconds of each phase.
+nlohmann::json update_stats_to_json(const UpdateStats& stats);
 
 // The cross-check report of `remesh --cross-check` as JSON.
 nlohmann::json cross_check_to_json(const CrossCheckReport& report);

@@ -194,6 +194,9 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
       (!model.points.empty() && model.points.size() != model.vertex_count()) ||
       (!model.exact_points.empty() && model.exact_points.size() != model.vertex_count()))
     throw UsageError("the model has no definitions of its new vertices, or they do not match its points");
+  for (const NewVertex& v : model.new_vertices)
+    if (v.support.kind == VertexSupport::unknown)
+      throw UsageError("the model does not record the supports of its new vertices (a version-1 .ttx or a PLY): remesh again");
   if (fingerprint(old_mesh) != model.input)
     throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
   const auto t1 = Clock::now();

@@ -113,18 +113,20 @@ class EditMaker {
   void new_batch() { removed_.clear(); }
 };
 
-// Applies `steps` random batches of 1–3 edits; after each, the update must be
-// the rebuild and pass the verifier. Returns the total number of edits.
-std::size_t run_sequence(Mesh mesh, const Tree& tree, int steps, std::uint64_t seed, bool verify_each = true) {
+// Applies random batches of 1–5 edits until at least `min_edits` were made;
+// after each batch the update must be the rebuild, and every `verify_every`
+// batches (and after the last) it must pass the verifier. Returns the number
+// of edits.
+std::size_t run_sequence(Mesh mesh, const Tree& tree, std::size_t min_edits, std::uint64_t seed, int verify_every) {
   const auto box = bounding_box(mesh);
   double extent = 0;
   for (int k = 0; k < 3; ++k) extent = std::max(extent, box[1][k] - box[0][k]);
   EditMaker maker(tree, extent / 2, seed);
   Model model = rebuild(mesh, tree);
   std::size_t edits = 0;
-  for (int step = 0; step < steps; ++step) {
+  for (int step = 0; edits < min_edits; ++step) {
     maker.new_batch();
-    const Edits e = maker.next(mesh, 1 + step % 3);
+    const Edits e = maker.next(mesh, 1 + step % 5);
     edits += e.list.size();
     UpdateStats st;
     Mesh edited;
@@ -135,7 +137,7 @@ std::size_t run_sequence(Mesh mesh, const Tree& tree, int steps, std::uint64_t s
     if (!diff.empty()) return edits;
     EXPECT_EQ(st.kept_triangles + st.resplit_triangles, edited.triangles.size());
     EXPECT_EQ(updated.triangles.size(), full.triangles.size());
-    if (verify_each || step + 1 == steps) {
+    if (step % verify_every == 0 || edits >= min_edits) {
       const VerifyReport rep = test::verify_result(updated, edited);
       EXPECT_TRUE(rep.ok()) << "step " << step << "\n" << rep.text();
       if (!rep.ok()) return edits;
@@ -264,37 +266,66 @@ struct Config {
   bool adaptive;
 };
 
-TEST(Update, RandomSequencesOnSharedMeshesEqualRebuild) {
+Tree shared_tree(const Mesh& m, const Config& c) {
+  TreeOptions t;
+  t.depth = c.depth;
+  t.adaptive = c.adaptive;
+  t.max_triangles = 16;
+  t.max_depth = 5;
+  return build_tree(m, dyadic_apex(m, t));
+}
+
+TEST(Update, RandomSequencesOnASharedMeshEqualRebuild) {
   if (test::shared_mesh_dir().empty()) GTEST_SKIP() << "no shared meshes";
-  for (const Config& c : {Config{"sphere966.off", 3, false}, Config{"mesh_with_border.off", 2, false},
-                          Config{"cube-meshed.off", 3, false}, Config{"sphere966.off", 0, true},
-                          Config{"mesh_with_border.off", 0, true}}) {
+  for (const Config& c : {Config{"sphere966.off", 2, false}, Config{"mesh_with_border.off", 0, true}}) {
     SCOPED_TRACE(std::string(c.mesh) + (c.adaptive ? " adaptive" : " depth " + std::to_string(c.depth)));
     const Mesh m = read_mesh(test::shared_mesh_dir() + "/" + c.mesh);
-    TreeOptions t;
-    t.depth = c.depth;
-    t.adaptive = c.adaptive;
-    t.max_triangles = 16;
-    t.max_depth = 5;
-    const Tree tree = build_tree(m, dyadic_apex(m, t));
-    EXPECT_GE(run_sequence(m, tree, 60, 7, true), 100u);
+    EXPECT_GE(run_sequence(m, shared_tree(m, c), 100, 7, 10), 100u);
   }
 }
 
 TEST(Update, RandomSequencesOnLimitCasesEqualRebuild) {
   LimitCaseOptions lo;
-  lo.triangles = 120;
-  for (const char* name : {"vertices_on_faces", "vertices_on_rays", "triangles_through_apex",
-                                   "edges_in_face_planes", "triangles_in_face_planes", "closed_octahedron_on_rays"}) {
+  lo.triangles = 40;
+  for (const char* name : {"vertices_on_rays", "triangles_through_apex", "triangles_in_face_planes"}) {
     SCOPED_TRACE(name);
     const LimitCase lc = limit_case(name, lo);
     TreeOptions t = lc.tree;
     t.depth = 3;
-    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 60, 11, true), 100u);
+    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 100, 11, 10), 100u);
     t.adaptive = true;
     t.max_triangles = 8;
     t.max_depth = 4;
-    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 60, 13, true), 100u);
+    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 100, 13, 10), 100u);
+  }
+}
+
+// The long version (ctest label "slow"): more meshes and depths, every limit
+// family, the verifier after every step.
+TEST(UpdateSlow, RandomSequencesOnSharedMeshesEqualRebuild) {
+  if (test::shared_mesh_dir().empty()) GTEST_SKIP() << "no shared meshes";
+  for (const Config& c : {Config{"sphere966.off", 3, false}, Config{"mesh_with_border.off", 2, false},
+                          Config{"cube-meshed.off", 3, false}, Config{"elephant.off", 4, false},
+                          Config{"sphere966.off", 0, true}, Config{"mesh_with_border.off", 0, true}}) {
+    SCOPED_TRACE(std::string(c.mesh) + (c.adaptive ? " adaptive" : " depth " + std::to_string(c.depth)));
+    const Mesh m = read_mesh(test::shared_mesh_dir() + "/" + c.mesh);
+    EXPECT_GE(run_sequence(m, shared_tree(m, c), 120, 7, 1), 120u);
+  }
+}
+
+TEST(UpdateSlow, RandomSequencesOnEveryLimitCaseEqualRebuild) {
+  LimitCaseOptions lo;
+  lo.triangles = 120;
+  for (const std::string& name : limit_case_names()) {
+    SCOPED_TRACE(name);
+    const LimitCase lc = limit_case(name, lo);
+    TreeOptions t = lc.tree;
+    t.depth = 3;
+    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 11, 1), 120u);
+    t.adaptive = true;
+    t.max_triangles = 8;
+    t.max_depth = 4;
+    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 13, 1), 120u);
   }
 }
 
