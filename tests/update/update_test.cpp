@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/study/limit_cases.h"
 #include "tetratree/update/canonical.h"
@@ -327,6 +329,67 @@ TEST(UpdateSlow, RandomSequencesOnEveryLimitCaseEqualRebuild) {
     t.max_depth = 4;
     EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 13, 1), 120u);
   }
+}
+
+TEST(UpdateCli, UpdatesAModelFileAndEqualsRemeshTree) {
+  const std::string dir = test::scratch_dir("update_cli");
+  const std::string in = test::repo_mesh_dir() + "/sphere966.off";
+  ASSERT_EQ(test::run_cli({"remesh", in, "--depth", "3", "--exact-out", dir + "/m.ttx"}).status, 0);
+  const std::string edits = test::write_scratch("update_cli_edits.txt", "v 0 0.25 0.5 0.125\nr 3\na 0 0 0\nf 1 2 926\n");
+  const auto r = test::run_cli({"update", dir + "/m.ttx", "--input", in, "--edits", edits, "-o", dir + "/u.ply",
+                                "--exact-out", dir + "/u.ttx", "--stats", dir + "/u.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("input triangles re-split"), std::string::npos);
+  EXPECT_NE(read_text_file(dir + "/u.json").find("\"resplit_triangles\""), std::string::npos);
+  // The edited mesh, written with its tombstone: remesh --tree and verify agree.
+  const Mesh edited = apply(read_mesh(in), read_edits(edits));
+  write_off(dir + "/edited.off", edited.points, edited.triangles);
+  ASSERT_EQ(test::run_cli({"remesh", dir + "/edited.off", "--tree", dir + "/m.ttx", "--exact-out", dir + "/r.ttx"}).status, 0);
+  EXPECT_EQ(same_model(read_model(dir + "/u.ttx"), read_model(dir + "/r.ttx")), "");
+  const auto v = test::run_cli({"verify", dir + "/u.ttx", "--input", dir + "/edited.off"});
+  EXPECT_EQ(v.status, 0) << v.out << v.err;
+  // --new-input: the same moves found from a whole mesh.
+  Mesh moved = read_mesh(in);
+  moved.points[7] = {0.1, 0.2, 0.3};
+  write_off(dir + "/moved.off", moved.points, moved.triangles);
+  const auto n = test::run_cli({"update", dir + "/m.ttx", "--input", in, "--new-input", dir + "/moved.off", "--exact-out", dir + "/n.ttx"});
+  ASSERT_EQ(n.status, 0) << n.err;
+  ASSERT_EQ(test::run_cli({"remesh", dir + "/moved.off", "--tree", dir + "/m.ttx", "--exact-out", dir + "/nr.ttx"}).status, 0);
+  EXPECT_EQ(same_model(read_model(dir + "/n.ttx"), read_model(dir + "/nr.ttx")), "");
+}
+
+TEST(UpdateCli, BadEditsAreOneLineAndWriteNothing) {
+  const std::string dir = test::scratch_dir("update_cli_bad");
+  const std::string in = test::repo_mesh_dir() + "/sphere966.off";
+  const std::string other = test::repo_mesh_dir() + "/mesh_with_border.off";
+  ASSERT_EQ(test::run_cli({"remesh", in, "--depth", "2", "--exact-out", dir + "/m.ttx"}).status, 0);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"v 0 0 0 0\nv 926 0 0 0\n", "line 2: vertex 926 does not exist (the mesh has 926 vertices)"},
+      {"r 5\nr 5\n", "line 2: triangle 5 is already removed"},
+      {"r 1848\n", "line 1: triangle 1848 does not exist (the mesh has 1848 triangles)"},
+      {"a 0 inf 0\n", "line 1: non-finite coordinate 'inf'"},
+      {"q 1\n", "line 1: unknown edit 'q' (expected v, a, f or r)"},
+  };
+  for (const auto& [text, message] : bad) {
+    const std::string edits = test::write_scratch("update_cli_bad.txt", text);
+    const auto r = test::run_cli({"update", dir + "/m.ttx", "--input", in, "--edits", edits, "-o", dir + "/u.ply",
+                                  "--exact-out", dir + "/u.ttx", "--stats", dir + "/u.json"});
+    EXPECT_EQ(r.status, 1) << text;
+    EXPECT_EQ(r.err, "tetratree: " + edits + ": " + message + "\n");
+  }
+  const std::string ok = test::write_scratch("update_cli_ok.txt", "v 0 0 0 0\n");
+  // A model of another mesh.
+  auto r = test::run_cli({"update", dir + "/m.ttx", "--input", other, "--edits", ok, "-o", dir + "/u.ply"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("tetratree: " + dir + "/m.ttx: made from another mesh", 0), 0u) << r.err;
+  // A new mesh with other counts.
+  r = test::run_cli({"update", dir + "/m.ttx", "--input", in, "--new-input", other, "-o", dir + "/u.ply"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "tetratree: " + other + ": has 548 vertices, the old mesh 926\n");
+  // Both or neither of --edits and --new-input: usage.
+  EXPECT_EQ(test::run_cli({"update", dir + "/m.ttx", "--input", in}).status, 2);
+  EXPECT_EQ(test::run_cli({"update", dir + "/m.ttx", "--input", in, "--edits", ok, "--new-input", in}).status, 2);
+  for (const char* f : {"/u.ply", "/u.ttx", "/u.json"}) EXPECT_FALSE(std::filesystem::exists(dir + f)) << f;
 }
 
 }  // namespace
