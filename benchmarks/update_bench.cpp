@@ -13,8 +13,13 @@
 // --drags times, each step an update of the previous model. --check compares
 // each update with its rebuild (same_model). Prints a markdown table; --csv
 // writes the rows.
+//
+// Times are the process's CPU time (single-threaded runs), so that a loaded
+// machine slows both sides alike; the phases of an update (UpdateStats, wall
+// clock) are given as shares of its wall time.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -34,8 +39,13 @@ using namespace tetratree;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// CPU seconds of this process.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double since(double t) { return cpu_now() - t; }
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -123,10 +133,10 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k) extent = std::max(extent, box[1][k] - box[0][k]);
     const double step = 1e-3 * extent;
     std::ostringstream rows;
-    rows << "mesh,triangles,depth,pattern,fraction,moved,resplit,rebuild_s,update_s,speedup,engine_s,splice_s,"
-            "fingerprint_s,other_s,updates_per_s,same\n";
-    std::cout << "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine s | splice s "
-                 "| fingerprints s | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    rows << "mesh,triangles,depth,pattern,fraction,moved,resplit,rebuild_cpu_s,update_cpu_s,speedup,engine_share,"
+            "splice_share,fingerprint_share,updates_per_s,same\n";
+    std::cout << "| triangles | depth | edit | moved | re-split | rebuild cpu s | update cpu s | speed-up | engine | splice "
+                 "| fingerprints | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::mt19937_64 rng(42);
     for (const std::string& ds : split_list(depths)) {
       TreeOptions to;
@@ -135,16 +145,17 @@ int main(int argc, char** argv) {
       const Model model = rebuild(mesh, tree);
       auto row = [&](const std::string& pattern, double f, std::size_t moved, const UpdateStats& st, double rb,
                      double up, double ups, const std::string& same) {
-        const double other = up - st.seconds_engine - st.seconds_splice - st.seconds_fingerprint;
-        std::cout << std::fixed << "| " << mesh.triangles.size() << " | " << to.depth << " | " << pattern << " "
-                  << std::setprecision(1) << 100 * f << "% | " << moved << " | " << st.resplit_triangles << " | "
-                  << std::setprecision(3) << rb << " | " << std::setprecision(4) << up << " | " << std::setprecision(1)
-                  << (rb > 0 ? rb / up : 0) << "x | " << std::setprecision(4) << st.seconds_engine << " | "
-                  << st.seconds_splice << " | " << st.seconds_fingerprint << " | " << same << " |" << std::endl;
+        const double wall = st.seconds_total > 0 ? st.seconds_total : 1;
+        const double e = st.seconds_engine / wall, sp = st.seconds_splice / wall, fp = st.seconds_fingerprint / wall;
+        std::cout << std::fixed << "| " << mesh.triangles.size() << " | " << to.depth << " | " << pattern;
+        if (f > 0) std::cout << " " << std::setprecision(1) << 100 * f << "%";
+        std::cout << " | " << moved << " | " << st.resplit_triangles << " | " << std::setprecision(3) << rb << " | "
+                  << std::setprecision(4) << up << " | " << std::setprecision(1) << (rb > 0 ? rb / up : 0) << "x | "
+                  << std::setprecision(0) << 100 * e << "% | " << 100 * sp << "% | " << 100 * fp << "% | " << same
+                  << " |" << std::endl;
         rows << mesh_path << "," << mesh.triangles.size() << "," << to.depth << "," << pattern << "," << f << ","
              << moved << "," << st.resplit_triangles << "," << rb << "," << up << "," << (rb > 0 ? rb / up : 0) << ","
-             << st.seconds_engine << "," << st.seconds_splice << "," << st.seconds_fingerprint << "," << other << ","
-             << ups << "," << same << "\n";
+             << e << "," << sp << "," << fp << "," << ups << "," << same << "\n";
       };
       for (const std::string& fs : split_list(fractions)) {
         const double f = std::atof(fs.c_str());
@@ -157,10 +168,10 @@ int main(int argc, char** argv) {
           for (int r = 0; r < reps; ++r) {  // interleaved: the machine's load hits both alike
             UpdateStats st;
             Mesh edited;
-            auto t = Clock::now();
+            auto t = cpu_now();
             Model u = update(model, mesh, e, &st, &edited);
             const double up = since(t);
-            t = Clock::now();
+            t = cpu_now();
             Model full = rebuild(edited, tree);
             best_rb = std::min(best_rb, since(t));
             if (up < best_up) best_up = up, best_st = st;
@@ -175,7 +186,7 @@ int main(int argc, char** argv) {
         Mesh cur = mesh;
         const std::uint32_t v = static_cast<std::uint32_t>(std::uniform_int_distribution<std::size_t>(0, mesh.points.size() - 1)(rng));
         UpdateStats sum, st;
-        const auto t = Clock::now();
+        const double t = cpu_now();
         for (int i = 0; i < drags; ++i) {
           Edits e;
           e.file = "drag";
@@ -191,6 +202,7 @@ int main(int argc, char** argv) {
           sum.seconds_engine += st.seconds_engine;
           sum.seconds_splice += st.seconds_splice;
           sum.seconds_fingerprint += st.seconds_fingerprint;
+          sum.seconds_total += st.seconds_total;
           sum.resplit_triangles = std::max(sum.resplit_triangles, st.resplit_triangles);
         }
         const double total = since(t);
@@ -198,14 +210,15 @@ int main(int argc, char** argv) {
         sum.seconds_engine /= drags;
         sum.seconds_splice /= drags;
         sum.seconds_fingerprint /= drags;
-        const auto t2 = Clock::now();
+        sum.seconds_total /= drags;
+        const double t2 = cpu_now();
         const Model full = rebuild(cur, tree);
         const double rb = since(t2);
         const std::string same = check ? (same_model(m, full).empty() ? "yes" : "NO") : "-";
         row("drag x" + std::to_string(drags), 0, 1, sum, rb, per, 1.0 / per, same);
-        std::cout << "  drag: " << std::setprecision(1) << 1.0 / per << " updates/s (" << std::setprecision(5) << per
-                  << " s each: engine " << sum.seconds_engine << ", splice " << sum.seconds_splice << ", fingerprints "
-                  << sum.seconds_fingerprint << ")" << std::endl;
+        std::cout << "  drag: " << mesh.triangles.size() << " triangles, depth " << to.depth << ": "
+                  << std::setprecision(1) << 1.0 / per << " updates/s (" << std::setprecision(5) << per
+                  << " CPU s each)" << std::endl;
       }
     }
     if (!csv.empty()) write_text_file(csv, rows.str());
