@@ -23,14 +23,6 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 
-struct NewVertexHash {
-  std::size_t operator()(const NewVertex& v) const {
-    std::uint64_t h = (static_cast<std::uint64_t>(v.support.a) << 32 | v.support.b) * 0x9e3779b97f4a7c15ull;
-    for (std::int64_t x : v.dir) h = (h ^ static_cast<std::uint64_t>(x)) * 0x100000001b3ull;
-    return static_cast<std::size_t>(h ^ v.support.kind);
-  }
-};
-
 // Which input triangles of the edited mesh are re-split (`resplit`) and which
 // go through the engine (`engine`: resplit, plus in adaptive trees their edge
 // neighbours, whose vertices the T-junction pass needs). Sorted, ascending.
@@ -168,7 +160,7 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   o.given_tree = model.tree;
   o.arithmetic = Arithmetic::filtered;
   o.coordinates = true;
-  o.exact_coordinates = !model.exact_points.empty();
+  o.exact_coordinates = true;  // shared vertices are matched by exact position
   r.model = remesh(sub, o);
   return r;
 }
@@ -229,18 +221,43 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
       kept_old.push_back(static_cast<std::uint32_t>(j));
     }
   st.kept_new_vertices = kept_old.size();
+  const Model& sm = sub.model;
+  const std::uint32_t sub_in = static_cast<std::uint32_t>(sub.vertex.size());
   st.dropped_new_vertices = model.new_vertices.size() - kept_old.size();
   // The kept vertices the engine may make again: on an edge between two
-  // corners of re-split triangles.
-  std::unordered_map<NewVertex, std::uint32_t, NewVertexHash> shared;
+  // corners of re-split triangles. A point where its edge crosses a tree
+  // line through O lies on several tree planes, so it may be made with
+  // another definition: it is matched by its edge and exact position.
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> shared;  // edge -> kept old new-vertex indices
   for (std::uint32_t j : kept_old) {
     const NewVertex& v = model.new_vertices[j];
     if (v.support.kind == VertexSupport::edge && sel.corner[v.support.a] && sel.corner[v.support.b])
-      shared.emplace(v, old_map[j]);
+      shared[edge_key(v.support.a, v.support.b)].push_back(j);
   }
+  auto old_exact = [&](std::uint32_t j) {
+    return model.exact_points.empty() ? exact_new_vertex(model, old_mesh, j) : model.exact_points[nv_old + j];
+  };
+  // First kept source using each old new vertex (triangles are in source
+  // order), to keep the definition the rebuild would record: the first
+  // triangle's.
+  std::vector<std::uint32_t> first_kept(shared.empty() ? 0 : old_map.size(), kNone);
+  if (!shared.empty())
+    for (std::size_t k = 0; k < n_tri_old; ++k) {
+      const std::size_t i = old_at(k);
+      if (sel.in_resplit[model.source[i]]) continue;
+      for (std::uint32_t v : model.triangles[i])
+        if (v >= nv_old && first_kept[v - nv_old] == kNone) first_kept[v - nv_old] = model.source[i];
+    }
+  std::vector<std::uint32_t> first_sub(sm.new_vertices.size(), kNone);  // first re-split source using it
+  for (std::size_t k = 0; k < sm.triangles.size(); ++k) {
+    const std::uint32_t src = sel.engine[sm.source[k]];
+    if (!sel.in_resplit[src]) continue;
+    for (std::uint32_t v : sm.triangles[k])
+      if (v >= sub_in && first_sub[v - sub_in] == kNone) first_sub[v - sub_in] = src;
+  }
+  std::vector<std::uint32_t> redefine;  // kept old vertices whose definition the engine's replaces
+  std::vector<NewVertex> redefined;
   // The engine's new vertices used by re-split triangles, in its order.
-  const Model& sm = sub.model;
-  const std::uint32_t sub_in = static_cast<std::uint32_t>(sub.vertex.size());
   std::vector<std::uint32_t> sub_map(sm.new_vertices.size(), kNone);
   for (std::size_t k = 0; k < sm.triangles.size(); ++k) {
     if (!sel.in_resplit[sel.engine[sm.source[k]]]) continue;
@@ -255,10 +272,21 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
     if (v.support.kind == VertexSupport::edge) {
       v.support.a = sub.vertex[v.support.a];
       v.support.b = sub.vertex[v.support.b];
-      auto it = shared.find(v);
+      auto it = shared.find(edge_key(v.support.a, v.support.b));
       if (it != shared.end()) {
-        sub_map[j] = it->second;
-        continue;
+        const RVec3& p = sm.exact_points[sub_in + j];
+        bool found = false;
+        for (std::uint32_t k : it->second)
+          if (old_exact(k) == p) {
+            sub_map[j] = old_map[k];
+            if (!(model.new_vertices[k] == v) && first_sub[j] < first_kept[k]) {
+              redefine.push_back(k);
+              redefined.push_back(v);
+            }
+            found = true;
+            break;
+          }
+        if (found) continue;
       }
     } else {
       v.support.a = sel.engine[v.support.a];
@@ -273,6 +301,7 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
   res.input_points = nv;
   res.new_vertices.reserve(kept_old.size() + made.size());
   for (std::uint32_t j : kept_old) res.new_vertices.push_back(model.new_vertices[j]);
+  for (std::size_t k = 0; k < redefine.size(); ++k) res.new_vertices[old_map[redefine[k]] - nv] = redefined[k];
   res.new_vertices.insert(res.new_vertices.end(), made_def.begin(), made_def.end());
   if (!model.points.empty()) {
     res.points.reserve(res.vertex_count());
