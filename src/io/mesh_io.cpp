@@ -22,6 +22,8 @@
 // reader gets) and independent of the C locale.
 #include "tetratree/io/mesh_io.h"
 
+#include "model_common.h"
+
 #include "parse.h"
 #include "tetratree/error.h"
 
@@ -56,5 +58,9 @@ void write_mesh(const std::string& path, const std::vector<Vec3>& points, const 
   if (ext == ".obj") return write_obj(path, points, triangles);
   throw OutputError(path, "unknown output format " + io_detail::shown(ext) + " (expected .ply, .off or .obj)");
 }
+
+std::string read_text_file(const std::string& path) { return read_model_file(path); }
+
+bool parse_decimal(std::string_view text, double& out) { return io_detail::parse_double(text, out); }
 
 }  // namespace tetratree

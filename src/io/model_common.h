@@ -17,7 +17,8 @@ bool parse_uint(std::string_view s, std::uint64_t& out);
 bool parse_hex64(std::string_view s, std::uint64_t& out);  // exactly 16 hex digits
 // Whether r is a finite double; if so, sets d to it.
 bool exact_double(const Rational& r, double& d);
-// The whole content of a regular, non-empty input file (InputError otherwise).
+// The whole content of a regular, non-empty input file (InputError otherwise;
+// a model file, an edit file: read_text_file in mesh_io.h).
 std::string read_model_file(const std::string& path);
 // UsageError unless the model has exact coordinates for every vertex.
 void require_exact_points(const Model& model, const std::string& format);

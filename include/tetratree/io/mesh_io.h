@@ -11,6 +11,7 @@
 // partial file.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tetratree/io/obj.h"
@@ -41,5 +42,14 @@ Mesh read_mesh(const std::string& path);
 // Writes by extension: .ply (binary, no properties), .off or .obj.
 void write_mesh(const std::string& path, const std::vector<Vec3>& points,
                 const std::vector<Tri>& triangles);
+
+// The whole content of a text file (throws InputError: missing, a directory,
+// unreadable, empty).
+std::string read_text_file(const std::string& path);
+
+// A decimal number as the mesh readers read coordinates: the nearest double
+// (correctly rounded, locale-independent, a leading '+' allowed; "nan"/"inf"
+// accepted, beyond the double range saturated). False if `text` is not a number.
+bool parse_decimal(std::string_view text, double& out);
 
 }  // namespace tetratree
