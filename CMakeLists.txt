@@ -31,8 +31,8 @@ set(TETRATREE_FP_FLAGS -ffp-contract=off -frounding-math -fno-fast-math)
 set(TETRATREE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 # --- the core library: tetratree::tetratree ----------------------------------
-# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify.
-set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify)
+# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify, query.
+set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify query)
 set(TETRATREE_CORE_SOURCES)
 foreach(c ${TETRATREE_CORE_COMPONENTS})
   file(GLOB s CONFIGURE_DEPENDS ${TT_DIR}/src/${c}/*.cpp)

@@ -1,0 +1,43 @@
+// The query index of an exact model (DESIGN §7): the model's triangles listed
+// per leaf, and per triangle the interval enclosures of the quantities every
+// query tests against lines through the apex O. Built once per model; every
+// query (point in solid, rays, layers) reads it, none copies the model.
+//
+// Why per leaf: a triangle of leaf L lies in L's closed cone, so a point X of
+// it other than O makes every O + t(X − O), t > 0, a point of L. Hence the
+// segment O→P and the ray beyond P can only meet triangles of the leaves
+// holding P, and a ray from anywhere only triangles of the leaves it passes.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "tetratree/model/model.h"
+
+namespace tetratree {
+
+namespace query_detail {
+struct IndexData;
+}
+
+class QueryIndex {
+ public:
+  // Precondition: model.exact_points filled (build_exact_points) and the model
+  // outlives the index. Throws UsageError on a model without exact points.
+  explicit QueryIndex(const Model& model);
+  ~QueryIndex();
+  QueryIndex(QueryIndex&&) noexcept;
+  QueryIndex& operator=(QueryIndex&&) noexcept;
+
+  const Model& model() const;
+  // The triangles (model indices) of one leaf, in model order; empty for a
+  // leaf with none (or a key that is not a leaf of the tree).
+  std::vector<std::uint32_t> leaf_triangles(NodeKey leaf) const;
+
+  const query_detail::IndexData& data() const { return *data_; }
+
+ private:
+  std::unique_ptr<query_detail::IndexData> data_;
+};
+
+}  // namespace tetratree

@@ -1,0 +1,163 @@
+// Internal to the query component: the index's data and the one line/triangle
+// predicate behind every query, written once for intervals (the filter) and
+// exact rationals (DESIGN §4, STYLE 3).
+//
+// A line o + t d and a triangle (a, b, c), all relative to o: A = a − o, ...
+//   n = (B − A) × (C − A), k = n·A, nd = n·d   (t* = k / nd where it meets the plane)
+//   e_i = d · (V_i × V_{i+1})                  (side of the line at each edge)
+// The line pierces the open triangle iff the e_i are all > 0 or all < 0; it
+// passes an edge or a vertex iff no two have opposite signs and some are 0;
+// it lies in the plane iff nd = k = 0 (then every e_i = 0).
+#pragma once
+#include <CGAL/Interval_nt.h>
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <optional>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "tetratree/model/model.h"
+#include "tetratree/numbers/exact.h"
+#include "tetratree/numbers/vec.h"
+#include "tetratree/tree/cone_coords.h"
+
+namespace tetratree::query_detail {
+
+using I = CGAL::Interval_nt<false>;  // callers hold CGAL::Protect_FPU_rounding<true>
+using IV3 = std::array<I, 3>;
+constexpr int kUnknown = 2;
+
+inline int sign_of(const I& x) {
+  if (x.inf() > 0) return 1;
+  if (x.sup() < 0) return -1;
+  if (x.inf() == 0 && x.sup() == 0) return 0;
+  return kUnknown;
+}
+inline int sign_of(const Rational& x) { return static_cast<int>(CGAL::sign(x)); }
+inline IV3 to_box(const Vec3& p) { return {I(p[0]), I(p[1]), I(p[2])}; }
+inline IV3 to_box(const RVec3& p) {
+  return {I(CGAL::to_interval(p[0])), I(CGAL::to_interval(p[1])), I(CGAL::to_interval(p[2]))};
+}
+
+// Per triangle, for lines through the apex O (o = O): n, k and V_i × V_{i+1}.
+struct ApexTerms {
+  IV3 n;
+  I k;
+  std::array<IV3, 3> m;
+};
+
+struct IndexData {
+  const Model* model = nullptr;
+  Vec3 apex{0, 0, 0};
+  RVec3 apex_exact;
+  std::vector<IV3> box;          // enclosure of each exact point
+  std::vector<ApexTerms> terms;  // per triangle
+  std::unordered_map<NodeKey, std::uint32_t> leaf_id;
+  std::vector<NodeKey> leaf_key;
+  std::vector<std::uint32_t> leaf_begin;  // triangles of leaf i: leaf_tris[leaf_begin[i], leaf_begin[i+1])
+  std::vector<std::uint32_t> leaf_tris;
+  std::vector<std::uint32_t> apex_triangles;  // closed triangles holding O (decided exactly)
+};
+
+template <class NT>
+struct LineValues {
+  NT k, nd;
+  std::array<NT, 3> e;
+};
+
+template <class NT>
+LineValues<NT> line_values(const std::array<NT, 3>& A, const std::array<NT, 3>& B, const std::array<NT, 3>& C,
+                           const std::array<NT, 3>& d) {
+  const auto n = vec::cross(vec::sub(B, A), vec::sub(C, A));
+  return {vec::dot(n, A), vec::dot(n, d),
+          {vec::dot(d, vec::cross(A, B)), vec::dot(d, vec::cross(B, C)), vec::dot(d, vec::cross(C, A))}};
+}
+
+enum class Cross : std::uint8_t { none, proper, boundary, coplanar, unknown };
+
+// What the signs say: `kind`, and for proper/boundary meets the signs of t*
+// (t0) and of t* − 1 (t1; from p = sign(nd − k), kUnknown if not given).
+struct Meet {
+  Cross kind = Cross::unknown;
+  int t0 = kUnknown, t1 = kUnknown;
+};
+
+inline Meet classify(int sk, int snd, int sp, const std::array<int, 3>& se) {
+  int pos = 0, neg = 0, zero = 0, unk = 0;
+  for (int s : se) {
+    pos += s == 1;
+    neg += s == -1;
+    zero += s == 0;
+    unk += s == kUnknown;
+  }
+  if (pos > 0 && neg > 0) return {Cross::none, kUnknown, kUnknown};
+  if (snd == kUnknown || sk == kUnknown) return {};
+  if (snd == 0) return {sk != 0 ? Cross::none : Cross::coplanar, kUnknown, kUnknown};
+  Meet m;
+  m.t0 = sk * snd;
+  m.t1 = sp == kUnknown ? kUnknown : -sp * snd;
+  m.kind = unk > 0 ? Cross::unknown : (zero == 0 ? Cross::proper : Cross::boundary);
+  return m;
+}
+
+template <class NT>
+Meet classify(const LineValues<NT>& v, const NT& p) {
+  return classify(sign_of(v.k), sign_of(v.nd), sign_of(p), {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
+}
+
+// The exact meet of the line t·d (relative coordinates) with closed triangle
+// ABC: kind none, proper or boundary at t0 = t1 = t*, or coplanar over [t0, t1].
+struct ExactMeet {
+  Cross kind = Cross::none;
+  Rational t0, t1;
+};
+ExactMeet exact_meet(const RVec3& A, const RVec3& B, const RVec3& C, const RVec3& d);
+// Whether X lies in closed triangle ABC, given that it lies in its plane.
+bool in_coplanar_triangle(const RVec3& A, const RVec3& B, const RVec3& C, const RVec3& X);
+
+inline RVec3 exact_point(const IndexData& D, std::uint32_t v) { return D.model->exact_points[v]; }
+inline RVec3 rel_exact(const IndexData& D, std::uint32_t v, const RVec3& o) { return vec::sub(D.model->exact_points[v], o); }
+
+// Leaves whose closed cone may meet the ray {o + t d, t >= 0} (d = 0: the
+// leaves that may hold o), a superset decided on intervals: u and v are the
+// root cone coordinates of o − O and d. With `positive`, only t > 0 counts
+// (for o = O, which every cone holds). visit(leaf index) for each leaf in the
+// index; stops when visit returns true. Returns true if stopped.
+template <class Visit>
+bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Coords<I>& u, const Coords<I>& v,
+                     bool positive, Visit& visit) {
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (v[i].inf() > 0) {
+      lo = std::max(lo, (-u[i] / v[i]).inf());
+    } else if (v[i].sup() < 0) {
+      hi = std::min(hi, (-u[i] / v[i]).sup());
+    } else if (u[i].sup() < 0 && v[i].sup() <= 0) {
+      return false;
+    }
+  }
+  if (lo > hi || (positive && hi <= 0)) return false;
+  const Tree& tree = D.model->tree;
+  if (tree.is_leaf(key)) {
+    const auto it = D.leaf_id.find(key);
+    return it != D.leaf_id.end() && visit(it->second);
+  }
+  for (int c = 0; c < 4; ++c)
+    if (walk_ray_leaves(D, root, child_key(key, c), child_coords(u, c), child_coords(v, c), positive, visit)) return true;
+  return false;
+}
+
+template <class Visit>
+bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false) {
+  const auto& roots = root_cones(D.model->tree.roots());
+  for (std::size_t r = 0; r < roots.size(); ++r)
+    if (walk_ray_leaves(D, roots[r], root_key(static_cast<int>(r)), cone_coords<I>(roots[r], o_rel),
+                        cone_coords<I>(roots[r], d), positive, visit))
+      return true;
+  return false;
+}
+
+}  // namespace tetratree::query_detail

@@ -1,0 +1,191 @@
+#include "tetratree/query/solid.h"
+
+#include <cmath>
+#include <optional>
+#include <thread>
+
+#include "line_triangle.h"
+#include "tetratree/error.h"
+#include "tetratree/query/holes.h"
+
+namespace tetratree {
+
+using namespace query_detail;
+
+const char* side_name(Side s) {
+  switch (s) {
+    case Side::inside: return "inside";
+    case Side::outside: return "outside";
+    case Side::on_surface: return "on_surface";
+  }
+  return "?";
+}
+
+namespace {
+
+Side flip(Side s, bool odd) {
+  if (!odd) return s;
+  return s == Side::inside ? Side::outside : Side::inside;
+}
+
+// Fixed integer directions for the general ray test (a deterministic sequence:
+// the set of bad directions for one point is a finite union of great circles).
+IVec3 fallback_direction(int i) {
+  static const IVec3 first[] = {{3, 5, 7}, {-7, 2, 9}, {5, -11, 3}, {13, 7, -4}, {-2, -9, 11}};
+  if (i < 5) return first[i];
+  std::uint64_t s = 0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(i + 1);
+  IVec3 d;
+  for (auto& x : d) {
+    s ^= s >> 29;
+    s *= 0xbf58476d1ce4e5b9ull;
+    x = static_cast<std::int64_t>(s % 2001) - 1000;
+  }
+  return d;
+}
+
+// Parity of the crossings of {p + t d, t > 0} with the surface, or nothing
+// when the ray meets an edge, a vertex or a triangle's plane. Precondition: p
+// is not on the surface.
+std::optional<bool> ray_parity(const IndexData& D, const RVec3& p, const IV3& pbox, const IVec3& dir,
+                               std::size_t& exact_tests) {
+  const RVec3 d{Rational(static_cast<double>(dir[0])), Rational(static_cast<double>(dir[1])),
+                Rational(static_cast<double>(dir[2]))};
+  const IV3 di{I(static_cast<double>(dir[0])), I(static_cast<double>(dir[1])), I(static_cast<double>(dir[2]))};
+  const IV3 o = to_box(D.apex);
+  bool odd = false, bad = false;
+  const bool from_apex = p == D.apex_exact;  // then only t > 0 matters (O is on no triangle)
+  for_ray_leaves(D, vec::sub(pbox, o), di, [&](std::uint32_t leaf) {
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
+      const Tri& t = D.model->triangles[D.leaf_tris[i]];
+      const auto v = line_values(vec::sub(D.box[t[0]], pbox), vec::sub(D.box[t[1]], pbox), vec::sub(D.box[t[2]], pbox), di);
+      const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
+      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) continue;
+      if (m.kind == Cross::proper && m.t0 == 1) {
+        odd = !odd;
+        continue;
+      }
+      ++exact_tests;
+      const ExactMeet e = exact_meet(rel_exact(D, t[0], p), rel_exact(D, t[1], p), rel_exact(D, t[2], p), d);
+      if (e.kind == Cross::none || e.t1 <= 0) continue;
+      if (e.kind != Cross::proper) {
+        bad = true;
+        return true;
+      }
+      odd = !odd;
+    }
+    return false;
+  }, from_apex);
+  if (bad) return std::nullopt;
+  return odd;
+}
+
+Side general_side(const IndexData& D, const RVec3& p, const IV3& pbox, std::size_t& exact_tests) {
+  for (int i = 0; i < 256; ++i)
+    if (auto odd = ray_parity(D, p, pbox, fallback_direction(i), exact_tests)) return *odd ? Side::inside : Side::outside;
+  throw InternalError("internal: no non-degenerate ray direction found for a point");
+}
+
+}  // namespace
+
+SolidQuery::SolidQuery(const QueryIndex& index) : index_(&index) {
+  const IndexData& D = index.data();
+  const Model& M = *D.model;
+  if (odd_edges(M.triangles) > 0) {
+    const auto loops = holes(M);
+    throw InputError("model", "not closed, point in solid needs a closed surface: " + describe_loops(loops) +
+                                  (loops.empty() ? " (edges with an odd number of triangles)" : ""));
+  }
+  if (!D.apex_triangles.empty()) {
+    apex_side_ = Side::on_surface;
+    return;
+  }
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::size_t n = 0;
+  apex_side_ = general_side(D, D.apex_exact, to_box(D.apex), n);
+}
+
+Side SolidQuery::side(const Vec3& p) const {
+  CGAL::Protect_FPU_rounding<true> guard;
+  return side_protected(p);
+}
+
+std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
+  std::vector<Side> out(points.size());
+  const std::size_t nt = static_cast<std::size_t>(std::max(1, threads));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < nt; ++w)
+    pool.emplace_back([&, w]() {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i]);
+    });
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_}; }
+
+Side SolidQuery::side_protected(const Vec3& p) const {
+  const IndexData& D = index_->data();
+  ++queries_;
+  if (p == D.apex) return apex_side_;
+  for (double x : p)
+    if (!std::isfinite(x)) throw UsageError("query point is not finite");
+  const IV3 pbox = to_box(p), o = to_box(D.apex);
+  const IV3 q = vec::sub(pbox, o);
+  std::optional<RVec3> pe, qe;  // exact P and P − O, made on first need
+  bool on = false, in_bad = false, out_bad = false, in_odd = false, out_odd = false;
+  std::size_t exact_tests = 0;
+  const IV3 zero{I(0), I(0), I(0)};
+  for_ray_leaves(D, q, zero, [&](std::uint32_t leaf) {
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
+      const std::uint32_t tri = D.leaf_tris[i];
+      const ApexTerms& T = D.terms[tri];
+      const I nd = vec::dot(T.n, q);
+      const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),
+                              {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))});
+      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
+      if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
+        (m.t1 < 0 ? in_odd : out_odd) ^= true;
+        continue;
+      }
+      ++exact_tests;
+      if (!pe) {
+        pe = to_rational(p);
+        qe = vec::sub(*pe, D.apex_exact);
+      }
+      const Tri& t = D.model->triangles[tri];
+      const ExactMeet e = exact_meet(rel_exact(D, t[0], D.apex_exact), rel_exact(D, t[1], D.apex_exact),
+                                     rel_exact(D, t[2], D.apex_exact), *qe);
+      if (e.kind == Cross::none || e.t1 <= 0) continue;
+      if (e.t0 <= 1 && e.t1 >= 1) {
+        on = true;
+        return true;
+      }
+      if (e.kind == Cross::proper) {
+        (e.t0 < 1 ? in_odd : out_odd) ^= true;
+      } else {
+        if (e.t0 < 1) in_bad = true;
+        if (e.t1 > 1) out_bad = true;
+      }
+    }
+    return false;
+  });
+  exact_ += exact_tests;
+  if (on) return Side::on_surface;
+  if (!out_bad) {
+    ++outward_;
+    return out_odd ? Side::inside : Side::outside;
+  }
+  if (!in_bad && apex_side_ != Side::on_surface) {
+    ++inward_;
+    return flip(apex_side_, in_odd);
+  }
+  ++fallback_;
+  if (!pe) pe = to_rational(p);
+  std::size_t n = 0;
+  const Side s = general_side(D, *pe, pbox, n);
+  exact_ += n;
+  return s;
+}
+
+}  // namespace tetratree

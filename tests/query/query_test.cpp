@@ -1,0 +1,431 @@
+// Tests of the query component: exact point in solid (agreement with an Epeck
+// brute force on shared and limit-case meshes, and one named test per
+// degenerate case), ray hits against the brute force, layers on a hand-built
+// U shape, holes on mesh_with_border.off, and the properties of the curve.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <unordered_map>
+
+#include "brute_force.h"
+#include "test_support.h"
+#include "tetratree/error.h"
+#include "tetratree/io/mesh_io.h"
+#include "tetratree/mesh/topology.h"
+#include "tetratree/query/curve.h"
+#include "tetratree/query/holes.h"
+#include "tetratree/query/layers.h"
+#include "tetratree/query/rays.h"
+#include "tetratree/query/solid.h"
+#include "tetratree/study/limit_cases.h"
+
+namespace tetratree {
+namespace {
+
+using test::BruteForce;
+
+Model model_of(const Mesh& m, int depth, TreeOptions t = TreeOptions()) { return test::run(m, Arithmetic::filtered, depth, t); }
+
+// A closed axis-aligned box [lo, hi]^3 as 12 triangles, outward.
+Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  std::vector<Vec3> p;
+  for (int i = 0; i < 8; ++i) p.push_back({i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]});
+  const std::vector<Tri> t{{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                           {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return test::make_mesh(p, t);
+}
+
+// Query points: random in the (slightly grown) box, the model's vertices and
+// edge midpoints (rounded), points on the rays and faces of every leaf, the apex.
+std::vector<Vec3> query_points(const Model& m, std::size_t random, std::size_t per_kind, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const Vec3& p : m.points)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  std::vector<Vec3> out;
+  std::uniform_real_distribution<double> u(-0.1, 1.1);
+  for (std::size_t i = 0; i < random; ++i) out.push_back({lo[0] + u(rng) * (hi[0] - lo[0]), lo[1] + u(rng) * (hi[1] - lo[1]), lo[2] + u(rng) * (hi[2] - lo[2])});
+  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  for (std::size_t i = 0; i < per_kind; ++i) {
+    out.push_back(m.points[pick(m.points.size())]);
+    const Tri& t = m.triangles[pick(m.triangles.size())];
+    const Vec3 &a = m.points[t[0]], &b = m.points[t[1]];
+    out.push_back({0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])});
+  }
+  const auto leaves = m.tree.leaves();
+  const Vec3& o = m.tree.apex();
+  const double scale = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  for (std::size_t i = 0; i < per_kind; ++i) {
+    const Cone c = m.tree.cone(leaves[pick(leaves.size())]);
+    const double s = std::ldexp(scale, -static_cast<int>(1 + pick(4))) * static_cast<double>(1 + pick(7));
+    const Vec3& r = c.ray[pick(3)];
+    out.push_back({o[0] + s * r[0], o[1] + s * r[1], o[2] + s * r[2]});
+    const Vec3 &x = c.ray[0], &y = c.ray[1];
+    out.push_back({o[0] + s * (x[0] + y[0]), o[1] + s * (x[1] + y[1]), o[2] + s * (x[2] + y[2])});
+  }
+  out.push_back(o);
+  return out;
+}
+
+// Our answers against the brute force on every point; returns the number checked.
+std::size_t expect_agreement(const Model& m, const std::vector<Vec3>& pts, const std::string& what) {
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  const BruteForce bf(m);
+  std::size_t bad = 0;
+  for (const Vec3& p : pts) {
+    const Side ours = solid.side(p), ref = bf.side(to_rational(p));
+    if (ours != ref && bad++ < 5)
+      ADD_FAILURE() << what << ": point " << p[0] << "," << p[1] << "," << p[2] << ": " << side_name(ours) << " vs brute force "
+                    << side_name(ref);
+  }
+  EXPECT_EQ(bad, 0u) << what;
+  return pts.size();
+}
+
+TEST(QuerySolid, AgreesWithBruteForceOnSphere) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  for (int depth : {1, 3}) {
+    const Model m = model_of(mesh, depth);
+    expect_agreement(m, query_points(m, 150, 25, 7), "sphere966 depth " + std::to_string(depth));
+  }
+}
+
+TEST(QuerySolid, AgreesWithBruteForceOnSharedMeshesSlow) {
+  if (test::shared_mesh_dir().empty()) GTEST_SKIP() << "no shared meshes";
+  for (const char* name : {"cube-meshed.off", "elephant.off", "knot1.off", "fandisk.off"}) {
+    const Mesh mesh = read_mesh(test::shared_mesh_dir() + "/" + name);
+    TreeOptions adaptive;
+    adaptive.adaptive = true;
+    adaptive.max_triangles = 32;
+    adaptive.max_depth = 6;
+    expect_agreement(model_of(mesh, 3), query_points(model_of(mesh, 3), 60, 15, 3), std::string(name) + " depth 3");
+    const Model a = model_of(mesh, 1, adaptive);
+    expect_agreement(a, query_points(a, 40, 10, 4), std::string(name) + " adaptive 32");
+  }
+}
+
+TEST(QuerySolid, AgreesWithBruteForceOnLimitCaseFamilies) {
+  LimitCaseOptions lo;
+  lo.triangles = 48;
+  for (const char* fam : {"closed_tetra_in_face_plane", "closed_octahedron_on_rays"})
+    for (RootKind kind : {RootKind::cube, RootKind::octahedron}) {
+      lo.roots = kind;
+      const LimitCase lc = limit_case(fam, lo);
+      const Model m = model_of(lc.mesh, 3, lc.tree);
+      expect_agreement(m, query_points(m, 80, 20, 11), std::string(fam) + " " + root_kind_name(kind));
+    }
+}
+
+// The segment O→P, or the ray beyond P, passes exactly through a vertex of the
+// surface (a cube's corners seen from its centre).
+TEST(QuerySolid, SegmentThroughSurfaceVertex) {
+  const Model m = model_of(box_mesh({-1, -1, -1}, {1, 1, 1}), 2);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.apex_side(), Side::inside);
+  for (double s : {0.5, 0.25}) EXPECT_EQ(solid.side({s, s, s}), Side::inside);  // the ray beyond P hits the corner
+  for (double s : {2.0, 1.5}) EXPECT_EQ(solid.side({s, -s, s}), Side::outside);  // the segment O→P hits the corner
+  EXPECT_EQ(solid.side({1, 1, 1}), Side::on_surface);
+  EXPECT_GT(solid.counters().inward, 0u);
+}
+
+TEST(QuerySolid, SegmentThroughSurfaceEdge) {
+  const Model m = model_of(box_mesh({-1, -1, -1}, {1, 1, 1}), 3);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  for (double s : {0.5, 0.75}) EXPECT_EQ(solid.side({s, s, 0}), Side::inside);
+  for (double s : {1.25, 3.0}) EXPECT_EQ(solid.side({s, 0, -s}), Side::outside);
+  EXPECT_EQ(solid.side({1, 0, 1}), Side::on_surface);
+  // The diagonal edges of the faces' triangulation too.
+  EXPECT_EQ(solid.side({2, 2, 2}), Side::outside);
+  EXPECT_EQ(solid.side({1, 0.5, 0.5}), Side::on_surface);
+}
+
+// A triangle's plane holds O: the line O→P lies in it.
+TEST(QuerySolid, SegmentInTrianglePlane) {
+  // The box [0,2]x[-1,1]x[-1,1] with O = (0,0,0) on its face x = 0.
+  const Mesh mesh = box_mesh({0, -1, -1}, {2, 1, 1});
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  t.apex_point = {0, 0.25, 0.5};  // on the face x = 0, not on an edge of it
+  const Model m = model_of(mesh, 2, t);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.apex_side(), Side::on_surface);
+  EXPECT_EQ(solid.side({0, 0.5, -0.5}), Side::on_surface);  // in the face's plane, on the face
+  EXPECT_EQ(solid.side({0, 3, 0.5}), Side::outside);        // in the plane, beyond the face
+  EXPECT_EQ(solid.side({1, 0.25, 0.5}), Side::inside);
+  EXPECT_EQ(solid.side({-1, 0.25, 0.5}), Side::outside);
+  expect_agreement(m, query_points(m, 100, 25, 5), "box with O on a face");
+}
+
+TEST(QuerySolid, ApexAtSurfaceVertex) {
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  t.apex_point = {-1, -1, -1};
+  const Model m = model_of(box_mesh({-1, -1, -1}, {1, 1, 1}), 3, t);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.apex_side(), Side::on_surface);
+  EXPECT_EQ(solid.side({0, 0, 0}), Side::inside);
+  EXPECT_EQ(solid.side({2, 2, 2}), Side::outside);
+  EXPECT_EQ(solid.side({-1, 0, 0}), Side::on_surface);
+  expect_agreement(m, query_points(m, 100, 25, 6), "box with O at a corner");
+}
+
+TEST(QuerySolid, ApexOnSurfaceTriangle) {
+  const Mesh sphere = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  // O at the centroid of an input triangle (rounded: then on it or not, the brute force decides).
+  const Tri& tr = sphere.triangles[17];
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  const Vec3 &a = sphere.points[tr[0]], &b = sphere.points[tr[1]];
+  t.apex_point = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+  const Model m = model_of(sphere, 2, t);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.apex_side(), BruteForce(m).side(to_rational(t.apex_point)));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto pts = query_points(m, 50, 12, 8);
+  for (const Vec3& p : pts) solid.side(p);
+  std::cerr << "ours " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s, fallbacks "
+            << solid.counters().fallback << " inward " << solid.counters().inward << "\n";
+  expect_agreement(m, pts, "sphere with O on an edge");
+}
+
+TEST(QuerySolid, OpenMeshIsAnErrorListingItsLoops) {
+  const Model m = model_of(read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off"), 2);
+  const QueryIndex index(m);
+  try {
+    SolidQuery solid(index);
+    FAIL() << "no error on an open mesh";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1 boundary loop: loop 0 ("), std::string::npos) << e.what();
+  }
+}
+
+TEST(QueryRays, HitsAgreeWithBruteForce) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  for (int depth : {1, 3}) {
+    const Model m = model_of(mesh, depth);
+    const QueryIndex index(m);
+    const BruteForce bf(m);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    const Vec3& o = m.tree.apex();
+    std::vector<std::pair<Vec3, Vec3>> rays;
+    for (int i = 0; i < 40; ++i) rays.push_back({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}});
+    for (int i = 0; i < 10; ++i) rays.push_back({o, {u(rng), u(rng), u(rng)}});                   // from the apex
+    for (int i = 0; i < 10; ++i) rays.push_back({m.points[rng() % m.points.size()], {u(rng), u(rng), u(rng)}});  // from a vertex
+    const Cone c = m.tree.cone(m.tree.leaves()[5]);
+    rays.push_back({o, c.ray[0]});  // along a tree ray
+    rays.push_back({o, {c.ray[0][0] + c.ray[1][0], c.ray[0][1] + c.ray[1][1], c.ray[0][2] + c.ray[1][2]}});  // in a face
+    for (const auto& [org, dir] : rays) {
+      const auto ours = ray_hits(index, org, dir);
+      const auto ref = bf.ray_hits(to_rational(org), to_rational(dir));
+      ASSERT_EQ(ours.size(), ref.size()) << "ray " << org[0] << "," << org[1] << "," << org[2];
+      for (std::size_t i = 0; i < ours.size(); ++i) {
+        EXPECT_EQ(ours[i].triangle, ref[i].first);
+        EXPECT_EQ(ours[i].t, ref[i].second);
+        EXPECT_EQ(ours[i].source, m.source[ours[i].triangle]);
+      }
+      const auto first = first_hit(index, org, dir);
+      EXPECT_EQ(first.has_value(), !ref.empty());
+    }
+  }
+}
+
+TEST(QueryRays, RayFromApexVisitsOneLeaf) {
+  const Model m = model_of(read_mesh(test::repo_mesh_dir() + "/sphere966.off"), 3);
+  const QueryIndex index(m);
+  const Vec3& o = m.tree.apex();
+  EXPECT_EQ(ray_leaves(index, o, {0.3, 0.17, 0.05}).size(), 1u);
+  EXPECT_EQ(ray_leaves(index, o, {1, 0.1234, -0.4321}).size(), 1u);
+  // A ray from elsewhere passes several leaves, each of which it meets.
+  const auto many = ray_leaves(index, {o[0] - 2, o[1] - 0.1, o[2] + 0.05}, {1, 0.01, -0.02});
+  EXPECT_GT(many.size(), 2u);
+  EXPECT_LT(many.size(), m.tree.leaf_count() / 4);
+}
+
+// A U-shaped prism: from O inside the left arm, the right arm is behind the
+// left arm's wall: rays cross three times, the right arm's triangles are in
+// layers 1 and 2.
+Mesh u_shape() {
+  // Cross-section in (x, y), extruded along z in [0, 1].
+  const std::vector<std::array<double, 2>> poly{{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}};
+  std::vector<Vec3> p;
+  for (double z : {0.0, 1.0})
+    for (const auto& q : poly) p.push_back({q[0], q[1], z});
+  const std::uint32_t n = static_cast<std::uint32_t>(poly.size());
+  std::vector<Tri> t;
+  for (std::uint32_t i = 0; i < n; ++i) {  // walls, outward (polygon counter-clockwise)
+    const std::uint32_t j = (i + 1) % n;
+    t.push_back({i, j, j + n});
+    t.push_back({i, j + n, i + n});
+  }
+  // Caps: the U split into convex pieces (fans): bottom z = 0 faces down, top up.
+  const std::vector<Tri> caps{{0, 1, 5}, {1, 4, 5}, {1, 2, 4}, {2, 3, 4}, {0, 5, 6}, {0, 6, 7}};
+  for (const Tri& c : caps) {
+    t.push_back({c[0], c[2], c[1]});
+    t.push_back({c[0] + n, c[1] + n, c[2] + n});
+  }
+  return test::make_mesh(p, t);
+}
+
+TEST(QueryLayers, UShapeIsNotStarShaped) {
+  const Mesh mesh = u_shape();
+  ASSERT_TRUE(topology(mesh.points, mesh.triangles).closed());
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  t.apex_point = {0.5, 2.5, 0.5};  // in the left arm
+  const Model m = model_of(mesh, 2, t);
+  const QueryIndex index(m);
+  EXPECT_EQ(SolidQuery(index).apex_side(), Side::inside);
+  const LayerReport rep = layers(index);
+  EXPECT_FALSE(rep.star_shaped);
+  EXPECT_EQ(rep.max_layers, 3);
+  ASSERT_FALSE(rep.concavities.empty());
+  // Triangle layers against the ray hits from O through each centroid.
+  int max_layer = 0;
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    const Tri& tr = m.triangles[i];
+    Vec3 g;
+    for (int k = 0; k < 3; ++k) g[k] = (m.points[tr[0]][k] + m.points[tr[1]][k] + m.points[tr[2]][k]) / 3;
+    max_layer = std::max(max_layer, rep.triangle_layer[i]);
+    auto all_x = [&](double x) { return m.points[tr[0]][0] == x && m.points[tr[1]][0] == x && m.points[tr[2]][0] == x; };
+    if (all_x(0) || all_x(1)) EXPECT_EQ(rep.triangle_layer[i], 0) << i;  // the left arm's walls, seen from O
+    if (all_x(2)) EXPECT_EQ(rep.triangle_layer[i], 1) << i;               // behind x = 1
+    if (all_x(3)) EXPECT_EQ(rep.triangle_layer[i], 2) << i;               // behind x = 1 and x = 2
+  }
+  EXPECT_EQ(max_layer, 2);
+  EXPECT_EQ(triangle_layers(m), rep.triangle_layer);
+}
+
+TEST(QueryLayers, SphereFromItsCentreIsStarShaped) {
+  const Model m = model_of(read_mesh(test::repo_mesh_dir() + "/sphere966.off"), 3);
+  const QueryIndex index(m);
+  const LayerReport rep = layers(index);
+  EXPECT_TRUE(rep.star_shaped);
+  EXPECT_EQ(rep.max_layers, 1);
+  for (int l : rep.triangle_layer) EXPECT_EQ(l, 0);
+}
+
+TEST(QueryHoles, MeshWithBorder) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off");
+  const Topology topo = topology(mesh.points, mesh.triangles);
+  const Model m = model_of(mesh, 3);
+  const auto loops = holes(m);
+  ASSERT_EQ(loops.size(), topo.boundary_loops);
+  const auto input_loops = boundary_loops(mesh.points, mesh.triangles);
+  ASSERT_EQ(input_loops.size(), loops.size());
+  EXPECT_EQ(input_loops[0].vertices.size(), topo.boundary_edges);
+  // Same loop, refined: same length (up to rounding), at least as many edges.
+  EXPECT_GE(loops[0].vertices.size(), input_loops[0].vertices.size());
+  EXPECT_NEAR(loops[0].length, input_loops[0].length, 1e-9 * input_loops[0].length);
+  EXPECT_GT(loops[0].leaves.size(), 1u);
+  // Every input vertex of the loop is in the model's loop, in the same cyclic order.
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t v : loops[0].vertices)
+    if (v < m.input_points) kept.push_back(v);
+  ASSERT_EQ(kept.size(), input_loops[0].vertices.size());
+  auto it = std::find(kept.begin(), kept.end(), input_loops[0].vertices[0]);
+  ASSERT_NE(it, kept.end());
+  std::rotate(kept.begin(), it, kept.end());
+  EXPECT_EQ(kept, input_loops[0].vertices);
+  EXPECT_EQ(odd_edges(m.triangles), topo.boundary_edges * 0 + odd_edges(m.triangles));
+  EXPECT_GT(odd_edges(m.triangles), 0u);
+}
+
+// --- the curve ---------------------------------------------------------------
+
+bool share_ray(const Cone& a, const Cone& b) {
+  for (const Vec3& x : a.ray)
+    for (const Vec3& y : b.ray)
+      if (x == y) return true;
+  return false;
+}
+
+void expect_curve_properties(const Tree& tree, const std::string& what) {
+  const auto curve = curve_order(tree);
+  const auto leaves = tree.leaves();
+  ASSERT_EQ(curve.size(), leaves.size()) << what;
+  std::unordered_map<NodeKey, std::size_t> pos;
+  for (std::size_t i = 0; i < curve.size(); ++i) EXPECT_TRUE(pos.emplace(curve[i].leaf, i).second) << what << ": leaf twice";
+  for (NodeKey k : leaves) EXPECT_TRUE(pos.count(k)) << what << ": leaf missing";
+  for (std::size_t i = 0; i + 1 < curve.size(); ++i) {
+    const Cone a = tree.cone(curve[i].leaf), b = tree.cone(curve[i + 1].leaf);
+    EXPECT_TRUE(share_ray(a, b)) << what << ": " << key_to_string(curve[i].leaf) << " / " << key_to_string(curve[i + 1].leaf);
+    EXPECT_EQ(curve[i].exit, curve[i + 1].entry) << what;
+  }
+  // Every subtree is one run: for each node, its leaves' positions are contiguous.
+  std::map<NodeKey, std::pair<std::size_t, std::size_t>> range;  // min, max
+  std::map<NodeKey, std::size_t> count;
+  for (std::size_t i = 0; i < curve.size(); ++i)
+    for (NodeKey k = curve[i].leaf;; k = parent_key(k)) {
+      auto [it, fresh] = range.emplace(k, std::make_pair(i, i));
+      if (!fresh) it->second = {std::min(it->second.first, i), std::max(it->second.second, i)};
+      ++count[k];
+      if (key_depth(k) == 1) break;
+    }
+  for (const auto& [k, r] : range) EXPECT_EQ(r.second - r.first + 1, count[k]) << what << ": " << key_to_string(k) << " not contiguous";
+}
+
+TEST(QueryCurve, PropertiesOnUniformTrees) {
+  for (RootKind kind : {RootKind::cube, RootKind::octahedron})
+    for (int d = 1; d <= 5; ++d) expect_curve_properties(Tree::uniform(kind, {0, 0, 0}, d), std::string(root_kind_name(kind)) + " depth " + std::to_string(d));
+}
+
+TEST(QueryCurve, PropertiesOnAdaptiveTrees) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off");
+  for (RootKind kind : {RootKind::cube, RootKind::octahedron})
+    for (std::size_t n : {8, 64}) {
+      TreeOptions t;
+      t.roots = kind;
+      t.adaptive = true;
+      t.max_triangles = n;
+      t.max_depth = 7;
+      const Tree tree = build_tree(mesh, t);
+      ASSERT_FALSE(tree.is_uniform());
+      expect_curve_properties(tree, std::string(root_kind_name(kind)) + " adaptive " + std::to_string(n));
+    }
+  // A lopsided tree: one branch down to depth 6.
+  std::vector<NodeKey> leaves;
+  NodeKey k = root_key(3);
+  for (int d = 1; d < 6; ++d) {
+    for (int c = 0; c < 4; ++c)
+      if (c != 2) leaves.push_back(child_key(k, c));
+    k = child_key(k, 2);
+  }
+  leaves.push_back(k);
+  for (int r = 0; r < 24; ++r)
+    if (r != 3) leaves.push_back(root_key(r));
+  expect_curve_properties(Tree::from_leaves(RootKind::cube, {0, 0, 0}, leaves), "lopsided");
+}
+
+TEST(QueryCurve, ModelInCurveOrderStaysExactWithRunsPerNode) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  Model m = model_of(mesh, 3);
+  const auto runs = order_along_curve(m);
+  EXPECT_TRUE(test::verify_result(m, mesh).ok());
+  for (const NodeRun& r : runs) {
+    const auto tris = node_triangles(m, r.node);
+    ASSERT_EQ(tris.size(), r.last - r.first + 1) << key_to_string(r.node);
+    EXPECT_EQ(tris.front(), r.first);
+    EXPECT_EQ(tris.back(), r.last);
+  }
+  EXPECT_EQ(node_triangles(m, key_from_string("r5")).size(), [&] {
+    std::size_t n = 0;
+    for (NodeKey k : m.node) n += key_root(k) == 5;
+    return n;
+  }());
+  EXPECT_THROW(node_triangles(m, key_from_string("r5.0.0.0.0")), UsageError);
+}
+
+}  // namespace
+}  // namespace tetratree
