@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "tetratree/remesh/cross_check.h"
@@ -20,6 +21,11 @@
 #include "tetratree/study/study.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/verify/verify.h"
+#include "tetratree/query/curve.h"
+#include "tetratree/query/holes.h"
+#include "tetratree/query/layers.h"
+#include "tetratree/query/rays.h"
+#include "tetratree/query/solid.h"
 
 namespace tetratree::cli {
 
@@ -87,12 +93,11 @@ int run_info(const InfoArgs& a) {
   return 0;
 }
 
-int run_locate(const LocateArgs& a) {
-  const Mesh mesh = read_mesh(a.input);
-  const TreeOptions to = tree_options(a.tree);
-  const Tree tree = build_tree(mesh, to);
-  std::vector<Vec3> pts;
-  for (const auto& p : a.point_list) pts.push_back(parse_point(p));
+// Calls f(line, name, number) for every data line of `file` (standard input
+// when empty): '#' starts a comment, blank lines are skipped. A UsageError
+// from f becomes InputError "FILE: line N: problem".
+template <class F>
+void for_each_data_line(const std::string& file, F f) {
   auto read_stream = [&](std::istream& in, const std::string& name) {
     std::string line;
     std::size_t no = 0;
@@ -102,20 +107,33 @@ int run_locate(const LocateArgs& a) {
       if (hash != std::string::npos) line.resize(hash);
       if (line.find_first_not_of(" \t\r,") == std::string::npos) continue;
       try {
-        pts.push_back(parse_point(line));
+        f(line);
       } catch (const UsageError& e) {
         throw InputError(name, "line " + std::to_string(no) + ": " + e.what());
       }
     }
   };
-  if (!a.points.empty()) {
-    if (std::filesystem::is_directory(a.points)) throw InputError(a.points, "is a directory");
-    std::ifstream in(a.points);
-    if (!in) throw InputError(a.points, "cannot open file");
-    read_stream(in, a.points);
-  } else if (a.point_list.empty()) {
-    read_stream(std::cin, "<stdin>");
-  }
+  if (file.empty()) return read_stream(std::cin, "<stdin>");
+  if (std::filesystem::is_directory(file)) throw InputError(file, "is a directory");
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "cannot open file");
+  read_stream(in, file);
+}
+
+// Points as `locate` takes them: --point x,y,z (repeated), --points FILE, or
+// standard input when neither is given.
+std::vector<Vec3> read_points(const std::vector<std::string>& list, const std::string& file) {
+  std::vector<Vec3> pts;
+  for (const auto& p : list) pts.push_back(parse_point(p));
+  if (!file.empty() || list.empty()) for_each_data_line(file, [&](const std::string& line) { pts.push_back(parse_point(line)); });
+  return pts;
+}
+
+int run_locate(const LocateArgs& a) {
+  const Mesh mesh = read_mesh(a.input);
+  const TreeOptions to = tree_options(a.tree);
+  const Tree tree = build_tree(mesh, to);
+  const std::vector<Vec3> pts = read_points(a.point_list, a.points);
   std::cout << "tree: " << tree.describe() << "\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto paths = locate(tree, pts[i]);
@@ -142,9 +160,21 @@ int run_remesh(const RemeshArgs& a) {
   o.epsilon = a.epsilon;
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
-  o.exact_coordinates = !a.exact_out.empty();
+  o.exact_coordinates = !a.exact_out.empty() || a.layers;
   o.progress = progress_reporter("remesh");
-  const Model r = remesh(mesh, o);
+  if (a.order != "tree" && a.order != "curve") throw UsageError("--order must be tree or curve");
+  if (a.order != "curve" && !a.node_index.empty()) throw UsageError("--node-index needs --order curve");
+  if (a.layers && lower_ext(a.output) != ".ply") throw UsageError("--layers needs a .ply output (-o OUT.ply)");
+  check_output_path(a.node_index, {}, "node index");
+  Model r = remesh(mesh, o);
+  if (a.order == "curve") {
+    // Triangles along the space-filling curve; the index lists every node's run.
+    const auto runs = order_along_curve(r);
+    std::string idx = "# tetratree node index: node first last (triangles in curve order, inclusive)\n";
+    for (const NodeRun& n : runs) idx += key_to_string(n.node) + ' ' + std::to_string(n.first) + ' ' + std::to_string(n.last) + '\n';
+    const std::string path = !a.node_index.empty() ? a.node_index : !a.output.empty() ? a.output + ".nodes" : "";
+    if (!path.empty()) write_text_file(path, idx);
+  }
 
   if (!a.output.empty()) {
     if (lower_ext(a.output) == ".ply") {
@@ -152,6 +182,7 @@ int run_remesh(const RemeshArgs& a) {
       fp.node.assign(r.node.begin(), r.node.end());
       fp.source = r.source;
       fp.kase = r.kase;
+      if (a.layers) fp.layer = triangle_layers(r, a.threads);
       std::vector<std::string> comments = tree_comments(r.tree);
       comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
       write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
@@ -290,6 +321,196 @@ int run_study(const StudyArgs& a) {
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";
   return bad ? 1 : 0;
+}
+
+}  // namespace tetratree::cli
+
+namespace tetratree::cli {
+
+namespace {
+
+// A model to query: an exact model file (.ttx) as it is, or a mesh remeshed
+// with the tree options (exact coordinates kept).
+Model query_model(const QueryArgs& a) {
+  if (lower_ext(a.input) == ".ttx") {
+    const ExactModel e = read_exact_model(a.input);
+    Model m;
+    m.tree = e.tree();
+    m.input_points = e.input_points;
+    m.exact_points = e.points;
+    for (const RVec3& p : e.points) m.points.push_back(to_double(p));
+    m.triangles = e.triangles;
+    m.node = e.node;
+    m.source = e.source;
+    m.kase = e.kase;
+    return m;
+  }
+  const Mesh mesh = read_mesh(a.input);
+  RemeshOptions o;
+  o.tree = tree_options(a.tree);
+  o.threads = a.threads;
+  o.progress = progress_reporter("remesh");
+  return remesh(mesh, o);
+}
+
+std::array<double, 6> parse_ray(const std::string& text) {
+  std::string t = text;
+  for (char& c : t)
+    if (c == ',') c = ' ';
+  std::istringstream s(t);
+  std::array<double, 6> r;
+  for (double& x : r)
+    if (!(s >> x) || !std::isfinite(x)) throw UsageError("bad ray '" + text + "' (expected OX OY OZ DX DY DZ)");
+  std::string rest;
+  if (s >> rest) throw UsageError("bad ray '" + text + "' (expected OX OY OZ DX DY DZ)");
+  if (r[3] == 0 && r[4] == 0 && r[5] == 0) throw UsageError("ray '" + text + "' has a zero direction");
+  return r;
+}
+
+std::string num(double x) {
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
+
+nlohmann::json box_json(const std::array<Vec3, 2>& b) {
+  return {{"min", {b[0][0], b[0][1], b[0][2]}}, {"max", {b[1][0], b[1][1], b[1][2]}}};
+}
+
+void emit(const QueryArgs& a, const std::string& text, const std::string& csv, const nlohmann::json& j) {
+  const std::string out = a.format == "json" ? j.dump(2) + "\n" : a.format == "csv" ? csv : text;
+  std::cout << out;
+}
+
+}  // namespace
+
+int run_query(const QueryArgs& a) {
+  const int modes = a.inside + a.ray + a.layers + a.holes + !a.node.empty();
+  if (modes != 1) throw UsageError("query needs exactly one of --inside, --ray, --layers, --holes, --node");
+  if (a.format != "text" && a.format != "json" && a.format != "csv") throw UsageError("--format must be text, json or csv");
+  if (a.threads < 1) throw UsageError("--threads must be >= 1");
+  if (!a.output.empty() && !a.layers) throw UsageError("-o is for --layers (a PLY with the face property layer)");
+  check_output_path(a.output, {".ply"}, "layers mesh");
+  const NodeKey node = a.node.empty() ? 0 : key_from_string(a.node);
+  // Read every query first: a malformed line fails before any work.
+  std::vector<Vec3> pts;
+  std::vector<std::array<double, 6>> rays;
+  if (a.inside) pts = read_points(a.point_list, a.points);
+  if (a.ray) for_each_data_line(a.rays, [&](const std::string& line) { rays.push_back(parse_ray(line)); });
+  Model m = query_model(a);
+  std::ostringstream text, csv;
+  nlohmann::json j;
+  j["model"] = a.input;
+  j["tree"] = m.tree.describe();
+  if (a.holes) {
+    const auto loops = holes(m);
+    text << loops.size() << (loops.size() == 1 ? " hole" : " holes") << " (boundary loops)\n";
+    csv << "loop,edges,length,leaves\n";
+    j["holes"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      const auto& l = loops[i];
+      std::string leaves;
+      nlohmann::json jl = nlohmann::json::array();
+      for (NodeKey k : l.leaves) {
+        leaves += (leaves.empty() ? "" : " ") + key_to_string(k);
+        jl.push_back(key_to_string(k));
+      }
+      text << "loop " << i << ": " << l.vertices.size() << " edges, length " << num(l.length) << ", " << l.leaves.size()
+           << " leaves: " << leaves << "\n";
+      csv << i << ',' << l.vertices.size() << ',' << num(l.length) << ',' << leaves << "\n";
+      j["holes"].push_back({{"edges", l.vertices.size()}, {"length", l.length}, {"vertices", l.vertices}, {"leaves", jl}});
+    }
+    emit(a, text.str(), csv.str(), j);
+    return 0;
+  }
+  if (!a.node.empty()) {
+    const auto tris = node_triangles(m, node);
+    text << "node " << key_to_string(node) << " (key " << node << "): " << tris.size() << " triangles\n";
+    csv << "triangle,source,leaf,a,b,c\n";
+    j["node"] = key_to_string(node);
+    j["triangles"] = nlohmann::json::array();
+    for (std::uint32_t t : tris) {
+      const Tri& tr = m.triangles[t];
+      text << "  triangle " << t << " source " << m.source[t] << " leaf " << key_to_string(m.node[t]) << " vertices " << tr[0]
+           << ' ' << tr[1] << ' ' << tr[2] << "\n";
+      csv << t << ',' << m.source[t] << ',' << key_to_string(m.node[t]) << ',' << tr[0] << ',' << tr[1] << ',' << tr[2] << "\n";
+      j["triangles"].push_back({{"triangle", t}, {"source", m.source[t]}, {"leaf", key_to_string(m.node[t])}, {"vertices", tr}});
+    }
+    emit(a, text.str(), csv.str(), j);
+    return 0;
+  }
+  const QueryIndex index(m);
+  if (a.inside) {
+    const SolidQuery solid(index);
+    const auto sides = solid.sides(pts, a.threads);
+    text << "apex: " << side_name(solid.apex_side()) << "\n";
+    csv << "point,x,y,z,side\n";
+    j["apex_side"] = side_name(solid.apex_side());
+    j["points"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      text << "point " << i << " (" << fmt(pts[i]) << "): " << side_name(sides[i]) << "\n";
+      csv << i << ',' << num(pts[i][0]) << ',' << num(pts[i][1]) << ',' << num(pts[i][2]) << ',' << side_name(sides[i]) << "\n";
+      j["points"].push_back({{"point", {pts[i][0], pts[i][1], pts[i][2]}}, {"side", side_name(sides[i])}});
+    }
+  } else if (a.ray) {
+    csv << "ray,hit,triangle,source,t,t_double,kind\n";
+    j["rays"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const auto& r = rays[i];
+      const auto hits = ray_hits(index, {r[0], r[1], r[2]}, {r[3], r[4], r[5]});
+      text << "ray " << i << " (" << fmt({r[0], r[1], r[2]}) << ") + t (" << fmt({r[3], r[4], r[5]}) << "): " << hits.size()
+           << (hits.size() == 1 ? " hit" : " hits") << "\n";
+      nlohmann::json jh = nlohmann::json::array();
+      for (std::size_t h = 0; h < hits.size(); ++h) {
+        const RayHit& x = hits[h];
+        text << (h == 0 ? "  first " : "        ") << "t = " << rational_to_string(x.t) << " (" << num(x.t_double)
+             << ") triangle " << x.triangle << " source " << x.source << " " << hit_kind_name(x.kind) << "\n";
+        csv << i << ',' << h << ',' << x.triangle << ',' << x.source << ',' << rational_to_string(x.t) << ','
+            << num(x.t_double) << ',' << hit_kind_name(x.kind) << "\n";
+        jh.push_back({{"triangle", x.triangle}, {"source", x.source}, {"t", rational_to_string(x.t)}, {"t_double", x.t_double},
+                      {"kind", hit_kind_name(x.kind)}});
+      }
+      j["rays"].push_back({{"origin", {r[0], r[1], r[2]}}, {"direction", {r[3], r[4], r[5]}}, {"hits", jh}});
+    }
+  } else {
+    const LayerReport rep = layers(index, a.threads);
+    std::map<int, std::size_t> leaf_hist, tri_hist;
+    for (const auto& [k, l] : rep.leaf_layers) ++leaf_hist[l];
+    for (int l : rep.triangle_layer) ++tri_hist[l];
+    text << "star-shaped from the apex: " << (rep.star_shaped ? "yes" : "no") << "\nlargest layer count of a leaf: "
+         << rep.max_layers << "\nleaves by layers:";
+    for (const auto& [l, n] : leaf_hist) text << " " << l << ":" << n;
+    text << "\ntriangles by layer:";
+    for (const auto& [l, n] : tri_hist) text << " " << l << ":" << n;
+    text << "\n" << rep.concavities.size() << (rep.concavities.size() == 1 ? " concavity" : " concavities")
+         << " (leaves with more than one layer)\n";
+    csv << "leaf,layers,overlapping_triangles,min_x,min_y,min_z,max_x,max_y,max_z\n";
+    j["star_shaped"] = rep.star_shaped;
+    j["max_layers"] = rep.max_layers;
+    j["leaf_layers"] = nlohmann::json::object();
+    for (const auto& [k, l] : rep.leaf_layers) j["leaf_layers"][key_to_string(k)] = l;
+    j["triangle_layers"] = rep.triangle_layer;
+    j["concavities"] = nlohmann::json::array();
+    for (const Concavity& c : rep.concavities) {
+      text << "  leaf " << key_to_string(c.leaf) << ": " << c.layers << " layers, " << c.triangles
+           << " overlapping triangles in (" << fmt(c.box[0]) << ") - (" << fmt(c.box[1]) << ")\n";
+      csv << key_to_string(c.leaf) << ',' << c.layers << ',' << c.triangles;
+      for (const Vec3& p : c.box)
+        for (double x : p) csv << ',' << num(x);
+      csv << "\n";
+      j["concavities"].push_back({{"leaf", key_to_string(c.leaf)}, {"layers", c.layers}, {"triangles", c.triangles}, {"box", box_json(c.box)}});
+    }
+    if (!a.output.empty()) {
+      FaceProperties fp;
+      fp.node.assign(m.node.begin(), m.node.end());
+      fp.source = m.source;
+      fp.kase = m.kase;
+      fp.layer = rep.triangle_layer;
+      write_ply(a.output, m.points, m.triangles, fp, tree_comments(m.tree));
+    }
+  }
+  emit(a, text.str(), csv.str(), j);
+  return 0;
 }
 
 }  // namespace tetratree::cli

@@ -26,10 +26,17 @@ struct LocateArgs {
   TreeArgs tree;
 };
 struct RemeshArgs {
-  std::string input, output, stats, exact_out, arith = "filtered";
+  std::string input, output, stats, exact_out, arith = "filtered", order = "tree", node_index;
   double epsilon = 0;
   int threads = 1;
-  bool ascii = false, cross_check = false;
+  bool ascii = false, cross_check = false, layers = false;
+  TreeArgs tree;
+};
+struct QueryArgs {
+  std::string input, points, rays, node, format = "text", output;
+  std::vector<std::string> point_list;
+  bool inside = false, ray = false, layers = false, holes = false;
+  int threads = 1;
   TreeArgs tree;
 };
 struct VerifyArgs {
@@ -57,6 +64,7 @@ std::function<void(double)> progress_reporter(const std::string& what);
 int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);
 int run_remesh(const RemeshArgs& a);
+int run_query(const QueryArgs& a);
 int run_verify(const VerifyArgs& a);
 int run_table(const TableArgs& a);
 int run_study(const StudyArgs& a);

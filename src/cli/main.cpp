@@ -105,7 +105,28 @@ int main(int argc, char** argv) {
   c_rm->add_flag("--ascii", rm.ascii, "write the PLY in ASCII");
   c_rm->add_flag("--cross-check", rm.cross_check,
                  "also run the fast path and report every disagreement with the exact model (exit 0 even if some)");
+  c_rm->add_flag("--layers", rm.layers, "add the face property 'layer' (depth layer seen from the apex) to the PLY");
+  c_rm->add_option("--order", rm.order, "triangle order: tree (per source) or curve (leaves along the space-filling curve)")
+      ->capture_default_str();
+  c_rm->add_option("--node-index", rm.node_index,
+                   "with --order curve: write 'node first last' per node here (default OUTPUT.nodes)");
   add_tree_options(c_rm, rm.tree);
+
+  QueryArgs qa;
+  auto* c_q = app.add_subcommand("query", "exact queries on a model: point in solid, rays, depth layers, holes, nodes");
+  c_q->add_option("input", qa.input, "exact model (.ttx) or mesh (remeshed first with the tree options)")->required();
+  c_q->add_flag("--inside", qa.inside, "inside / outside / on_surface of points (--point, --points or standard input)");
+  c_q->add_option("--points", qa.points, "file of points, one 'x y z' per line (default: standard input)");
+  c_q->add_option("--point,-p", qa.point_list, "a point x,y,z (repeatable)");
+  c_q->add_flag("--ray", qa.ray, "every hit of rays 'OX OY OZ DX DY DZ' (--rays FILE or standard input)");
+  c_q->add_option("--rays", qa.rays, "file of rays, one per line");
+  c_q->add_flag("--layers", qa.layers, "depth layers per leaf and triangle, star-shapedness, concavities seen from the apex");
+  c_q->add_flag("--holes", qa.holes, "boundary loops: length and the leaves they pass through");
+  c_q->add_option("--node", qa.node, "triangles of a node, by key (e.g. r5.0.3)");
+  c_q->add_option("--format", qa.format, "text, json or csv")->capture_default_str();
+  c_q->add_option("-o,--output", qa.output, "with --layers: write a PLY with the face property 'layer'");
+  c_q->add_option("--threads,-j", qa.threads, "worker threads")->capture_default_str();
+  add_tree_options(c_q, qa.tree);
 
   VerifyArgs vf;
   auto* c_vf = app.add_subcommand("verify", "prove the exact-model properties of a model with exact arithmetic");
@@ -151,6 +172,7 @@ int main(int argc, char** argv) {
     if (c_info->parsed()) return run_info(info);
     if (c_loc->parsed()) return run_locate(loc);
     if (c_rm->parsed()) return run_remesh(rm);
+    if (c_q->parsed()) return run_query(qa);
     if (c_vf->parsed()) return run_verify(vf);
     if (c_tb->parsed()) return run_table(tb);
     if (c_st->parsed()) return run_study(st);

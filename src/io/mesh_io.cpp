@@ -859,11 +859,12 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
     throw fail("the first face property must be 'list uchar uint vertex_indices'");
   for (std::size_t i = 1; i < fp.size(); ++i) {
     const PlyProperty& p = fp[i];
-    if (p.name != "node" && p.name != "source" && p.name != "case")
+    if (p.name != "node" && p.name != "source" && p.name != "case" && p.name != "layer")
       throw fail("unexpected face property '" + p.name + "'");
-    const PlyType expected = p.name == "case" ? PlyType::int32 : PlyType::uint32;
+    const bool signed_int = p.name == "case" || p.name == "layer";
+    const PlyType expected = signed_int ? PlyType::int32 : PlyType::uint32;
     if (p.is_list || p.type != expected)
-      throw fail("face property '" + p.name + "' must be " + (p.name == "case" ? "int" : "uint"));
+      throw fail("face property '" + p.name + "' must be " + (signed_int ? "int" : "uint"));
   }
 }
 
@@ -960,7 +961,7 @@ PlyModel read_ply_model(const std::string& path) {
   const std::string data = load_file(path);
   PlyHeader header = parse_ply_header(data, path);
   check_tetratree_ply(header, path);
-  PlyContent content = read_ply_body(header, data, path, {"node", "source", "case"});
+  PlyContent content = read_ply_body(header, data, path, {"node", "source", "case", "layer"});
   const Soup& soup = content.soup;
   for (std::size_t f = 0; f < soup.faces(); ++f)
     if (soup.face_start[f + 1] - soup.face_start[f] != 3)
@@ -975,6 +976,7 @@ PlyModel read_ply_model(const std::string& path) {
   for (double v : content.face_scalars[0]) model.faces.node.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[1]) model.faces.source.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.face_scalars[2]) model.faces.kase.push_back(static_cast<std::int32_t>(v));
+  for (double v : content.face_scalars[3]) model.faces.layer.push_back(static_cast<std::int32_t>(v));
   model.comments = std::move(header.comments);
   return model;
 }
@@ -988,6 +990,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   TETRATREE_CHECK(faces.source.empty() || faces.source.size() == nt,
                   "write_ply: source needs one value per triangle");
   TETRATREE_CHECK(faces.kase.empty() || faces.kase.size() == nt, "write_ply: case needs one value per triangle");
+  TETRATREE_CHECK(faces.layer.empty() || faces.layer.size() == nt, "write_ply: layer needs one value per triangle");
   for (const std::string& c : comments)
     TETRATREE_CHECK(c.find_first_of("\r\n") == std::string::npos, "write_ply: comment with a line break");
 
@@ -1001,6 +1004,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
   if (!faces.node.empty()) out += "property uint node\n";
   if (!faces.source.empty()) out += "property uint source\n";
   if (!faces.kase.empty()) out += "property int case\n";
+  if (!faces.layer.empty()) out += "property int layer\n";
   out += "end_header\n";
 
   if (binary) {
@@ -1013,6 +1017,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
       if (!faces.node.empty()) put_le(out, faces.node[t], 4);
       if (!faces.source.empty()) put_le(out, faces.source[t], 4);
       if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
+      if (!faces.layer.empty()) put_le(out, static_cast<std::uint32_t>(faces.layer[t]), 4);
     }
   } else {
     for (const Vec3& p : points) {
@@ -1028,6 +1033,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points, const s
       if (!faces.node.empty()) out += ' ', append_int(out, faces.node[t]);
       if (!faces.source.empty()) out += ' ', append_int(out, faces.source[t]);
       if (!faces.kase.empty()) out += ' ', append_int(out, faces.kase[t]);
+      if (!faces.layer.empty()) out += ' ', append_int(out, faces.layer[t]);
       out += '\n';
     }
   }

@@ -10,8 +10,10 @@ namespace tetratree {
 using namespace query_detail;
 
 QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()) {
-  if (model.exact_points.size() != model.vertex_count())
-    throw UsageError("queries need the model's exact coordinates (build_exact_points)");
+  bool exact = !model.exact_points.empty() && model.node.size() == model.triangles.size();
+  for (const Tri& t : model.triangles)
+    for (std::uint32_t v : t) exact = exact && v < model.exact_points.size();
+  if (!exact) throw UsageError("queries need the model's exact coordinates (build_exact_points) and leaves");
   IndexData& D = *data_;
   D.model = &model;
   D.apex = model.tree.apex();

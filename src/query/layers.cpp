@@ -134,7 +134,6 @@ std::vector<int> triangle_layers(const QueryIndex& index, int threads) {
 }
 
 std::vector<int> triangle_layers(const Model& model, int threads) {
-  if (model.exact_points.size() != model.vertex_count()) throw UsageError("layers need the model's exact coordinates");
   return triangle_layers(QueryIndex(model), threads);
 }
 

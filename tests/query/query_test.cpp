@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <filesystem>
 #include <map>
@@ -425,6 +426,82 @@ TEST(QueryCurve, ModelInCurveOrderStaysExactWithRunsPerNode) {
     return n;
   }());
   EXPECT_THROW(node_triangles(m, key_from_string("r5.0.0.0.0")), UsageError);
+}
+
+}  // namespace
+}  // namespace tetratree
+
+namespace tetratree {
+namespace {
+
+TEST(QueryCli, InsideRaysHolesNodeLayers) {
+  const std::string sphere = test::repo_mesh_dir() + "/sphere966.off";
+  auto r = test::run_cli({"query", sphere, "--inside", "-p", "0,0,0", "-p", "20,0,0", "-p", "10,0,0", "--depth", "2", "--format", "csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("0,0,0,0,inside"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1,20,0,0,outside"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2,10,0,0,on_surface"), std::string::npos) << r.out;
+  const std::string rays = test::write_scratch("q_rays.txt", "# origin direction\n0 0 0 1 0 0\n-20,0,0, 1,0,0\n");
+  r = test::run_cli({"query", sphere, "--ray", "--rays", rays, "--format", "csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("0,0,"), std::string::npos);
+  EXPECT_NE(r.out.find(",10,10,boundary"), std::string::npos) << r.out;  // through the vertex (10, 0, 0)
+  r = test::run_cli({"query", test::repo_mesh_dir() + "/mesh_with_border.off", "--holes", "--format", "json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"holes\""), std::string::npos);
+  r = test::run_cli({"query", sphere, "--node", "r5.0", "--depth", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("node r5.0 (key 148)"), std::string::npos) << r.out;
+  const std::string ply = test::scratch_dir("q_layers") + "/layers.ply";
+  r = test::run_cli({"query", sphere, "--layers", "-o", ply});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("star-shaped from the apex: yes"), std::string::npos) << r.out;
+  const PlyModel pm = read_ply_model(ply);
+  EXPECT_EQ(pm.faces.layer.size(), pm.triangles.size());
+}
+
+TEST(QueryCli, Errors) {
+  const std::string sphere = test::repo_mesh_dir() + "/sphere966.off";
+  const std::string bad = test::write_scratch("q_bad.txt", "1 2 3\n\n0.5 x 1\n");
+  auto r = test::run_cli({"query", sphere, "--inside", "--points", bad});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("q_bad.txt: line 3: bad point"), std::string::npos) << r.err;
+  const std::string badray = test::write_scratch("q_badray.txt", "0 0 0 1 0 0\n0 0 0 0 0\n");
+  r = test::run_cli({"query", sphere, "--ray", "--rays", badray});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("q_badray.txt: line 2: bad ray"), std::string::npos) << r.err;
+  r = test::run_cli({"query", test::repo_mesh_dir() + "/mesh_with_border.off", "--inside", "-p", "0,0,0"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not closed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("boundary loop"), std::string::npos) << r.err;
+  r = test::run_cli({"query", sphere, "--inside", "--holes"});
+  EXPECT_EQ(r.status, 2);
+}
+
+TEST(QueryCli, RemeshCurveOrderWithNodeIndexAndLayers) {
+  const std::string sphere = test::repo_mesh_dir() + "/sphere966.off";
+  const std::string dir = test::scratch_dir("q_curve");
+  auto r = test::run_cli({"remesh", sphere, "-o", dir + "/s.ply", "--exact-out", dir + "/s.ttx", "--order", "curve", "--layers", "--depth", "3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_cli({"verify", dir + "/s.ttx", "--input", sphere});
+  EXPECT_EQ(r.status, 0) << r.out;
+  const PlyModel pm = read_ply_model(dir + "/s.ply");
+  ASSERT_EQ(pm.faces.layer.size(), pm.triangles.size());
+  std::ifstream idx(dir + "/s.ply.nodes");
+  ASSERT_TRUE(idx.good());
+  std::string line;
+  std::getline(idx, line);
+  std::size_t checked = 0;
+  std::string key;
+  std::uint32_t first = 0, last = 0;
+  while (idx >> key >> first >> last) {
+    const NodeKey k = key_from_string(key);
+    for (std::uint32_t t = first; t <= last; ++t) EXPECT_TRUE(in_subtree(pm.faces.node[t], k)) << key;
+    if (first > 0) EXPECT_FALSE(in_subtree(pm.faces.node[first - 1], k)) << key;
+    if (last + 1 < pm.triangles.size()) EXPECT_FALSE(in_subtree(pm.faces.node[last + 1], k)) << key;
+    ++checked;
+  }
+  EXPECT_GT(checked, 24u);
 }
 
 }  // namespace

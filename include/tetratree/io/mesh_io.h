@@ -36,6 +36,7 @@ struct FaceProperties {
   std::vector<std::uint32_t> node;    // leaf key (tree.h), written as uint
   std::vector<std::uint32_t> source;  // input triangle index, written as uint
   std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
+  std::vector<std::int32_t> layer;    // depth layer seen from the apex (query/layers.h), int "layer"
 };
 
 // A PLY as tetratree writes it, read back: geometry, face properties, and the
@@ -48,7 +49,7 @@ struct PlyModel {
 };
 
 // Writes a PLY: vertex x y z as double, face vertex_indices (uchar count, uint
-// indices) followed by the non-empty properties among node, source, case.
+// indices) followed by the non-empty properties among node, source, case, layer.
 // `comments` become header comment lines (they must not contain newlines).
 // Throws OutputError on failure; the target is untouched then.
 void write_ply(const std::string& path, const std::vector<Vec3>& points,
@@ -56,7 +57,7 @@ void write_ply(const std::string& path, const std::vector<Vec3>& points,
                const std::vector<std::string>& comments, bool binary = true);
 
 // Reads a PLY written by write_ply (binary or ASCII; vertex x y z as float or
-// double; optional uint/int face properties node, source, case).
+// double; optional uint/int face properties node, source, case, layer).
 // Throws InputError on anything else.
 PlyModel read_ply_model(const std::string& path);
 

@@ -22,8 +22,9 @@ struct IndexData;
 
 class QueryIndex {
  public:
-  // Precondition: model.exact_points filled (build_exact_points) and the model
-  // outlives the index. Throws UsageError on a model without exact points.
+  // Precondition: the model outlives the index. Throws UsageError unless
+  // model.exact_points hold every vertex the triangles use (build_exact_points)
+  // and model.node has one leaf per triangle.
   explicit QueryIndex(const Model& model);
   ~QueryIndex();
   QueryIndex(QueryIndex&&) noexcept;
