@@ -100,6 +100,19 @@ if(TETRATREE_BUILD_BENCHMARKS)
   endif()
   # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):
   # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide.
+  # The query benchmark (point in solid and rays against CGAL and Embree):
+  # tetratree_query_bench; Embree (Debian libembree-dev) only if found, and
+  # only here, never in the library.
+  if(EXISTS ${TT_DIR}/benchmarks/queries.cpp)
+    add_executable(tetratree_query_bench ${TT_DIR}/benchmarks/queries.cpp)
+    target_compile_options(tetratree_query_bench PRIVATE ${TETRATREE_WARNINGS})
+    target_link_libraries(tetratree_query_bench PRIVATE tetratree_core)
+    find_package(embree 3 QUIET)
+    if(embree_FOUND)
+      target_link_libraries(tetratree_query_bench PRIVATE embree)
+      target_compile_definitions(tetratree_query_bench PRIVATE TETRATREE_WITH_EMBREE)
+    endif()
+  endif()
   foreach(tool baseline_epeck baseline_pmp subdivide)
     if(EXISTS ${TT_DIR}/benchmarks/${tool}.cpp)
       add_executable(tetratree_${tool} ${TT_DIR}/benchmarks/${tool}.cpp)

@@ -1,6 +1,7 @@
 #include "tetratree/query/index.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "line_triangle.h"
 #include "tetratree/error.h"
@@ -31,6 +32,34 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
     T.k = vec::dot(T.n, A);
     T.m = {vec::cross(A, B), vec::cross(B, C), vec::cross(C, A)};
   }
+  // The double terms: midpoints and radii of the intervals (upward rounding
+  // is on, so sup − mid and mid − inf are rounded up), k's sign exactly.
+  D.fast.resize(model.triangles.size());
+  const double u16 = 16 * std::ldexp(1.0, -53);
+  auto fill_vec = [&](const IV3& v, double* c, double& R) {
+    double r = 0, cmax = 0;
+    for (int i = 0; i < 3; ++i) {
+      c[i] = 0.5 * (v[i].inf() + v[i].sup());
+      r = std::max({r, v[i].sup() - c[i], c[i] - v[i].inf()});
+      cmax = std::max(cmax, std::fabs(c[i]));
+    }
+    R = 1.01 * (r + u16 * cmax) + 1e-300;
+  };
+  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+    const ApexTerms& T = D.terms[t];
+    FastTerms& F = D.fast[t];
+    fill_vec(T.n, F.n, F.Rn);
+    for (int i = 0; i < 3; ++i) fill_vec(T.m[i], F.m[i], F.Rm[i]);
+    F.k = 0.5 * (T.k.inf() + T.k.sup());
+    F.Rk = 1.01 * (std::max(T.k.sup() - F.k, F.k - T.k.inf()) + u16 * std::fabs(F.k)) + 1e-300;
+    F.sk = sign_of(T.k);
+    if (F.sk == kUnknown) {
+      const Tri& tri = model.triangles[t];
+      const RVec3 A = rel_exact(D, tri[0], D.apex_exact), B = rel_exact(D, tri[1], D.apex_exact),
+                  C = rel_exact(D, tri[2], D.apex_exact);
+      F.sk = sign_of(vec::dot(vec::cross(vec::sub(B, A), vec::sub(C, A)), A));
+    }
+  }
   // Per-leaf lists (CSR), leaves numbered in the tree's depth-first order.
   for (NodeKey k : model.node)
     if (!D.leaf_id.count(k)) D.leaf_id.emplace(k, 0);
@@ -48,6 +77,12 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   D.leaf_tris.resize(model.node.size());
   std::vector<std::uint32_t> fill(D.leaf_begin.begin(), D.leaf_begin.end() - 1);
   for (std::size_t t = 0; t < ids.size(); ++t) D.leaf_tris[fill[ids[t]]++] = static_cast<std::uint32_t>(t);
+  // The double terms in leaf order: a leaf's are contiguous in memory.
+  {
+    std::vector<FastTerms> by_leaf(D.leaf_tris.size());
+    for (std::size_t i = 0; i < D.leaf_tris.size(); ++i) by_leaf[i] = D.fast[D.leaf_tris[i]];
+    D.fast = std::move(by_leaf);
+  }
   // Triangles holding O, exactly (their plane holds O: k = 0).
   const RVec3 zero{Rational(0), Rational(0), Rational(0)};
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {

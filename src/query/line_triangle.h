@@ -11,6 +11,8 @@
 #pragma once
 #include <CGAL/Interval_nt.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -49,12 +51,23 @@ struct ApexTerms {
   std::array<IV3, 3> m;
 };
 
+// The same terms as doubles with one error radius per vector (the first,
+// cheapest filter): for a query vector q rounded to q̂, |c·q − fl(c·q̂)| <=
+// R·(|q̂0| + |q̂1| + |q̂2|), R = 1.01·(radius + 16u·max|c_i|), u = 2^-53 (the
+// 16u covers q̂'s rounding and the dot's, under any rounding mode).
+struct FastTerms {
+  double n[3], k, m[3][3];
+  double Rn, Rk, Rm[3];
+  int sk;  // exact sign of k
+};
+
 struct IndexData {
   const Model* model = nullptr;
   Vec3 apex{0, 0, 0};
   RVec3 apex_exact;
   std::vector<IV3> box;          // enclosure of each exact point
   std::vector<ApexTerms> terms;  // per triangle
+  std::vector<FastTerms> fast;   // per position in leaf_tris (leaf order)
   std::unordered_map<NodeKey, std::uint32_t> leaf_id;
   std::vector<NodeKey> leaf_key;
   std::vector<std::uint32_t> leaf_begin;  // triangles of leaf i: leaf_tris[leaf_begin[i], leaf_begin[i+1])
@@ -149,6 +162,34 @@ bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Co
     if (walk_ray_leaves(D, root, child_key(key, c), child_coords(u, c), child_coords(v, c), positive, visit)) return true;
   return false;
 }
+
+// Leaves that may hold O + q, in double with a relative tolerance: along the
+// descent the sum S of a point's cone coordinates is preserved (each child map
+// keeps α+β+γ for points of the child) and each level adds at most 3u·S of
+// rounding, so a coordinate below −1e-12·S is certainly negative. A superset.
+template <class Visit>
+bool walk_point_leaves(const IndexData& D, NodeKey key, const Coords<double>& c, Visit& visit) {
+  const double tol = 1e-12 * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
+  if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
+  if (D.model->tree.is_leaf(key)) {
+    const auto it = D.leaf_id.find(key);
+    return it != D.leaf_id.end() && visit(it->second);
+  }
+  for (int i = 0; i < 4; ++i)
+    if (walk_point_leaves(D, child_key(key, i), child_coords(c, i), visit)) return true;
+  return false;
+}
+
+template <class Visit>
+bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, Visit visit) {
+  const auto& roots = root_cones(D.model->tree.roots());
+  for (std::size_t r = 0; r < roots.size(); ++r)
+    if (walk_point_leaves(D, root_key(static_cast<int>(r)), cone_coords<double>(roots[r], q), visit)) return true;
+  return false;
+}
+
+// Sign of a fast dot product with its bound: kUnknown when |v| <= bound.
+inline int fast_sign(double v, double bound) { return v > bound ? 1 : v < -bound ? -1 : kUnknown; }
 
 template <class Visit>
 bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false) {

@@ -135,10 +135,28 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   std::optional<RVec3> pe, qe;  // exact P and P − O, made on first need
   bool on = false, in_bad = false, out_bad = false, in_odd = false, out_odd = false;
   std::size_t exact_tests = 0;
-  const IV3 zero{I(0), I(0), I(0)};
-  for_ray_leaves(D, q, zero, [&](std::uint32_t leaf) {
+  // q in double (rounded; the fast bounds account for it).
+  const std::array<double, 3> qd{p[0] - D.apex[0], p[1] - D.apex[1], p[2] - D.apex[2]};
+  const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
+  const double u16 = 16 * std::ldexp(1.0, -53);
+  auto dot = [&](const double* c) { return c[0] * qd[0] + c[1] * qd[1] + c[2] * qd[2]; };
+  for_point_leaves(D, qd, [&](std::uint32_t leaf) {
     for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
       const std::uint32_t tri = D.leaf_tris[i];
+      {  // Stage 1: doubles with static-style bounds.
+        const FastTerms& F = D.fast[i];
+        const double nd = dot(F.n), bnd = F.Rn * qs;
+        const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
+        const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp),
+                                {fast_sign(dot(F.m[0]), F.Rm[0] * qs), fast_sign(dot(F.m[1]), F.Rm[1] * qs),
+                                 fast_sign(dot(F.m[2]), F.Rm[2] * qs)});
+        if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
+        if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
+          (m.t1 < 0 ? in_odd : out_odd) ^= true;
+          continue;
+        }
+      }
+      // Stage 2: intervals.
       const ApexTerms& T = D.terms[tri];
       const I nd = vec::dot(T.n, q);
       const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),

@@ -30,8 +30,16 @@ struct BruteForce {
   explicit BruteForce(const Model& m) {
     std::vector<EK::Point_3> pts;
     for (const RVec3& p : m.exact_points) pts.push_back(ek_point(p));
+    init(pts, m.triangles);
+  }
+  explicit BruteForce(const Mesh& m) {
+    std::vector<EK::Point_3> pts;
+    for (const Vec3& p : m.points) pts.push_back({p[0], p[1], p[2]});
+    init(pts, m.triangles);
+  }
+  void init(const std::vector<EK::Point_3>& pts, const std::vector<Tri>& triangles) {
     std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
-    for (const Tri& t : m.triangles) {
+    for (const Tri& t : triangles) {
       tris.emplace_back(pts[t[0]], pts[t[1]], pts[t[2]]);
       for (int i = 0; i < 3; ++i) {
         auto e = std::minmax(t[i], t[(i + 1) % 3]);
