@@ -158,10 +158,14 @@ int main(int argc, char** argv) {
   {
     CgalSolid<CGAL::Epick> cg(mesh);
     const auto t0 = Clock::now();
-    for (std::size_t i = 0; i < pts.size(); ++i) epick[i] = cg(pts[i]);
-    const double s = secs(t0);
-    std::cout << "tool: cgal_side_epick\nbuild_seconds: " << cg.build << "\nquery_seconds: " << s
-              << "\nqueries_per_second: " << pts.size() / s << "\n";
+    for (std::size_t i = 0; i < a.points; ++i) epick[i] = cg(pts[i]);
+    const double sr = secs(t0);
+    const auto t1 = Clock::now();
+    for (std::size_t i = a.points; i < pts.size(); ++i) epick[i] = cg(pts[i]);
+    const double sl = secs(t1);
+    std::cout << "tool: cgal_side_epick\nbuild_seconds: " << cg.build << "\nquery_seconds: " << sr + sl
+              << "\nqueries_per_second: " << pts.size() / (sr + sl) << "\nrandom_per_second: " << a.points / sr
+              << "\nlimit_per_second: " << (pts.size() - a.points) / sl << "\n";
     report_agreement("cgal_side_epick", epick, pts.size());
   }
   if (a.epeck > 0) {
@@ -209,13 +213,20 @@ int main(int argc, char** argv) {
     const QueryIndex index(*m);
     const SolidQuery solid(index);
     const double t_index = secs(t1);
+    const std::vector<Vec3> rnd(pts.begin(), pts.begin() + static_cast<long>(a.points)),
+        lim(pts.begin() + static_cast<long>(a.points), pts.end());
     const auto t2 = Clock::now();
-    ours = solid.sides(pts, a.threads);
-    const double s = secs(t2);
+    ours = solid.sides(rnd, a.threads);
+    const double sr = secs(t2);
+    const auto t3 = Clock::now();
+    const auto ol = solid.sides(lim, a.threads);
+    const double sl = secs(t3), s = sr + sl;
+    ours.insert(ours.end(), ol.begin(), ol.end());
     const SolidCounters c = solid.counters();
     std::cout << "tool: tetratree_" << setting << "\nmodel_triangles: " << m->triangles.size() << "\nleaves: " << m->tree.leaf_count()
               << "\nbuild_seconds: " << t_remesh + t_index << "\nremesh_seconds: " << t_remesh << "\nindex_seconds: " << t_index
-              << "\nquery_seconds: " << s << "\nqueries_per_second: " << pts.size() / s << "\nthreads: " << a.threads
+              << "\nquery_seconds: " << s << "\nqueries_per_second: " << pts.size() / s << "\nrandom_per_second: "
+              << a.points / sr << "\nlimit_per_second: " << lim.size() / sl << "\nthreads: " << a.threads
               << "\ndecided_outward: " << c.outward << "\ndecided_inward: " << c.inward << "\nfallback_rays: " << c.fallback
               << "\nexact_triangle_tests: " << c.exact_tests << "\n";
     report_agreement("tetratree_" + setting, ours, pts.size());

@@ -12,13 +12,17 @@
 #             (small meshes only), wall time and peak memory by /usr/bin/time
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
 #   parallel  --threads 1 vs 2 on the largest meshes
+#   queries   point in solid and rays (benchmarks/queries.cpp, tetratree_query_bench)
+#             against CGAL Side_of_triangle_mesh (Epick, Epeck), CGAL AABB_tree
+#             and Embree, with an exact brute-force sample, on shared meshes and
+#             on camel subdivided to 1.25M triangles -> benchmarks/results/queries.md
 # and writes benchmarks/results/{kernels,endtoend,scaling,parallel,summary}.md,
 # the matching .csv files, scaling.png and raw/runs.csv (one line per run).
 #
 # Options:
 #   --quick            about 2 minutes: three small meshes, one repetition,
 #                      scaling up to 207k triangles
-#   --only LIST        comma-separated sections (default: all four)
+#   --only LIST        comma-separated sections (default: all five)
 #   --build DIR        build directory (default: $TETRATREE_BUILD_DIR, ./build,
 #                      or ../build when it is configured for this source tree)
 #   --out DIR          results directory (default benchmarks/results)
@@ -35,7 +39,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 
 QUICK=0
-SECTIONS="kernels,endtoend,scaling,parallel"
+SECTIONS="kernels,endtoend,scaling,parallel,queries"
 BUILD="${TETRATREE_BUILD_DIR:-}"
 OUT="$ROOT/benchmarks/results"
 REPS=""
@@ -103,6 +107,7 @@ fi
 BUILD="$(cd "$BUILD" && pwd)"
 TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide"
 has kernels && TARGETS="$TARGETS tetratree_bench"
+has queries && TARGETS="$TARGETS tetratree_query_bench"
 log "building $TARGETS in $BUILD"
 (cd "$BUILD" && cmake . >/dev/null && make -j"$(nproc)" $TARGETS 2>&1 | grep -E "error|warning: |Error" || true)
 mkdir -p "$OUT/raw"
@@ -254,11 +259,36 @@ if has parallel; then
   done
 fi
 
+# --- queries -----------------------------------------------------------------
+# Settings: uniform depths and adaptive N triangles per leaf (max depth 8); the
+# report marks the fastest per mesh.
+if has queries; then
+  QMESHES=(sphere966 elephant knot1 fandisk camel)
+  QPOINTS=1000000; QRAYS=10000; QSAMPLE=60; QSETS="d3,d4,d5,d6,a16,a32"
+  [ $QUICK = 1 ] && { QMESHES=(sphere966 elephant); QPOINTS=100000; QRAYS=2000; QSAMPLE=20; QSETS="d4,a16"; }
+  mkdir -p "$OUT/raw/queries"
+  for name in "${QMESHES[@]}"; do
+    f="$MESHDIR/$name.off"
+    [ -f "$f" ] || continue
+    log "queries $name"
+    "$BIN/tetratree_query_bench" "$f" --points "$QPOINTS" --rays "$QRAYS" --sample "$QSAMPLE" --settings "$QSETS" \
+      > "$OUT/raw/queries/$name.txt" 2> "$WORK/log/queries_$name.log" || log "queries $name failed"
+  done
+  if [ $QUICK = 0 ] && [ -f "$MESHDIR/camel.off" ]; then
+    log "queries: camel subdivided 3 times (1.25M triangles)"
+    "$BIN/tetratree_subdivide" "$MESHDIR/camel.off" "$WORK/camel_1m.off" 3 > /dev/null
+    "$BIN/tetratree_query_bench" "$WORK/camel_1m.off" --points "$QPOINTS" --rays "$QRAYS" --sample 3 --epeck 20000 \
+      --settings d6,d7,a16 > "$OUT/raw/queries/camel_1m.txt" 2> "$WORK/log/queries_camel_1m.log" || log "queries camel_1m failed"
+  fi
+  python3 "$ROOT/benchmarks/query_report.py" "$OUT/raw/queries" "$WORK/machine.txt" > "$OUT/queries.md"
+fi
+
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$WORK/machine.txt"
 cp "$WORK/machine.txt" "$OUT/raw/machine.txt"
 log "writing reports to $OUT"
-python3 "$ROOT/benchmarks/benchmark_report.py" --runs "$RUNS" --out "$OUT" --machine "$WORK/machine.txt" \
-  --sections "$SECTIONS"
+REPORT_SECTIONS=$(echo "$SECTIONS" | tr ',' '\n' | grep -v '^queries$' | paste -sd, -)
+[ -z "$REPORT_SECTIONS" ] || python3 "$ROOT/benchmarks/benchmark_report.py" --runs "$RUNS" --out "$OUT" \
+  --machine "$WORK/machine.txt" --sections "$REPORT_SECTIONS"
 if has scaling && [ -f "$OUT/scaling.dat" ]; then
   gnuplot -e "datafile='$OUT/scaling.dat'; outfile='$OUT/scaling.png'" "$ROOT/scripts/benchmark_plot.gp" ||
     log "gnuplot failed"

@@ -4,7 +4,7 @@
 # Used by the README's quick start and by .ci/run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PACKAGES="build-essential cmake libcgal-dev libboost-dev libgmp-dev libmpfr-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev gnuplot-nox"
+PACKAGES="build-essential cmake libcgal-dev libboost-dev libgmp-dev libmpfr-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev gnuplot-nox libembree-dev"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
