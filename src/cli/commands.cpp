@@ -13,7 +13,7 @@
 #include "tetratree/remesh/cross_check.h"
 #include "tetratree/error.h"
 #include "tetratree/numbers/exact.h"
-#include "tetratree/model/exact_model.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
@@ -48,6 +48,35 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
   const auto dir = std::filesystem::path(path).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
+}
+
+}  // namespace
+
+std::optional<Tree> given_tree(const TreeArgs& a) {
+  if (a.tree_model.empty()) return std::nullopt;
+  if (a.shape_given)
+    throw UsageError("--tree gives the whole tree: --depth, --roots, --apex, --adaptive and --max-depth cannot be used with it");
+  return read_model(a.tree_model).tree;
+}
+
+namespace {
+
+// A model names the mesh it was made from by its fingerprint (model.h);
+// version-1 files carry none, so only their point count is compared.
+void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path) {
+  if (m.input.points == 0 && m.input.triangles == 0) {
+    if (m.input_points != input.points.size())
+      throw InputError(model_path, "made from a mesh with " + std::to_string(m.input_points) + " points, but " +
+                                       input_path + " has " + std::to_string(input.points.size()));
+    return;
+  }
+  const Fingerprint f = fingerprint(input);
+  if (f != m.input)
+    throw InputError(model_path, "made from another mesh than " + input_path + " (fingerprint " +
+                                     std::to_string(m.input.points) + " points, " + std::to_string(m.input.triangles) +
+                                     " triangles, " + fingerprint_hex(m.input.hash) + "; the file has " +
+                                     std::to_string(f.points) + ", " + std::to_string(f.triangles) + ", " +
+                                     fingerprint_hex(f.hash) + ")");
 }
 
 std::size_t count_degenerate(const Mesh& m) {
@@ -93,9 +122,9 @@ int run_info(const InfoArgs& a) {
   return 0;
 }
 
-// Calls f(line, name, number) for every data line of `file` (standard input
-// when empty): '#' starts a comment, blank lines are skipped. A UsageError
-// from f becomes InputError "FILE: line N: problem".
+// Calls f(line) for every data line of `file` (standard input when empty):
+// '#' starts a comment, blank lines are skipped. A UsageError from f becomes
+// InputError "FILE: line N: problem".
 template <class F>
 void for_each_data_line(const std::string& file, F f) {
   auto read_stream = [&](std::istream& in, const std::string& name) {
@@ -132,7 +161,8 @@ std::vector<Vec3> read_points(const std::vector<std::string>& list, const std::s
 int run_locate(const LocateArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TreeOptions to = tree_options(a.tree);
-  const Tree tree = build_tree(mesh, to);
+  const std::optional<Tree> given = given_tree(a.tree);
+  const Tree tree = given ? *given : build_tree(mesh, to);
   const std::vector<Vec3> pts = read_points(a.point_list, a.points);
   std::cout << "tree: " << tree.describe() << "\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -161,6 +191,7 @@ int run_remesh(const RemeshArgs& a) {
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty() || a.layers;
+  o.given_tree = given_tree(a.tree);
   o.progress = progress_reporter("remesh");
   if (a.order != "tree" && a.order != "curve") throw UsageError("--order must be tree or curve");
   if (a.order != "curve" && !a.node_index.empty()) throw UsageError("--node-index needs --order curve");
@@ -178,19 +209,16 @@ int run_remesh(const RemeshArgs& a) {
 
   if (!a.output.empty()) {
     if (lower_ext(a.output) == ".ply") {
-      FaceProperties fp;
-      fp.node.assign(r.node.begin(), r.node.end());
-      fp.source = r.source;
-      fp.kase = r.kase;
-      if (a.layers) fp.layer = triangle_layers(r, a.threads);
-      std::vector<std::string> comments = tree_comments(r.tree);
-      comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
-      write_ply(a.output, r.points, r.triangles, fp, comments, !a.ascii);
+      ModelWriteOptions wo;
+      wo.ascii = a.ascii;
+      wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
+      if (a.layers) wo.layer = triangle_layers(r, a.threads);
+      write_model(a.output, r, wo);
     } else {
       write_mesh(a.output, r.points, r.triangles);
     }
   }
-  if (!a.exact_out.empty()) write_exact_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_model(a.exact_out, r);
   nlohmann::json cc_json;
   if (a.cross_check) {
     const CrossCheckReport cc = cross_check(mesh, o);
@@ -214,26 +242,10 @@ int run_remesh(const RemeshArgs& a) {
 
 int run_verify(const VerifyArgs& a) {
   const Mesh input = read_mesh(a.input);
-  VerifyReport rep;
-  if (lower_ext(a.model) == ".ply") {
-    const PlyModel ply = read_ply_model(a.model);
-    const Tree tree = tree_from_comments(a.model, ply.comments);
-    if (ply.faces.node.size() != ply.triangles.size() || ply.faces.source.size() != ply.triangles.size())
-      throw InputError(a.model, "the PLY has no per-face node and source properties");
-    std::vector<RVec3> pts;
-    pts.reserve(ply.points.size());
-    for (const Vec3& p : ply.points) pts.push_back(to_rational(p));
-    std::vector<NodeKey> node(ply.faces.node.begin(), ply.faces.node.end());
-    ModelView v{&pts, &ply.triangles, &node, &ply.faces.source, ply.faces.kase.empty() ? nullptr : &ply.faces.kase};
-    rep = verify_model(v, tree, input, true);
-  } else {
-    const ExactModel m = read_exact_model(a.model);
-    if (m.input_points != input.points.size())
-      throw InputError(a.model, "made from a mesh with " + std::to_string(m.input_points) + " points, but " + a.input +
-                                    " has " + std::to_string(input.points.size()));
-    ModelView v{&m.points, &m.triangles, &m.node, &m.source, &m.kase};
-    rep = verify_model(v, m.tree(), input, false);
-  }
+  const Model m = read_model(a.model);
+  check_model_input(m, a.model, input, a.input);
+  ModelView v{&m.exact_points, &m.triangles, &m.node, &m.source, &m.kase};
+  const VerifyReport rep = verify_model(v, m.tree, input, m.approximate);
   std::cout << rep.text();
   return rep.ok() ? 0 : 1;
 }
@@ -269,17 +281,29 @@ int run_table(const TableArgs& a) {
   if (a.format != "markdown" && a.format != "csv" && a.format != "json")
     throw UsageError("--format must be markdown, csv or json");
   check_output_path(a.output, {}, "table");
+  const std::optional<Tree> given = given_tree(a.tree);
+  if (given && a.depths_given) throw UsageError("--tree gives the tree: --depths cannot be used with it");
   const Mesh mesh = read_mesh(a.input);
   std::vector<TableRow> rows;
-  for (int d : depths) {
+  auto row = [&](int depth, const TreeOptions& t, const std::optional<Tree>& tree) {
     RemeshOptions o;
-    TreeArgs t = a.tree;
-    t.depth = d;
-    o.tree = tree_options(t);
+    o.tree = t;
+    o.given_tree = tree;
     o.arithmetic = arithmetic_from_name(a.arith);
     o.coordinates = false;
     const Model r = remesh(mesh, o);
-    rows.push_back({d, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+    rows.push_back({depth, r.stats.nodes, r.stats.final_triangles, r.stats.final_points, r.stats.cases});
+  };
+  if (given) {
+    row(given->max_depth(), {}, given);
+  } else {
+    for (int d : depths) {
+      // Uniform: depth d; adaptive: maximum depth d.
+      TreeArgs t = a.tree;
+      t.depth = d;
+      t.max_depth = d;
+      row(d, tree_options(t), std::nullopt);
+    }
   }
   const std::string name = std::filesystem::path(a.input).filename().string();
   std::string text;
@@ -329,25 +353,20 @@ namespace tetratree::cli {
 
 namespace {
 
-// A model to query: an exact model file (.ttx) as it is, or a mesh remeshed
-// with the tree options (exact coordinates kept).
+// A model to query: an exact model file (.ttx, .ttb) as it is, or a mesh
+// remeshed with the tree options (exact coordinates kept). A PLY is a mesh
+// here: a PLY model holds only doubles, and every answer must be exact.
 Model query_model(const QueryArgs& a) {
-  if (lower_ext(a.input) == ".ttx") {
-    const ExactModel e = read_exact_model(a.input);
-    Model m;
-    m.tree = e.tree();
-    m.input_points = e.input_points;
-    m.exact_points = e.points;
-    for (const RVec3& p : e.points) m.points.push_back(to_double(p));
-    m.triangles = e.triangles;
-    m.node = e.node;
-    m.source = e.source;
-    m.kase = e.kase;
+  const std::string e = lower_ext(a.input);
+  if (e == ".ttx" || e == ".ttb") {
+    Model m = read_model(a.input);
+    if (m.approximate) throw InputError(a.input, "an approximate model (doubles only): queries need the exact model");
     return m;
   }
   const Mesh mesh = read_mesh(a.input);
   RemeshOptions o;
   o.tree = tree_options(a.tree);
+  o.given_tree = given_tree(a.tree);
   o.threads = a.threads;
   o.progress = progress_reporter("remesh");
   return remesh(mesh, o);
@@ -501,12 +520,9 @@ int run_query(const QueryArgs& a) {
       j["concavities"].push_back({{"leaf", key_to_string(c.leaf)}, {"layers", c.layers}, {"triangles", c.triangles}, {"box", box_json(c.box)}});
     }
     if (!a.output.empty()) {
-      FaceProperties fp;
-      fp.node.assign(m.node.begin(), m.node.end());
-      fp.source = m.source;
-      fp.kase = m.kase;
-      fp.layer = rep.triangle_layer;
-      write_ply(a.output, m.points, m.triangles, fp, tree_comments(m.tree));
+      ModelWriteOptions wo;
+      wo.layer = rep.triangle_layer;
+      write_model(a.output, m, wo);
     }
   }
   emit(a, text.str(), csv.str(), j);
