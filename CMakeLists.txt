@@ -46,8 +46,8 @@ set(TETRATREE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 # --- the core library: tetratree::tetratree ----------------------------------
 # Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify,
-# deform, update.
-set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify deform update)
+# deform, update, query.
+set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify deform update query)
 set(TETRATREE_CORE_SOURCES)
 foreach(c ${TETRATREE_CORE_COMPONENTS})
   file(GLOB s CONFIGURE_DEPENDS ${TT_DIR}/src/${c}/*.cpp)
@@ -146,6 +146,19 @@ if(TETRATREE_BUILD_BENCHMARKS)
     endif()
   endif()
   # Baselines and tools of scripts/benchmark.sh (no Google Benchmark needed):
+  # The query benchmark (point in solid and rays against CGAL and Embree):
+  # tetratree_query_bench; Embree (Debian libembree-dev) only if found, and
+  # only here, never in the library.
+  if(EXISTS ${TT_DIR}/benchmarks/queries.cpp)
+    add_executable(tetratree_query_bench ${TT_DIR}/benchmarks/queries.cpp)
+    target_compile_options(tetratree_query_bench PRIVATE ${TETRATREE_WARNINGS})
+    target_link_libraries(tetratree_query_bench PRIVATE tetratree_core)
+    find_package(embree 3 QUIET)
+    if(embree_FOUND)
+      target_link_libraries(tetratree_query_bench PRIVATE embree)
+      target_compile_definitions(tetratree_query_bench PRIVATE TETRATREE_WITH_EMBREE)
+    endif()
+  endif()
   # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide,
   # tetratree_deform_compare.
   foreach(tool baseline_epeck baseline_pmp subdivide deform_compare)

@@ -38,10 +38,17 @@ struct LocateArgs {
   TreeArgs tree;
 };
 struct RemeshArgs {
-  std::string input, output, stats, exact_out, arith = "filtered", face_colors;
+  std::string input, output, stats, exact_out, arith = "filtered", face_colors, order = "tree", node_index;
   double epsilon = 0;
   int threads = 1;
-  bool ascii = false, cross_check = false, force = false, epsilon_given = false;
+  bool ascii = false, cross_check = false, force = false, epsilon_given = false, layers = false;
+  TreeArgs tree;
+};
+struct QueryArgs {
+  std::string input, points, rays, node, format = "text", output;
+  std::vector<std::string> point_list;
+  bool inside = false, ray = false, layers = false, holes = false;
+  int threads = 1;
   TreeArgs tree;
 };
 struct UpdateArgs {
@@ -128,6 +135,7 @@ void check_limits(const RemeshEstimate& e, double output_bytes, bool force, cons
 int run_info(const InfoArgs& a);
 int run_locate(const LocateArgs& a);
 int run_remesh(const RemeshArgs& a);
+int run_query(const QueryArgs& a);
 int run_verify(const VerifyArgs& a);
 int run_update(const UpdateArgs& a);
 int run_table(const TableArgs& a);

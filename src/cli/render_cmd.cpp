@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "tetratree/query/layers.h"
 #include "model_input.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
@@ -42,11 +43,16 @@ int run_render(const RenderArgs& a) {
   parse_size(a.size, ro);
   ro.edges = a.edges;
   const ColorBy by = color_by_from_name(a.color);
-  if (by == ColorBy::layer)
-    throw UsageError("--color layer needs the depth layers of the query component, not in this build yet");
 
-  const LoadedModel m = load_model_or_mesh(a.input, a.mesh_input, a.tree, a.arith, a.before_after);
-  FaceColorInput fc{&m.model.tree, &m.model.node, &m.model.source, &m.model.kase, nullptr};
+  LoadedModel m = load_model_or_mesh(a.input, a.mesh_input, a.tree, a.arith, a.before_after);
+  std::vector<std::int32_t> layers;
+  if (by == ColorBy::layer) {
+    // Layers are exact: they need the model's exact points (from a .ttx/.ttb,
+    // or built from the definitions when a mesh was remeshed here).
+    if (m.model.exact_points.size() != m.model.vertex_count() && m.input) build_exact_points(m.model, *m.input);
+    layers = triangle_layers(m.model);
+  }
+  FaceColorInput fc{&m.model.tree, &m.model.node, &m.model.source, &m.model.kase, &layers};
   const Rendering after = render(m.model.points, m.model.triangles, face_colors(by, fc), ro);
   if (!a.before_after) {
     write_png(a.output, after.image);

@@ -99,6 +99,7 @@ void write_model_ply(const std::string& path, const Model& m, const ModelWriteOp
   f.source = m.source;
   f.kase = m.kase;
   f.color = o.face_colors;
+  f.layer = o.layer;
   std::vector<std::string> comments = model_comments(m);
   // Its doubles are the deformed points, its tree comments the original tree.
   if (m.deformed) comments.push_back("tetratree-deformed (exact deformed tree in the .ttx/.ttb)");

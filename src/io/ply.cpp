@@ -366,11 +366,12 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
   for (std::size_t i = 1; i < fp.size(); ++i) {
     const PlyProperty& p = fp[i];
     const bool colour = p.name == "red" || p.name == "green" || p.name == "blue";
-    if (p.name != "node" && p.name != "source" && p.name != "case" && !colour)
+    if (p.name != "node" && p.name != "source" && p.name != "case" && p.name != "layer" && !colour)
       throw fail("unexpected face property " + shown(p.name));
-    const PlyType expected = colour ? PlyType::uint8 : p.name == "case" ? PlyType::int32 : PlyType::uint32;
+    const bool is_int = p.name == "case" || p.name == "layer";
+    const PlyType expected = colour ? PlyType::uint8 : is_int ? PlyType::int32 : PlyType::uint32;
     if (p.is_list || p.type != expected)
-      throw fail("face property " + shown(p.name) + " must be " + (colour ? "uchar" : p.name == "case" ? "int" : "uint"));
+      throw fail("face property " + shown(p.name) + " must be " + (colour ? "uchar" : is_int ? "int" : "uint"));
   }
   const int colours = (h.elements[1].find("red") >= 0) + (h.elements[1].find("green") >= 0) + (h.elements[1].find("blue") >= 0);
   if (colours != 0 && colours != 3) throw fail("face colours need all of red, green and blue");
@@ -439,7 +440,7 @@ PlyModel read_ply_model(const std::string& path) {
   InputFile file(path);
   PlyHeader header = read_ply_header(file);
   check_tetratree_ply(header, path);
-  PlyContent content = read_ply_body(header, file.all(), path, {"node", "source", "case", "red", "green", "blue"},
+  PlyContent content = read_ply_body(header, file.all(), path, {"node", "source", "case", "red", "green", "blue", "layer"},
                                      {"support_kind", "support_a", "support_b"});
   const Soup& soup = content.soup;
   for (std::size_t f = 0; f < soup.faces(); ++f)
@@ -459,6 +460,7 @@ PlyModel read_ply_model(const std::string& path) {
     model.faces.color.push_back({static_cast<std::uint8_t>(content.face_scalars[3][f]),
                                  static_cast<std::uint8_t>(content.face_scalars[4][f]),
                                  static_cast<std::uint8_t>(content.face_scalars[5][f])});
+  for (double v : content.face_scalars[6]) model.faces.layer.push_back(static_cast<std::int32_t>(v));
   for (double v : content.vertex_scalars[0]) model.vertices.support_kind.push_back(static_cast<std::uint8_t>(v));
   for (double v : content.vertex_scalars[1]) model.vertices.support_a.push_back(static_cast<std::uint32_t>(v));
   for (double v : content.vertex_scalars[2]) model.vertices.support_b.push_back(static_cast<std::uint32_t>(v));
@@ -483,6 +485,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
                   "write_ply: source needs one value per triangle");
   TETRATREE_CHECK(faces.kase.empty() || faces.kase.size() == nt, "write_ply: case needs one value per triangle");
   TETRATREE_CHECK(faces.color.empty() || faces.color.size() == nt, "write_ply: color needs one value per triangle");
+  TETRATREE_CHECK(faces.layer.empty() || faces.layer.size() == nt, "write_ply: layer needs one value per triangle");
   for (const std::string& c : comments)
     TETRATREE_CHECK(c.find_first_of("\r\n") == std::string::npos, "write_ply: comment with a line break");
 
@@ -500,6 +503,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
   if (!faces.source.empty()) out += "property uint source\n";
   if (!faces.kase.empty()) out += "property int case\n";
   if (!faces.color.empty()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (!faces.layer.empty()) out += "property int layer\n";
   out += "end_header\n";
 
   if (binary) {
@@ -518,6 +522,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
       if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
       if (!faces.color.empty())
         for (std::uint8_t c : faces.color[t]) put_le(out, c, 1);
+      if (!faces.layer.empty()) put_le(out, static_cast<std::uint32_t>(faces.layer[t]), 4);
     }
   } else {
     for (std::size_t i = 0; i < np; ++i) {
@@ -538,6 +543,7 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
       if (!faces.kase.empty()) out += ' ', append_int(out, faces.kase[t]);
       if (!faces.color.empty())
         for (std::uint8_t c : faces.color[t]) out += ' ', append_int(out, static_cast<unsigned>(c));
+      if (!faces.layer.empty()) out += ' ', append_int(out, faces.layer[t]);
       out += '\n';
     }
   }

@@ -58,6 +58,7 @@ struct ModelWriteOptions {
   std::vector<std::string> comments;       // .ply: extra header comments
   // .ply: per-face colours (uchar red green blue), one per triangle or none.
   std::vector<std::array<std::uint8_t, 3>> face_colors;
+  std::vector<std::int32_t> layer;         // .ply: face property 'layer' (query/layers.h), if not empty
 };
 
 Model read_model(const std::string& path);

@@ -23,6 +23,7 @@ struct FaceProperties {
   std::vector<std::uint32_t> source;  // input triangle index, written as uint
   std::vector<std::int32_t> kase;     // case code (cases.h), written as int "case"
   std::vector<std::array<std::uint8_t, 3>> color;  // written as uchar red, green, blue (viewers show it)
+  std::vector<std::int32_t> layer;    // depth layer seen from the apex (query/layers.h), int "layer"
 };
 
 // Per-vertex integer properties of an output PLY (each empty or one per
