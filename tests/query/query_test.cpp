@@ -5,9 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <fstream>
-#include <iostream>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -192,12 +190,7 @@ TEST(QuerySolid, ApexOnSurfaceTriangle) {
   const QueryIndex index(m);
   const SolidQuery solid(index);
   EXPECT_EQ(solid.apex_side(), BruteForce(m).side(to_rational(t.apex_point)));
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto pts = query_points(m, 50, 12, 8);
-  for (const Vec3& p : pts) solid.side(p);
-  std::cerr << "ours " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s, fallbacks "
-            << solid.counters().fallback << " inward " << solid.counters().inward << "\n";
-  expect_agreement(m, pts, "sphere with O on an edge");
+  expect_agreement(m, query_points(m, 50, 12, 8), "sphere with O on an edge");
 }
 
 TEST(QuerySolid, OpenMeshIsAnErrorListingItsLoops) {
@@ -300,9 +293,9 @@ TEST(QueryLayers, UShapeIsNotStarShaped) {
     for (int k = 0; k < 3; ++k) g[k] = (m.points[tr[0]][k] + m.points[tr[1]][k] + m.points[tr[2]][k]) / 3;
     max_layer = std::max(max_layer, rep.triangle_layer[i]);
     auto all_x = [&](double x) { return m.points[tr[0]][0] == x && m.points[tr[1]][0] == x && m.points[tr[2]][0] == x; };
-    if (all_x(0) || all_x(1)) EXPECT_EQ(rep.triangle_layer[i], 0) << i;  // the left arm's walls, seen from O
-    if (all_x(2)) EXPECT_EQ(rep.triangle_layer[i], 1) << i;               // behind x = 1
-    if (all_x(3)) EXPECT_EQ(rep.triangle_layer[i], 2) << i;               // behind x = 1 and x = 2
+    if (all_x(0) || all_x(1)) { EXPECT_EQ(rep.triangle_layer[i], 0) << i; }  // the left arm's walls, seen from O
+    if (all_x(2)) { EXPECT_EQ(rep.triangle_layer[i], 1) << i; }               // behind x = 1
+    if (all_x(3)) { EXPECT_EQ(rep.triangle_layer[i], 2) << i; }               // behind x = 1 and x = 2
   }
   EXPECT_EQ(max_layer, 2);
   EXPECT_EQ(triangle_layers(m), rep.triangle_layer);
@@ -497,8 +490,8 @@ TEST(QueryCli, RemeshCurveOrderWithNodeIndexAndLayers) {
   while (idx >> key >> first >> last) {
     const NodeKey k = key_from_string(key);
     for (std::uint32_t t = first; t <= last; ++t) EXPECT_TRUE(in_subtree(pm.faces.node[t], k)) << key;
-    if (first > 0) EXPECT_FALSE(in_subtree(pm.faces.node[first - 1], k)) << key;
-    if (last + 1 < pm.triangles.size()) EXPECT_FALSE(in_subtree(pm.faces.node[last + 1], k)) << key;
+    if (first > 0) { EXPECT_FALSE(in_subtree(pm.faces.node[first - 1], k)) << key; }
+    if (last + 1 < pm.triangles.size()) { EXPECT_FALSE(in_subtree(pm.faces.node[last + 1], k)) << key; }
     ++checked;
   }
   EXPECT_GT(checked, 24u);
