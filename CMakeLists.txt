@@ -108,13 +108,19 @@ if(TETRATREE_BUILD_TESTS)
   target_link_libraries(tetratree_tests PRIVATE tetratree_core tetratree_study tetratree_render
                                                 nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   add_dependencies(tetratree_tests tetratree)
-  # The slow suite, by what the tests do (about 3 minutes of CPU in all on the
-  # 2-core CI machine); everything else is the unit suite (`ctest -L unit`):
+  # The slow suite, by what the tests do; everything else is the unit suite
+  # (`ctest -L unit`):
   #   Depth4/ReferenceFigures.*       the depth-4 reference model of every mesh
   #                                   (up to 85k triangles), each verified
   #   Meshes/OracleOnEveryMesh.*      the exact oracle beside the filtered path
   #                                   on every mesh at depths 1-4
-  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*")
+  #   SharedMeshes/VerifyApproximateSlow.*   every mesh's depth-3 PLY verified
+  #   UpdateSlow.*                    100+ random edits on every shared mesh and
+  #                                   limit-case family, each step against a rebuild
+  #   DeformSlow.*                    deformations of every mesh at depth 4, verified
+  #   QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow   point in solid against
+  #                                   an Epeck brute force on four shared meshes
+  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*:SharedMeshes/VerifyApproximateSlow.*:UpdateSlow.*:DeformSlow.*:QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow")
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TETRATREE_SLOW_TESTS}"
     PROPERTIES LABELS "unit" TIMEOUT 900)
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TETRATREE_SLOW_TESTS}"
