@@ -1,23 +1,13 @@
 #include "model_common.h"
 
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <memory>
 
+#include "parse.h"
 #include "tetratree/error.h"
 
 namespace tetratree {
 
-std::string shown_token(std::string_view token) {
-  std::string s;
-  for (char c : token.substr(0, 32)) s += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  if (token.size() > 32) s += "...";
-  return "'" + s + "'";
-}
+std::string shown_token(std::string_view token) { return io_detail::shown(token); }
 
 bool parse_uint(std::string_view s, std::uint64_t& out) {
   if (s.empty() || s.size() > 20) return false;
@@ -52,24 +42,9 @@ bool exact_double(const Rational& r, double& d) {
 }
 
 std::string read_model_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (st.type() == fs::file_type::not_found) throw InputError(path, "file does not exist");
-  if (ec) throw InputError(path, "cannot access file (" + ec.message() + ")");
-  if (st.type() == fs::file_type::directory) throw InputError(path, "is a directory, not a model file");
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, std::string("cannot open file for reading (") + std::strerror(errno) + ")");
-  std::string data;
-  const auto size = fs::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<std::size_t>(size));
-  char buf[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) data.append(buf, n);
-  if (std::ferror(f.get())) throw InputError(path, std::string("read error (") + std::strerror(errno) + ")");
-  if (data.empty()) throw InputError(path, "file is empty (0 bytes)");
-  return data;
+  // Missing, unreadable, a directory or empty: one InputError naming the file.
+  io_detail::InputFile file(path);
+  return std::string(file.all());
 }
 
 void require_exact_points(const Model& m, const std::string& format) {
