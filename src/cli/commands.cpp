@@ -55,6 +55,14 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
     throw OutputError(path, "directory '" + dir.string() + "' does not exist");
 }
 
+void write_output_mesh(const std::string& target, const std::string& path, const Model& m, const ModelWriteOptions& wo,
+                       const std::vector<std::int32_t>* layer) {
+  const std::string ext = lower_ext(target);
+  if (ext == ".ply") write_model(path, m, wo);
+  else if (ext == ".vtp") write_vtp(path, m, layer);
+  else write_mesh(path, m.points, m.triangles);
+}
+
 std::optional<Tree> given_tree(const TreeArgs& a) {
   if (a.tree_model.empty()) return std::nullopt;
   if (a.shape_given)
@@ -270,8 +278,8 @@ int run_remesh(const RemeshArgs& a) {
 
   if (!a.output.empty()) {
     const std::string& path = outputs.path(a.output);
+    ModelWriteOptions wo;
     if (lower_ext(a.output) == ".ply") {
-      ModelWriteOptions wo;
       wo.ascii = a.ascii;
       wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
       if (tree.adaptive && !o.given_tree)  // what was asked; the tree line says what was reached
@@ -285,12 +293,8 @@ int run_remesh(const RemeshArgs& a) {
         const FaceColorInput in{&r.tree, &r.node, &r.source, &r.kase, &wo.layer};
         for (const Rgb& c : face_colors(*face_colors_by, in)) wo.face_colors.push_back(c);
       }
-      write_model(path, r, wo);
-    } else if (lower_ext(a.output) == ".vtp") {
-      write_vtp(path, r);
-    } else {
-      write_mesh(path, r.points, r.triangles);
     }
+    write_output_mesh(a.output, path, r, wo, wo.layer.empty() ? nullptr : &wo.layer);
   }
   if (!a.exact_out.empty()) write_model(outputs.path(a.exact_out), r);
   nlohmann::json cc_json;
@@ -323,9 +327,12 @@ int run_remesh(const RemeshArgs& a) {
 
 int run_update(const UpdateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.output, {".ply", ".vtp", ".off", ".obj"}, "output mesh");
   check_output_path(a.exact_out, {".ttx", ".ttb"}, "exact model");
   check_output_path(a.stats, {}, "stats");
+  OutputSet outputs;  // every output registered, and checked against the inputs, before any work
+  for (const std::string* in : {&a.model, &a.input, &a.edits, &a.new_input}) outputs.add_input(*in);
+  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
   const Mesh old_mesh = read_mesh(a.input);
   const Model model = read_model(a.model);
   check_model_input(model, a.model, old_mesh, a.input);
@@ -339,15 +346,11 @@ int run_update(const UpdateArgs& a) {
   }
   const auto t1 = std::chrono::steady_clock::now();
   if (!a.output.empty()) {
-    if (lower_ext(a.output) == ".ply") {
-      ModelWriteOptions wo;
-      wo.ascii = a.ascii;
-      write_model(a.output, r, wo);
-    } else {
-      write_mesh(a.output, r.points, r.triangles);
-    }
+    ModelWriteOptions wo;
+    wo.ascii = a.ascii;
+    write_output_mesh(a.output, outputs.path(a.output), r, wo);
   }
-  if (!a.exact_out.empty()) write_model(a.exact_out, r);
+  if (!a.exact_out.empty()) write_model(outputs.path(a.exact_out), r);
   const double cli_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.stats.empty()) {
     nlohmann::json j = update_stats_to_json(st);
@@ -359,8 +362,9 @@ int run_update(const UpdateArgs& a) {
     j["final_points"] = r.vertex_count();
     j["seconds"]["read_and_update"] = std::chrono::duration<double>(t1 - t0).count();
     j["seconds"]["cli"] = cli_seconds;
-    write_json(a.stats, j);
+    write_json(outputs.path(a.stats), j);
   }
+  outputs.commit();
   std::cout << "update: " << edits.list.size() << " edit(s); " << st.resplit_triangles << " input triangles re-split, "
             << st.kept_triangles << " kept; " << st.kept_output_triangles << " output triangles kept, "
             << st.new_output_triangles << " made -> " << r.triangles.size() << " triangles / " << r.vertex_count()

@@ -8,6 +8,7 @@
 
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/remesh/estimate.h"
+#include "tetratree/io/model_io.h"
 #include "tetratree/model/model.h"
 #include "tetratree/tree/tree.h"
 
@@ -93,6 +94,11 @@ TreeOptions tree_options(const TreeArgs& a);
 // The tree of --tree MODEL (apex and leaves of that model's tree), or none.
 // Throws UsageError when --tree is combined with options it overrides.
 std::optional<Tree> given_tree(const TreeArgs& a);
+// Writes the model as the mesh output `target` asks for by its extension
+// (.ply with the model's properties, .vtp, or plain .off/.obj) to `path`
+// (the OutputSet's temporary for it).
+void write_output_mesh(const std::string& target, const std::string& path, const Model& m, const ModelWriteOptions& wo,
+                       const std::vector<std::int32_t>* layer = nullptr);
 // Throws InputError naming `input` if the tree's apex for `mesh` is not finite
 // (a centroid of coordinates near the double limit).
 void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input);

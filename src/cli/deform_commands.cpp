@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "tetratree/io/output.h"
 #include "stats_json.h"
 #include "tetratree/deform/deform.h"
 #include "tetratree/error.h"
@@ -128,10 +129,13 @@ std::vector<Deformation> deformations(const DeformArgs& a, const RVec3& apex, co
 }  // namespace
 
 int run_deform(const DeformArgs& a) {
-  check_output_path(a.output, {".ply", ".off", ".obj"}, "output mesh");
+  check_output_path(a.output, {".ply", ".vtp", ".off", ".obj"}, "output mesh");
   check_output_path(a.exact_out, {".ttx", ".ttb"}, "exact model");
   check_output_path(a.stats, {}, "stats");
   if (a.threads < 1) throw UsageError("--threads must be >= 1");
+  OutputSet outputs;  // every output registered, and checked against the inputs, before any work
+  for (const std::string* in : {&a.model, &a.input}) outputs.add_input(*in);
+  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
   const auto t0 = std::chrono::steady_clock::now();
   const auto progress = progress_reporter("deform");
   const Model model = read_model(a.model);
@@ -159,16 +163,12 @@ int run_deform(const DeformArgs& a) {
   if (progress) progress(0.8);
   t = std::chrono::steady_clock::now();
   if (!a.output.empty()) {
-    if (lower_ext(a.output) == ".ply") {
-      ModelWriteOptions w;
-      w.ascii = a.ascii;
-      w.comments.push_back("tetratree-deformation " + what);
-      write_model(a.output, out, w);
-    } else {
-      write_mesh(a.output, out.points, out.triangles);
-    }
+    ModelWriteOptions w;
+    w.ascii = a.ascii;
+    w.comments.push_back("tetratree-deformation " + what);
+    write_output_mesh(a.output, outputs.path(a.output), out, w);
   }
-  if (!a.exact_out.empty()) write_model(a.exact_out, out);
+  if (!a.exact_out.empty()) write_model(outputs.path(a.exact_out), out);
   const double write_s = since(t);
   std::size_t hanging = 0;
   for (bool h : df.rays().hanging) hanging += h;
@@ -186,8 +186,9 @@ int run_deform(const DeformArgs& a) {
     j["tree"] = out.tree.describe();
     j["seconds"] = {{"read", read_s}, {"prepare", prepare_s}, {"apply", apply_s}, {"points", points_s},
                     {"write", write_s}, {"total", total_s}};
-    write_json(a.stats, j);
+    write_json(outputs.path(a.stats), j);
   }
+  outputs.commit();
   if (progress) progress(1.0);
   std::cout << "deform: " << out.triangles.size() << " triangles / " << out.vertex_count() << " points, "
             << df.rays().ids.size() << " rays (" << hanging << " hanging), " << df.rays().leaves.size() << " leaves; "

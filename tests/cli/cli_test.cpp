@@ -648,5 +648,31 @@ TEST(Cli, TableAndLocateTakeAdaptiveTrees) {
   EXPECT_NE(l.out.find("adaptive leaves=216"), std::string::npos) << l.out;
 }
 
+// deform and update keep the output contract of remesh: an input is never
+// overwritten, and -o takes every mesh format, .vtp included.
+TEST(Cli, DeformAndUpdateNeverOverwriteAnInputAndWriteVtp) {
+  const std::string dir = test::scratch_dir("cli_deform_update_out");
+  ASSERT_EQ(run_cli({"remesh", sphere(), "--depth", "2", "--exact-out", dir + "/m.ttx"}).status, 0);
+  const auto before = fs::file_size(dir + "/m.ttx");
+  EXPECT_TRUE(fails_with_one_line(
+      run_cli({"deform", dir + "/m.ttx", "--input", sphere(), "--rotate", "z,30", "--exact-out", dir + "/m.ttx"}), "never overwritten"));
+  EXPECT_EQ(fs::file_size(dir + "/m.ttx"), before);
+  test::write_scratch("cli_edits.txt", "v 0 0.5 0.5 0.5\n");
+  const std::string edits = fs::temp_directory_path().string() + "/tetratree_test_" + std::to_string(::getpid()) + "/cli_edits.txt";
+  EXPECT_TRUE(fails_with_one_line(
+      run_cli({"update", dir + "/m.ttx", "--input", sphere(), "--edits", edits, "--stats", dir + "/m.ttx"}), "never overwritten"));
+  EXPECT_EQ(fs::file_size(dir + "/m.ttx"), before);
+  RunResult r = run_cli({"deform", dir + "/m.ttx", "--input", sphere(), "--rotate", "z,30", "-o", dir + "/d.vtp"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  r = run_cli({"update", dir + "/m.ttx", "--input", sphere(), "--edits", edits, "-o", dir + "/u.vtp"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  for (const char* f : {"/d.vtp", "/u.vtp"}) {
+    std::ifstream in(dir + f);
+    std::string head(200, '\0');
+    in.read(&head[0], 200);
+    EXPECT_NE(head.find("<VTKFile"), std::string::npos) << f;
+  }
+}
+
 }  // namespace
 }  // namespace tetratree
