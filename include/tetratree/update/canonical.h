@@ -1,7 +1,8 @@
 // A canonical form of a model, to compare an updated model with a rebuild.
 //
-// Canonical order: new vertices sorted by their definition (support kind,
-// support a, support b, then dir), input vertices as given; triangles sorted
+// Canonical order: new vertices sorted by their support (kind, a, b), then by
+// their exact point (or, without exact points, their definition vector),
+// input vertices as given; triangles sorted
 // by (source, leaf, corners after that renumbering), each triangle's corners
 // left in their order (orientation and first corner are part of the model).
 #pragma once
@@ -16,8 +17,11 @@ namespace tetratree {
 Model canonicalize(const Model& model);
 
 // "" when a and b are the same model up to canonical order: same tree (roots,
-// apex, leaves), input fingerprint, input points count, new vertices
-// (definitions), coordinates (double and exact, where both have them),
+// apex, leaves), input fingerprint, input points count, new vertices (same
+// supports; definitions compared as the points they define when both models
+// have exact points: a vertex on a tree ray lies on several tree planes, and
+// a rebuild and an update may record different ones), coordinates (double and
+// exact, where both have them),
 // triangles with leaf, source and case. Otherwise a description of the first
 // difference. Stats are not compared.
 std::string same_model(const Model& a, const Model& b);
