@@ -115,12 +115,13 @@ if(TETRATREE_BUILD_TESTS)
   #   Meshes/OracleOnEveryMesh.*      the exact oracle beside the filtered path
   #                                   on every mesh at depths 1-4
   #   SharedMeshes/VerifyApproximateSlow.*   every mesh's depth-3 PLY verified
-  #   UpdateSlow.*                    100+ random edits on every shared mesh and
-  #                                   limit-case family, each step against a rebuild
+  #   UpdateSlow.*, LimitCases/UpdateSlowFamily.*   100+ random edits on every
+  #                                   shared mesh and limit-case family, each step
+  #                                   against a rebuild and verified
   #   DeformSlow.*                    deformations of every mesh at depth 4, verified
   #   QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow   point in solid against
   #                                   an Epeck brute force on four shared meshes
-  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*:SharedMeshes/VerifyApproximateSlow.*:UpdateSlow.*:DeformSlow.*:QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow")
+  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*:SharedMeshes/VerifyApproximateSlow.*:UpdateSlow.*:LimitCases/UpdateSlowFamily.*:DeformSlow.*:QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow")
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TETRATREE_SLOW_TESTS}"
     PROPERTIES LABELS "unit" TIMEOUT 900)
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TETRATREE_SLOW_TESTS}"

@@ -315,21 +315,22 @@ TEST(UpdateSlow, RandomSequencesOnSharedMeshesEqualRebuild) {
   }
 }
 
-TEST(UpdateSlow, RandomSequencesOnEveryLimitCaseEqualRebuild) {
+// One test per limit-case family (they run in parallel under ctest -j).
+class UpdateSlowFamily : public ::testing::TestWithParam<std::string> {};
+TEST_P(UpdateSlowFamily, RandomSequencesEqualRebuild) {
   LimitCaseOptions lo;
   lo.triangles = 120;
-  for (const std::string& name : limit_case_names()) {
-    SCOPED_TRACE(name);
-    const LimitCase lc = limit_case(name, lo);
-    TreeOptions t = lc.tree;
-    t.depth = 3;
-    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 11, 1), 120u);
-    t.adaptive = true;
-    t.max_triangles = 8;
-    t.max_depth = 4;
-    EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 13, 1), 120u);
-  }
+  const LimitCase lc = limit_case(GetParam(), lo);
+  TreeOptions t = lc.tree;
+  t.depth = 3;
+  EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 11, 1), 120u);
+  t.adaptive = true;
+  t.max_triangles = 8;
+  t.max_depth = 4;
+  EXPECT_GE(run_sequence(lc.mesh, build_tree(lc.mesh, t), 120, 13, 1), 120u);
 }
+INSTANTIATE_TEST_SUITE_P(LimitCases, UpdateSlowFamily, ::testing::ValuesIn(limit_case_names()),
+                         [](const auto& info) { return info.param; });
 
 TEST(UpdateCli, UpdatesAModelFileAndEqualsRemeshTree) {
   const std::string dir = test::scratch_dir("update_cli");
