@@ -85,7 +85,7 @@ using Pl = K::Plane_3;
 // either is built from the Gmpq's mpq_t without rounding.
 template <class ET>
 FT make_ft(const Rational& q) {
-  if constexpr (std::is_same_v<ET, Rational>) return FT(q);
+  if constexpr (std::is_same_v<ET, Rational>) return FT(ET(q));  // dependent on ET: clang checks both branches otherwise
   else return FT(ET(q.mpq()));
 }
 FT to_ft(const Rational& q) { return make_ft<FT::ET>(q); }
