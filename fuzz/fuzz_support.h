@@ -6,6 +6,7 @@
 #pragma once
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "tetratree/error.h"
+#include "tetratree/io/mesh_io.h"
 
 namespace tetratree::fuzz {
 
@@ -42,6 +44,22 @@ void read_or_reject(const std::uint8_t* data, std::size_t size, const std::strin
   } catch (const std::exception& e) {
     fail(std::string("reader threw something other than InputError: ") + e.what());
   }
+}
+
+// The mesh readers' harness: read_mesh on a file of extension `ext` either
+// throws InputError or returns what it promises: finite coordinates, indices
+// in range, at least one triangle.
+inline void read_mesh_or_reject(const std::uint8_t* data, std::size_t size, const std::string& ext) {
+  read_or_reject(data, size, ext, [](const std::string& path) {
+    const Mesh m = read_mesh(path);
+    if (m.triangles.empty()) fail("a mesh without triangles");
+    for (const auto& p : m.points)
+      for (double c : p)
+        if (!std::isfinite(c)) fail("a non-finite coordinate");
+    for (const auto& t : m.triangles)
+      for (auto v : t)
+        if (v >= m.points.size()) fail("an index out of range");
+  });
 }
 
 }  // namespace tetratree::fuzz
