@@ -36,7 +36,6 @@ LoadedModel load_model_or_mesh(const std::string& path, const std::string& input
     out.model = remesh(*out.input, o);
     return out;
   }
-  if (model->deformed) throw UsageError(path + ": a deformed model; render draws undeformed models only");
   out.model = std::move(*model);
   if (out.model.points.size() != out.model.vertex_count())
     throw InputError(path, "the model has no coordinates to draw");

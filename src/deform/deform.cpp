@@ -7,6 +7,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include <CGAL/Interval_nt.h>
 #include <mpfr.h>
 
 #include "tetratree/error.h"
@@ -635,6 +636,12 @@ std::vector<std::vector<DeformedLocation>> locate_deformed(const Model& model, c
     for (int k = 0; k < 3; ++k) sg[static_cast<std::size_t>(k)] = CGAL::sign(c[static_cast<std::size_t>(k)]);
     return location_from_signs(sg);
   };
+  // The frames' enclosures, to skip in intervals the leaves certainly not holding p.
+  using Interval = CGAL::Interval_nt<false>;
+  std::vector<std::array<std::array<Interval, 3>, 3>> boxes(f.n.size());
+  for (std::size_t i = 0; i < f.n.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k)
+      for (std::size_t j = 0; j < 3; ++j) boxes[i][k][j] = CGAL::to_interval(f.n[i][k][j]);
   std::vector<std::vector<DeformedLocation>> out;
   for (const RVec3& p : points) {
     const RVec3 x = vec::sub(p, s.apex);
@@ -674,14 +681,43 @@ std::vector<std::vector<DeformedLocation>> locate_deformed(const Model& model, c
     const auto& roots = root_cones(model.tree.roots());
     bool done = false;
     for (std::size_t r = 0; r < roots.size() && !done; ++r) done = descend(root_key(static_cast<int>(r)), roots[r]);
-    if (!done) {  // on a boundary, or the guess missed: every leaf
+    if (!done) {  // on a boundary, or the guess missed: every leaf not certainly outside
       found.clear();
+      CGAL::Protect_FPU_rounding<true> guard;
+      const std::array<Interval, 3> xb{CGAL::to_interval(x[0]), CGAL::to_interval(x[1]), CGAL::to_interval(x[2])};
       for (std::size_t i = 0; i < rays.leaves.size(); ++i) {
+        bool outside = false;
+        for (int k = 0; k < 3 && !outside; ++k) outside = vec::dot(boxes[i][static_cast<std::size_t>(k)], xb).sup() < 0;
+        if (outside) continue;
         const ConeLocation l = leaf_location(i, x);
         if (l.where != Location::outside) found.push_back({rays.leaves[i], l});
       }
     }
     out.push_back(std::move(found));
+  }
+  return out;
+}
+
+LeafFrames leaf_frames(const Model& model) {
+  const TreeRays rays = tree_rays(model.tree);
+  const RayState s = current_state(model, rays);
+  InverseFrames f(rays, s);
+  return {s.apex, rays.leaves, std::move(f.n)};
+}
+
+std::vector<RVec3> pull_back_points(const Model& model, const std::vector<RVec3>& points) {
+  if (!model.deformed) return points;
+  const TreeRays rays = tree_rays(model.tree);
+  const RayState s = current_state(model, rays);
+  const InverseFrames f(rays, s);
+  const RVec3 o = to_rational(model.tree.apex());
+  const auto found = locate_deformed(model, points);
+  std::vector<RVec3> out;
+  out.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    TETRATREE_CHECK(!found[i].empty(), "a point in no deformed leaf");
+    const long leaf = rays.leaf_index(found[i][0].leaf);
+    out.push_back(original_point(rays, f, static_cast<std::size_t>(leaf), vec::sub(points[i], s.apex), o));
   }
   return out;
 }

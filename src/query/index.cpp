@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "line_triangle.h"
+#include "tetratree/deform/deform.h"
 #include "tetratree/error.h"
 
 namespace tetratree {
@@ -19,10 +21,19 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   D.model = &model;
   D.apex = model.tree.apex();
   D.apex_exact = to_rational(D.apex);
+  std::optional<LeafFrames> frames;
+  if (model.deformed) {
+    frames = leaf_frames(model);
+    D.deformed = true;
+    D.apex_exact = frames->apex;
+    for (int i = 0; i < 3; ++i) D.apex[i] = rational_to_double(D.apex_exact[i]);
+    D.apex_double = to_rational(D.apex) == D.apex_exact;
+  }
+  D.apex_box = to_box(D.apex_exact);
   CGAL::Protect_FPU_rounding<true> guard;
   D.box.reserve(model.exact_points.size());
   for (const RVec3& p : model.exact_points) D.box.push_back(to_box(p));
-  const IV3 o = to_box(D.apex);
+  const IV3& o = D.apex_box;
   D.terms.resize(model.triangles.size());
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {
     const Tri& tri = model.triangles[t];
@@ -77,6 +88,14 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   D.leaf_tris.resize(model.node.size());
   std::vector<std::uint32_t> fill(D.leaf_begin.begin(), D.leaf_begin.end() - 1);
   for (std::size_t t = 0; t < ids.size(); ++t) D.leaf_tris[fill[ids[t]]++] = static_cast<std::uint32_t>(t);
+  if (frames) {
+    D.leaf_normals.resize(D.leaf_key.size());
+    for (std::size_t i = 0; i < frames->leaves.size(); ++i) {
+      const auto it = D.leaf_id.find(frames->leaves[i]);
+      if (it == D.leaf_id.end()) continue;
+      for (int k = 0; k < 3; ++k) D.leaf_normals[it->second][k] = to_box(frames->normals[i][k]);
+    }
+  }
   // The double terms in leaf order: a leaf's are contiguous in memory.
   {
     std::vector<FastTerms> by_leaf(D.leaf_tris.size());

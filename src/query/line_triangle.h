@@ -63,8 +63,16 @@ struct FastTerms {
 
 struct IndexData {
   const Model* model = nullptr;
+  // The apex: O, or O' in a deformed model (a rational, rounded in `apex`).
   Vec3 apex{0, 0, 0};
   RVec3 apex_exact;
+  IV3 apex_box;
+  bool apex_double = true;  // apex == apex_exact (always when not deformed)
+  // A deformed model's leaves are the cones from O' spanned by their deformed
+  // corners (interior nodes are no cones): per leaf (leaf_key order) the
+  // enclosures of its frame normals (deform.h, LeafFrames).
+  bool deformed = false;
+  std::vector<std::array<IV3, 3>> leaf_normals;
   std::vector<IV3> box;          // enclosure of each exact point
   std::vector<ApexTerms> terms;  // per triangle
   std::vector<FastTerms> fast;   // per position in leaf_tris (leaf order)
@@ -139,9 +147,9 @@ inline RVec3 rel_exact(const IndexData& D, std::uint32_t v, const RVec3& o) { re
 // root cone coordinates of o − O and d. With `positive`, only t > 0 counts
 // (for o = O, which every cone holds). visit(leaf index) for each leaf in the
 // index; stops when visit returns true. Returns true if stopped.
-template <class Visit>
-bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Coords<I>& u, const Coords<I>& v,
-                     bool positive, Visit& visit) {
+// Whether {u + t v, t >= 0 (t > 0 if positive)} may meet the closed octant
+// of cone coordinates (decided on intervals; true when unsure).
+inline bool may_meet_cone(const Coords<I>& u, const Coords<I>& v, bool positive) {
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     if (v[i].inf() > 0) {
@@ -152,7 +160,13 @@ bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Co
       return false;
     }
   }
-  if (lo > hi || (positive && hi <= 0)) return false;
+  return !(lo > hi || (positive && hi <= 0));
+}
+
+template <class Visit>
+bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Coords<I>& u, const Coords<I>& v,
+                     bool positive, Visit& visit) {
+  if (!may_meet_cone(u, v, positive)) return false;
   const Tree& tree = D.model->tree;
   if (tree.is_leaf(key)) {
     const auto it = D.leaf_id.find(key);
@@ -180,8 +194,23 @@ bool walk_point_leaves(const IndexData& D, NodeKey key, const Coords<double>& c,
   return false;
 }
 
+// A deformed model's leaves that may meet the ray (or hold the point, d = 0):
+// each leaf's own cone, as the tree's cones no longer nest.
 template <class Visit>
-bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, Visit visit) {
+bool for_deformed_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, bool positive, Visit& visit) {
+  for (std::uint32_t leaf = 0; leaf < D.leaf_normals.size(); ++leaf) {
+    const auto& n = D.leaf_normals[leaf];
+    const Coords<I> u{vec::dot(n[0], o_rel), vec::dot(n[1], o_rel), vec::dot(n[2], o_rel)};
+    const Coords<I> v{vec::dot(n[0], d), vec::dot(n[1], d), vec::dot(n[2], d)};
+    if (may_meet_cone(u, v, positive) && visit(leaf)) return true;
+  }
+  return false;
+}
+
+// q: O + q in double (undeformed models), q_box its enclosure (deformed ones).
+template <class Visit>
+bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, Visit visit) {
+  if (D.deformed) return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, visit);
   const auto& roots = root_cones(D.model->tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r)
     if (walk_point_leaves(D, root_key(static_cast<int>(r)), cone_coords<double>(roots[r], q), visit)) return true;
@@ -193,6 +222,7 @@ inline int fast_sign(double v, double bound) { return v > bound ? 1 : v < -bound
 
 template <class Visit>
 bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false) {
+  if (D.deformed) return for_deformed_leaves(D, o_rel, d, positive, visit);
   const auto& roots = root_cones(D.model->tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r)
     if (walk_ray_leaves(D, roots[r], root_key(static_cast<int>(r)), cone_coords<I>(roots[r], o_rel),

@@ -31,7 +31,7 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
   const IV3 ob = to_box(origin), db = to_box(direction);
   // From the apex, every cone holds the origin: leaves met for t > 0, and the
   // triangles holding O for t = 0.
-  const bool from_apex = origin == D.apex;
+  const bool from_apex = D.apex_double && origin == D.apex;
   auto test = [&](std::uint32_t tri) {
       const Tri& t = M.triangles[tri];
       const auto v = line_values(vec::sub(D.box[t[0]], ob), vec::sub(D.box[t[1]], ob), vec::sub(D.box[t[2]], ob), db);
@@ -48,7 +48,7 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
       hits.push_back(std::move(h));
   };
   for_ray_leaves(
-      D, vec::sub(ob, to_box(D.apex)), db,
+      D, vec::sub(ob, D.apex_box), db,
       [&](std::uint32_t leaf) {
         for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) test(D.leaf_tris[i]);
         return false;
@@ -79,12 +79,12 @@ std::vector<NodeKey> ray_leaves(const QueryIndex& index, const Vec3& origin, con
   std::vector<NodeKey> out;
   CGAL::Protect_FPU_rounding<true> guard;
   for_ray_leaves(
-      D, vec::sub(to_box(origin), to_box(D.apex)), to_box(direction),
+      D, vec::sub(to_box(origin), D.apex_box), to_box(direction),
       [&](std::uint32_t leaf) {
         out.push_back(D.leaf_key[leaf]);
         return false;
       },
-      origin == D.apex && !vec::is_zero(direction));
+      D.apex_double && origin == D.apex && !vec::is_zero(direction));
   return out;
 }
 }  // namespace tetratree

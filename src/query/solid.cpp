@@ -51,7 +51,7 @@ std::optional<bool> ray_parity(const IndexData& D, const RVec3& p, const IV3& pb
   const RVec3 d{Rational(static_cast<double>(dir[0])), Rational(static_cast<double>(dir[1])),
                 Rational(static_cast<double>(dir[2]))};
   const IV3 di{I(static_cast<double>(dir[0])), I(static_cast<double>(dir[1])), I(static_cast<double>(dir[2]))};
-  const IV3 o = to_box(D.apex);
+  const IV3& o = D.apex_box;
   bool odd = false, bad = false;
   const bool from_apex = p == D.apex_exact;  // then only t > 0 matters (O is on no triangle)
   for_ray_leaves(D, vec::sub(pbox, o), di, [&](std::uint32_t leaf) {
@@ -101,7 +101,7 @@ SolidQuery::SolidQuery(const QueryIndex& index) : index_(&index) {
   }
   CGAL::Protect_FPU_rounding<true> guard;
   std::size_t n = 0;
-  apex_side_ = general_side(D, D.apex_exact, to_box(D.apex), n);
+  apex_side_ = general_side(D, D.apex_exact, D.apex_box, n);
 }
 
 Side SolidQuery::side(const Vec3& p) const {
@@ -127,10 +127,10 @@ SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_
 Side SolidQuery::side_protected(const Vec3& p) const {
   const IndexData& D = index_->data();
   ++queries_;
-  if (p == D.apex) return apex_side_;
+  if (D.apex_double && p == D.apex) return apex_side_;
   for (double x : p)
     if (!std::isfinite(x)) throw UsageError("query point is not finite");
-  const IV3 pbox = to_box(p), o = to_box(D.apex);
+  const IV3 pbox = to_box(p), &o = D.apex_box;
   const IV3 q = vec::sub(pbox, o);
   std::optional<RVec3> pe, qe;  // exact P and P − O, made on first need
   bool on = false, in_bad = false, out_bad = false, in_odd = false, out_odd = false;
@@ -140,10 +140,10 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
   const double u16 = 16 * std::ldexp(1.0, -53);
   auto dot = [&](const double* c) { return c[0] * qd[0] + c[1] * qd[1] + c[2] * qd[2]; };
-  for_point_leaves(D, qd, [&](std::uint32_t leaf) {
+  for_point_leaves(D, qd, q, [&](std::uint32_t leaf) {
     for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
       const std::uint32_t tri = D.leaf_tris[i];
-      {  // Stage 1: doubles with static-style bounds.
+      if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
         const FastTerms& F = D.fast[i];
         const double nd = dot(F.n), bnd = F.Rn * qs;
         const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);

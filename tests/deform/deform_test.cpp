@@ -441,6 +441,21 @@ TEST(Deform, CliDeformsVerifiesAndLocates) {
   const auto loc = test::run_cli({"locate", dir + "/t.ttx", "-p", "0.1,0.2,0.3"});
   EXPECT_EQ(loc.status, 0) << loc.err;
   EXPECT_NE(loc.out.find("(deformed)"), std::string::npos) << loc.out;
+  // query and render take the deformed model in its own space.
+  const auto q = test::run_cli({"query", dir + "/t.ttx", "--inside", "-p", "0,0,0", "-p", "20,0,0", "--format", "csv"});
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_NE(q.out.find("0,0,0,0,inside"), std::string::npos) << q.out;
+  EXPECT_NE(q.out.find("1,20,0,0,outside"), std::string::npos) << q.out;
+  const auto ql = test::run_cli({"query", dir + "/t.ttx", "--layers"});
+  ASSERT_EQ(ql.status, 0) << ql.err;
+  EXPECT_NE(ql.out.find("star-shaped from the apex: yes"), std::string::npos) << ql.out;
+  for (const std::vector<std::string> args : {std::vector<std::string>{"--color", "layer"}, {"--input", mesh, "--before-after"}}) {
+    std::vector<std::string> cmd{"render", dir + "/t.ttx", "--size", "80x60", "-o", dir + "/t.png"};
+    cmd.insert(cmd.end(), args.begin(), args.end());
+    const auto pic = test::run_cli(cmd);
+    EXPECT_EQ(pic.status, 0) << pic.err;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/t.png"));
+  }
   // The error contract: one line naming the file (and line), exit 1, nothing written.
   const std::string bad = test::write_scratch("deform_cli_bad.txt", "# ok\n1,0,0 1,nan,0\n");
   for (const auto& [args, what] : std::vector<std::pair<std::vector<std::string>, std::string>>{

@@ -13,6 +13,7 @@
 
 #include "brute_force.h"
 #include "test_support.h"
+#include "tetratree/deform/deform.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/mesh/topology.h"
@@ -426,6 +427,118 @@ TEST(QueryCurve, ModelInCurveOrderStaysExactWithRunsPerNode) {
 
 namespace tetratree {
 namespace {
+
+// Deformed models (deform.h) are queried in their own space: apex O', each
+// leaf the cone from O' spanned by its deformed corners. Checked against the
+// brute force on the deformed triangles, against the undeformed model through
+// the pull-back, and layers (a ray from O inside a leaf maps to a ray from O'
+// inside its image) against the undeformed model's.
+Deformation twist(double degrees, const RVec3& axis) {
+  Deformation d;
+  d.kind = Deformation::Kind::field;
+  d.field.kind = FieldKind::twist;
+  d.field.amount = degrees;
+  d.field.axis = axis;
+  return d;
+}
+
+void expect_deformed_queries(const Model& m, const Model& def, std::size_t random, const std::string& what) {
+  ASSERT_TRUE(def.deformed.has_value());
+  // Point in solid: brute force on the deformed surface, and the undeformed
+  // model at the pulled-back point.
+  const std::vector<Vec3> pts = query_points(def, random, random / 6, 17);
+  expect_agreement(def, pts, what);
+  {
+    const QueryIndex index(def);
+    const SolidQuery solid(index);
+    const BruteForce original(m);
+    std::vector<RVec3> exact;
+    for (std::size_t i = 0; i < pts.size(); i += 4) exact.push_back(to_rational(pts[i]));
+    const auto back = pull_back_points(def, exact);
+    for (std::size_t i = 0; i < exact.size(); ++i)
+      EXPECT_EQ(solid.side(to_double(exact[i])), original.side(back[i])) << what << ": pulled-back point " << i;
+    EXPECT_EQ(solid.apex_side(), original.side(to_rational(m.tree.apex()))) << what << ": the apex";
+  }
+  // Rays: the brute force on the deformed triangles.
+  {
+    const QueryIndex index(def);
+    const BruteForce bf(def);
+    std::mt19937_64 rng(5);
+    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (const Vec3& p : def.points)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    std::uniform_real_distribution<double> u(-0.2, 1.2), d(-1, 1);
+    auto inside_box = [&]() { return Vec3{lo[0] + u(rng) * (hi[0] - lo[0]), lo[1] + u(rng) * (hi[1] - lo[1]), lo[2] + u(rng) * (hi[2] - lo[2])}; };
+    std::vector<std::pair<Vec3, Vec3>> rays;
+    for (int i = 0; i < 30; ++i) rays.push_back({inside_box(), {d(rng), d(rng), d(rng)}});
+    for (int i = 0; i < 8; ++i) rays.push_back({def.points[rng() % def.points.size()], {d(rng), d(rng), d(rng)}});
+    const Vec3 apex = to_double(def.deformed->apex);
+    for (int i = 0; i < 8; ++i) rays.push_back({apex, {d(rng), d(rng), d(rng)}});
+    for (const auto& [org, dir] : rays) {
+      const auto ours = ray_hits(index, org, dir);
+      const auto ref = bf.ray_hits(to_rational(org), to_rational(dir));
+      ASSERT_EQ(ours.size(), ref.size()) << what << ": ray from " << org[0] << "," << org[1] << "," << org[2];
+      for (std::size_t i = 0; i < ours.size(); ++i) {
+        EXPECT_EQ(ours[i].triangle, ref[i].first) << what;
+        EXPECT_EQ(ours[i].t, ref[i].second) << what;
+      }
+    }
+  }
+  // Layers: the same as the undeformed model's, triangle by triangle.
+  const LayerReport a = layers(QueryIndex(m), 2), b = layers(QueryIndex(def), 2);
+  EXPECT_EQ(a.triangle_layer, b.triangle_layer) << what;
+  EXPECT_EQ(a.leaf_layers, b.leaf_layers) << what;
+  EXPECT_EQ(a.star_shaped, b.star_shaped) << what;
+  // Pulled back, deformed vertices are the model's, bit for bit.
+  std::vector<RVec3> some, expected;
+  for (std::size_t v = 0; v < def.exact_points.size(); v += 97) {
+    some.push_back(def.exact_points[v]);
+    expected.push_back(m.exact_points[v]);
+  }
+  EXPECT_EQ(pull_back_points(def, some), expected) << what;
+}
+
+TEST(QueryDeformed, TwistedSphere) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  const Model m = model_of(mesh, 3);
+  expect_deformed_queries(m, deform(m, mesh, twist(70, {Rational(1), Rational(2), Rational(3)})), 120, "twisted sphere");
+  const Model m2 = model_of(mesh, 2);
+  expect_deformed_queries(m2, deform(m2, mesh, twist(45, {Rational(0), Rational(0), Rational(1)})), 60, "sphere twisted about z");
+}
+
+TEST(QueryDeformed, MovedApexIsNoDouble) {
+  // A rotation and a translation by tenths: O' is a rational that no double
+  // holds, so only the interval and exact stages decide.
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  const Model m = model_of(mesh, 2);
+  Deformation d;
+  d.kind = Deformation::Kind::affine;
+  d.affine = compose(translation({Rational(1, 10), Rational(-2, 10), Rational(3, 10)}),
+                     rotation({Rational(1), Rational(1), Rational(0)}, 33, to_rational(m.tree.apex())));
+  const Model def = deform(m, mesh, d);
+  ASSERT_NE(to_rational(to_double(def.deformed->apex)), def.deformed->apex);
+  expect_deformed_queries(m, def, 90, "rotated and translated sphere");
+}
+
+TEST(QueryDeformed, AdaptiveTree) {
+  const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  TreeOptions adaptive;
+  adaptive.adaptive = true;
+  adaptive.max_triangles = 60;
+  adaptive.max_depth = 4;
+  const Model a = model_of(mesh, 1, adaptive);
+  expect_deformed_queries(a, deform(a, mesh, twist(50, {Rational(1), Rational(0), Rational(1)})), 60, "adaptive twist");
+}
+
+TEST(QueryDeformed, LimitCases) {
+  LimitCaseOptions lo;
+  lo.triangles = 48;
+  for (const char* fam : {"closed_tetra_in_face_plane", "closed_octahedron_on_rays"}) {
+    const LimitCase lc = limit_case(fam, lo);
+    const Model m = model_of(lc.mesh, 3, lc.tree);
+    expect_deformed_queries(m, deform(m, lc.mesh, twist(40, {Rational(1), Rational(2), Rational(3)})), 60, fam);
+  }
+}
 
 TEST(QueryCli, InsideRaysHolesNodeLayers) {
   const std::string sphere = test::repo_mesh_dir() + "/sphere966.off";

@@ -128,6 +128,23 @@ std::vector<RVec3> pull_back(const Model& model, const TreeRays& rays);
 // deformed_non_degenerate. A model never deformed is verified as is.
 VerifyReport verify_deformed(const Model& model, const Mesh& input, const VerifyOptions& options = {});
 
+// The leaves of a tree in its current state (deformed, or the standard one),
+// as the queries use them: the apex O' and, per leaf (TreeRays order), the
+// normals n0 = b'×c', n1 = c'×a', n2 = a'×b' of its deformed corners, so that
+// x = P − O' lies in the closed deformed leaf iff every x·n_k >= 0 (x·n_k/det
+// are its cone coordinates there, det > 0 in a valid state).
+struct LeafFrames {
+  RVec3 apex;
+  std::vector<NodeKey> leaves;
+  std::vector<std::array<RVec3, 3>> normals;
+};
+LeafFrames leaf_frames(const Model& model);
+
+// Where points of a deformed model's space were before the deformation: each
+// pulled back through the inverse map of a deformed leaf holding it (leaves
+// sharing it agree). The identity for a model never deformed.
+std::vector<RVec3> pull_back_points(const Model& model, const std::vector<RVec3>& points);
+
 // Exact point location in a deformed tree: every leaf whose closed deformed
 // cone holds p, with the location there. An interior node is the union of its
 // children, not a cone: the descent tests each child's cone spanned by its

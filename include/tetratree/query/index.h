@@ -7,6 +7,12 @@
 // it other than O makes every O + t(X − O), t > 0, a point of L. Hence the
 // segment O→P and the ray beyond P can only meet triangles of the leaves
 // holding P, and a ray from anywhere only triangles of the leaves it passes.
+//
+// A deformed model (deform.h) is queried in its own space: O' is the apex and
+// each leaf is the cone from O' spanned by its deformed corners, which still
+// holds the leaf's (deformed) triangles, so the same argument holds. Interior
+// nodes of a deformed tree are no cones: leaves are found by testing each
+// leaf's cone (O(leaves) interval tests per query instead of a descent).
 #pragma once
 #include <cstdint>
 #include <memory>
