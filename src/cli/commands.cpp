@@ -36,15 +36,9 @@
 
 namespace tetratree::cli {
 
-std::string lower_ext(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-
 void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what) {
   if (path.empty()) return;
-  const std::string e = lower_ext(path);
+  const std::string e = exts.empty() ? lower_extension(path) : output_format(path, exts.front());
   if (!exts.empty() && std::find(exts.begin(), exts.end(), e) == exts.end()) {
     std::string list;
     for (const auto& x : exts) list += (list.empty() ? "" : ", ") + x;
@@ -57,7 +51,7 @@ void check_output_path(const std::string& path, const std::vector<std::string>& 
 
 void write_output_mesh(const std::string& target, const std::string& path, const Model& m, const ModelWriteOptions& wo,
                        const std::vector<std::int32_t>* layer) {
-  const std::string ext = lower_ext(target);
+  const std::string ext = mesh_format(target);
   if (ext == ".ply") write_model(path, m, wo);
   else if (ext == ".vtp") write_vtp(path, m, layer);
   else write_mesh(path, m.points, m.triangles);
@@ -180,7 +174,7 @@ int run_locate(const LocateArgs& a) {
   // The input is a mesh (its tree is built) or a model (.ttx, .ttb: its tree,
   // deformed or not); --tree MODEL gives a model's tree too.
   std::optional<Model> model;
-  const std::string ext = lower_ext(a.input);
+  const std::string ext = lower_extension(a.input);
   if (ext == ".ttx" || ext == ".ttb") {
     if (a.tree.shape_given || !a.tree.tree_model.empty())
       throw UsageError("a model given to locate has its tree: tree options cannot be used with it");
@@ -227,9 +221,9 @@ int run_remesh(const RemeshArgs& a) {
     face_colors_by = color_by_from_name(a.face_colors);
     if (*face_colors_by == ColorBy::source)
       throw UsageError("--face-colors takes leaf, root, case, shared or layer");
-    if (lower_ext(a.output) != ".ply") throw UsageError("--face-colors needs a .ply output (-o OUT.ply)");
+    if (mesh_format(a.output) != ".ply") throw UsageError("--face-colors needs a .ply output (-o OUT.ply)");
   }
-  check_output_path(a.exact_out, {}, "exact model");
+  check_output_path(a.exact_out, {".ttx", ".ttb"}, "exact model");
   check_output_path(a.stats, {}, "stats");
   if (a.threads < 1 || a.threads > kMaxThreads)
     throw UsageError("--threads must be in 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(a.threads));
@@ -240,10 +234,12 @@ int run_remesh(const RemeshArgs& a) {
   OutputSet outputs;  // every output registered, and checked against the inputs, before any work
   outputs.add_input(a.input);
   outputs.add_input(a.tree.tree_model);
-  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
+  outputs.add_output(a.output, ".ply");
+  outputs.add_output(a.exact_out, ".ttx");
+  outputs.add_output(a.stats);
   if (a.order != "tree" && a.order != "curve") throw UsageError("--order must be tree or curve");
   if (a.order != "curve" && !a.node_index.empty()) throw UsageError("--node-index needs --order curve");
-  if (a.layers && lower_ext(a.output) != ".ply") throw UsageError("--layers needs a .ply output (-o OUT.ply)");
+  if (a.layers && mesh_format(a.output) != ".ply") throw UsageError("--layers needs a .ply output (-o OUT.ply)");
   const std::string node_index =
       a.order != "curve" ? "" : !a.node_index.empty() ? a.node_index : !a.output.empty() ? a.output + ".nodes" : "";
   outputs.add_output(node_index);
@@ -258,7 +254,7 @@ int run_remesh(const RemeshArgs& a) {
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty() || a.layers;
   o.given_tree = given_tree(a.tree);
-  const bool binary_ply = !a.output.empty() && lower_ext(a.output) == ".ply" && !a.ascii;
+  const bool binary_ply = !a.output.empty() && mesh_format(a.output) == ".ply" && !a.ascii;
   const RemeshEstimate estimate =
       o.given_tree ? estimate_remesh(mesh, static_cast<double>(o.given_tree->leaf_count()), o.exact_coordinates)
                    : estimate_remesh(mesh, tree, o.exact_coordinates);
@@ -279,7 +275,7 @@ int run_remesh(const RemeshArgs& a) {
   if (!a.output.empty()) {
     const std::string& path = outputs.path(a.output);
     ModelWriteOptions wo;
-    if (lower_ext(a.output) == ".ply") {
+    if (mesh_format(a.output) == ".ply") {
       wo.ascii = a.ascii;
       wo.comments.push_back("tetratree-arithmetic " + std::string(arithmetic_name(o.arithmetic)));
       if (tree.adaptive && !o.given_tree)  // what was asked; the tree line says what was reached
@@ -332,7 +328,9 @@ int run_update(const UpdateArgs& a) {
   check_output_path(a.stats, {}, "stats");
   OutputSet outputs;  // every output registered, and checked against the inputs, before any work
   for (const std::string* in : {&a.model, &a.input, &a.edits, &a.new_input}) outputs.add_input(*in);
-  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
+  outputs.add_output(a.output, ".ply");
+  outputs.add_output(a.exact_out, ".ttx");
+  outputs.add_output(a.stats);
   const Mesh old_mesh = read_mesh(a.input);
   const Model model = read_model(a.model);
   check_model_input(model, a.model, old_mesh, a.input);
@@ -544,7 +542,7 @@ namespace {
 // remeshed with the tree options (exact coordinates kept). A PLY is a mesh
 // here: a PLY model holds only doubles, and every answer must be exact.
 Model query_model(const QueryArgs& a) {
-  const std::string e = lower_ext(a.input);
+  const std::string e = lower_extension(a.input);
   if (e == ".ttx" || e == ".ttb") {
     Model m = read_model(a.input);
     if (m.approximate) throw InputError(a.input, "an approximate model (doubles only): queries need the exact model");
@@ -597,6 +595,12 @@ int run_query(const QueryArgs& a) {
   if (a.threads < 1) throw UsageError("--threads must be >= 1");
   if (!a.output.empty() && !a.layers) throw UsageError("-o is for --layers (a PLY with the face property layer)");
   check_output_path(a.output, {".ply"}, "layers mesh");
+  OutputSet outputs;
+  outputs.add_input(a.input);
+  outputs.add_input(a.points);
+  outputs.add_input(a.rays);
+  outputs.add_input(a.tree.tree_model);
+  outputs.add_output(a.output, ".ply");
   const NodeKey node = a.node.empty() ? 0 : key_from_string(a.node);
   // Read every query first: a malformed line fails before any work.
   std::vector<Vec3> pts;
@@ -709,9 +713,10 @@ int run_query(const QueryArgs& a) {
     if (!a.output.empty()) {
       ModelWriteOptions wo;
       wo.layer = rep.triangle_layer;
-      write_model(a.output, m, wo);
+      write_model(outputs.path(a.output), m, wo);
     }
   }
+  outputs.commit();
   emit(a, text.str(), csv.str(), j);
   return 0;
 }

@@ -9,6 +9,7 @@
 #include "tetratree/mesh/mesh.h"
 #include "tetratree/remesh/estimate.h"
 #include "tetratree/io/model_io.h"
+#include "tetratree/io/output.h"
 #include "tetratree/model/model.h"
 #include "tetratree/tree/tree.h"
 
@@ -85,9 +86,8 @@ struct RenderArgs {
 };
 
 Vec3 parse_point(const std::string& text);
-// Lower-case extension of a path, with its dot ("" if none).
-std::string lower_ext(const std::string& path);
-// Checks an output path before any work: its extension among `exts` (any if
+// Checks an output path before any work: its format (output_format, the
+// first of `exts` for an extensionless special file) among `exts` (any if
 // empty; UsageError) and its directory existing (OutputError).
 void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
 TreeOptions tree_options(const TreeArgs& a);
@@ -97,24 +97,20 @@ std::optional<Tree> given_tree(const TreeArgs& a);
 // Writes the model as the mesh output `target` asks for by its extension
 // (.ply with the model's properties, .vtp, or plain .off/.obj) to `path`
 // (the OutputSet's temporary for it).
+// The output mesh format of -o PATH: its extension, .ply for a special file without one.
+inline std::string mesh_format(const std::string& path) { return output_format(path, ".ply"); }
 void write_output_mesh(const std::string& target, const std::string& path, const Model& m, const ModelWriteOptions& wo,
                        const std::vector<std::int32_t>* layer = nullptr);
 // Throws InputError naming `input` if the tree's apex for `mesh` is not finite
 // (a centroid of coordinates near the double limit).
 void check_apex(const Mesh& mesh, const TreeOptions& o, const std::string& input);
-// Shows "WHAT: P% (S s)" on a terminal once a run has lasted two seconds, and
-// the final 100% line when it is called with 1 after having shown anything.
 // Throws InputError unless `model` was made from `input` (its fingerprint;
 // for version-1 files, which have none, its point count).
 void check_model_input(const Model& model, const std::string& model_path, const Mesh& input,
                        const std::string& input_path);
+// Shows "WHAT: P% (S s)" on a terminal once a run has lasted two seconds, and
+// the final 100% line when it is called with 1 after having shown anything.
 std::function<void(double)> progress_reporter(const std::string& what);
-// Shared by the commands: a path's extension in lower case; an output path's
-// extension and directory checked before any work; a model matched to --input
-// by its fingerprint (InputError naming the model file).
-std::string lower_ext(const std::string& path);
-void check_output_path(const std::string& path, const std::vector<std::string>& exts, const std::string& what);
-void check_model_input(const Model& m, const std::string& model_path, const Mesh& input, const std::string& input_path);
 
 struct DeformArgs {
   std::string model, input, output, exact_out, stats;

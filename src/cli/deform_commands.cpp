@@ -135,7 +135,9 @@ int run_deform(const DeformArgs& a) {
   if (a.threads < 1) throw UsageError("--threads must be >= 1");
   OutputSet outputs;  // every output registered, and checked against the inputs, before any work
   for (const std::string* in : {&a.model, &a.input}) outputs.add_input(*in);
-  for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
+  outputs.add_output(a.output, ".ply");
+  outputs.add_output(a.exact_out, ".ttx");
+  outputs.add_output(a.stats);
   const auto t0 = std::chrono::steady_clock::now();
   const auto progress = progress_reporter("deform");
   const Model model = read_model(a.model);

@@ -13,7 +13,7 @@ LoadedModel load_model_or_mesh(const std::string& path, const std::string& input
                                const std::string& arith, bool need_input) {
   LoadedModel out;
   std::optional<Model> model;
-  const std::string ext = lower_ext(path);
+  const std::string ext = lower_extension(path);
   if (ext == ".ttx" || ext == ".ttb") {
     model = read_model(path);
   } else if (ext == ".ply") {

@@ -30,7 +30,7 @@
 namespace tetratree {
 
 MeshFormat format_from_path(const std::string& path) {
-  const std::string ext = io_detail::lower_extension(path);
+  const std::string ext = lower_extension(path);
   if (ext == ".off") return MeshFormat::off;
   if (ext == ".obj") return MeshFormat::obj;
   if (ext == ".ply") return MeshFormat::ply;
@@ -52,7 +52,7 @@ Mesh read_mesh(const std::string& path) {
 }
 
 void write_mesh(const std::string& path, const std::vector<Vec3>& points, const std::vector<Tri>& triangles) {
-  const std::string ext = io_detail::lower_extension(path);
+  const std::string ext = lower_extension(path);
   if (ext == ".ply") return write_ply(path, points, triangles, {}, {}, true);
   if (ext == ".off") return write_off(path, points, triangles);
   if (ext == ".obj") return write_obj(path, points, triangles);

@@ -9,16 +9,11 @@
 #include "model_common.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/output.h"
 
 namespace tetratree {
 
 namespace {
-
-std::string lower_ext(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 // Support kinds as the PLY stores them (io/model_io.h).
 enum PlySupport : std::uint8_t { ply_input = 0, ply_edge = 1, ply_face = 2, ply_unknown = 3 };
@@ -158,7 +153,7 @@ Model read_model_ply(const std::string& path) {
 }  // namespace
 
 ModelFormat model_format_from_path(const std::string& path) {
-  const std::string e = lower_ext(path);
+  const std::string e = lower_extension(path);
   if (e == ".ttx") return ModelFormat::ttx;
   if (e == ".ttb") return ModelFormat::ttb;
   if (e == ".ply") return ModelFormat::ply;
@@ -166,7 +161,7 @@ ModelFormat model_format_from_path(const std::string& path) {
 }
 
 bool is_model_path(const std::string& path) {
-  const std::string e = lower_ext(path);
+  const std::string e = lower_extension(path);
   return e == ".ttx" || e == ".ttb" || e == ".ply";
 }
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -49,9 +50,10 @@ bool write_all(int fd, const char* data, std::size_t n) {
 // ".tt-PID-N" and the target's extension (up to 16 characters), so that a
 // writer that goes by the extension (write_mesh, write_model) writes the
 // target's format into it; at most 4 + 10 + 1 + 20 + 16 characters.
-std::string create_temporary(const fs::path& dir, const std::string& target) {
+std::string create_temporary(const fs::path& dir, const std::string& target, const std::string& format) {
   static std::atomic<unsigned long> counter{0};
   std::string ext = fs::path(target).extension().string();
+  if (ext.empty()) ext = format;
   if (ext.size() > 16) ext.clear();
   for (int attempt = 0;; ++attempt) {
     const std::string name = ".tt-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ext;
@@ -73,15 +75,56 @@ std::string create_temporary(const fs::path& dir, const std::string& target) {
 // that commit() is a rename within one file system: the target holds either
 // its old or its new content.
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), target_(resolve(path_)) {
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+namespace {
+// The descriptor a stream name stands for (/dev/stdout, /dev/stderr,
+// /dev/fd/N, /proc/self/fd/N), or -1. Such an output is written to the
+// descriptor itself: reopening the name of a redirected stream would start at
+// the file's beginning, and renaming onto it would detach it from the shell.
+int stream_fd(const std::string& path) {
+  if (path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const char* dir : {"/dev/fd/", "/proc/self/fd/"}) {
+    const std::string d = dir;
+    if (path.size() > d.size() && path.compare(0, d.size(), d) == 0 && path.size() - d.size() <= 6 &&
+        path.find_first_not_of("0123456789", d.size()) == std::string::npos)
+      return std::stoi(path.substr(d.size()));
+  }
+  return -1;
+}
+}  // namespace
+
+bool is_special_file(const std::string& path) {
   struct stat st;
-  if (::stat(target_.c_str(), &st) == 0) {
+  if (stream_fd(path) >= 0) return true;
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+std::string output_format(const std::string& path, const std::string& fallback) {
+  const std::string ext = lower_extension(path);
+  if (!ext.empty() || !is_special_file(path)) return ext;
+  return fallback;
+}
+
+AtomicFile::AtomicFile(std::string path, const std::string& format) : path_(std::move(path)) {
+  struct stat st;
+  // A special file is written through the name given, which the kernel
+  // resolves (/dev/stdout may link to a pipe that has no path).
+  target_ = is_special_file(path_) ? path_ : resolve(path_);
+  if (stream_fd(path_) >= 0) {
+    special_ = true;
+  } else if (::stat(target_.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw OutputError(path_, "is a directory");
     special_ = !S_ISREG(st.st_mode);
   }
   std::error_code ec;
   const fs::path dir = special_ ? fs::temp_directory_path(ec) : fs::path(target_).parent_path();
-  temp_ = create_temporary(dir.empty() ? fs::path(".") : dir, path_);
+  temp_ = create_temporary(dir.empty() ? fs::path(".") : dir, path_, special_ ? format : std::string());
 }
 
 AtomicFile::~AtomicFile() {
@@ -99,7 +142,9 @@ void AtomicFile::commit() {
   // In place: a device or a FIFO (the open waits for a FIFO's reader).
   const int in = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
   if (in < 0) throw OutputError(path_, "cannot read back the staged content (" + errno_text() + ")");
-  const int out = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
+  const int stream = stream_fd(path_);
+  if (stream >= 0) std::fflush(nullptr);  // what the process wrote to it before comes first
+  const int out = stream >= 0 ? stream : ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
   if (out < 0) {
     ::close(in);
     throw OutputError(path_, "cannot open for writing (" + errno_text() + ")");
@@ -117,7 +162,7 @@ void AtomicFile::commit() {
   }
   const int err = errno;
   ::close(in);
-  if (::close(out) != 0) ok = false;
+  if (stream < 0 && ::close(out) != 0) ok = false;
   if (!ok) throw OutputError(path_, std::string("write failed (") + std::strerror(err) + ")");
   ::unlink(temp_.c_str());
   committed_ = true;
@@ -169,7 +214,7 @@ void OutputSet::add_input(const std::string& path) {
   if (!path.empty()) inputs_.push_back(std::make_unique<Entry>(path));
 }
 
-void OutputSet::add_output(const std::string& path) {
+void OutputSet::add_output(const std::string& path, const std::string& format) {
   if (path.empty()) return;
   auto e = std::make_unique<Entry>(path);
   for (const auto& in : inputs_)
@@ -178,7 +223,7 @@ void OutputSet::add_output(const std::string& path) {
   for (const auto& out : outputs_)
     if (e->same_file(*out) && !(e->char_device && out->char_device))
       throw UsageError(path + ": is also the output " + out->path + " (each output must be its own file)");
-  e->file = std::make_unique<AtomicFile>(path);
+  e->file = std::make_unique<AtomicFile>(path, format);
   outputs_.push_back(std::move(e));
 }
 

@@ -35,12 +35,6 @@ std::string shown(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 // ---------------------------------------------------------------------------
 // InputFile: one clear message per way getting the bytes can fail.
 

@@ -3,6 +3,7 @@
 // numbers, the polygon soup every parser produces and its check and fanning
 // into a Mesh, and the number formatting of the text writers.
 #pragma once
+#include "tetratree/io/output.h"  // lower_extension
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -22,9 +23,6 @@ inline std::string str(std::uint64_t n) { return std::to_string(n); }
 std::string shown(std::string_view token);
 std::string printable(std::string_view token);  // the same without the quotes
 std::string shown(double v);
-
-// Lower-case extension with its dot ("" when there is none).
-std::string lower_extension(const std::string& path);
 
 // Missing, inaccessible, a directory: throws InputError naming the file.
 void check_input_path(const std::string& path);

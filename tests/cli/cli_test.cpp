@@ -436,9 +436,12 @@ TEST(CliOutputs, AnInputIsNeverOverwritten) {
   fs::copy_file(sphere(), in);
   fs::create_symlink("in.off", dir + "/link.off");
   const std::string before = file_text(in);
+  const std::string model = test::scratch_dir("cli_outputs_input_model") + "/m.ttx";
+  ASSERT_EQ(run_cli({"remesh", sphere(), "--exact-out", model}).status, 0);
+  const std::string model_before = file_text(model);
   for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{"-o", in}, {"--stats", in}, {"--exact-out", in}, {"-o", dir + "/link.off"},
-        {"-o", dir + "/./in.off"}}) {
+       {std::vector<std::string>{"-o", in}, {"--stats", in}, {"--exact-out", model, "--tree", model},
+        {"-o", dir + "/link.off"}, {"-o", dir + "/./in.off"}}) {
     std::vector<std::string> args = {"remesh", in};
     args.insert(args.end(), extra.begin(), extra.end());
     SCOPED_TRACE(extra[0] + " " + extra[1]);
@@ -447,6 +450,7 @@ TEST(CliOutputs, AnInputIsNeverOverwritten) {
     EXPECT_EQ(r.status, 2);
   }
   EXPECT_EQ(file_text(in), before);
+  EXPECT_EQ(file_text(model), model_before);
   EXPECT_EQ(dir_entries(dir), (std::vector<std::string>{"in.off", "link.off"}));
   const RunResult t = run_cli({"table", in, "--depths", "1", "-o", in});
   EXPECT_TRUE(fails_with_one_line(t, "an input is never overwritten"));
@@ -493,6 +497,43 @@ TEST(CliOutputs, SpecialFilesAndSymlinksAreWrittenThrough) {
   EXPECT_EQ(t.status, 0) << describe(t);
   EXPECT_NE(received.find("| 1 |"), std::string::npos) << received;
   EXPECT_EQ(dir_entries(dir), (std::vector<std::string>{"link.ply", "real.ply", "table.fifo"}));
+}
+
+// A special file has no extension to name a format: meshes go as PLY, exact
+// models as .ttx (a regular file without an extension stays an error).
+TEST(CliOutputs, SpecialFilesWithoutExtensionGetTheDefaultFormat) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"remesh", sphere(), "-o", "/dev/null", "--exact-out", "/dev/null"},
+        {"deform", "MODEL", "--input", sphere(), "--twist", "z,10", "-o", "/dev/null", "--exact-out", "/dev/null"},
+        {"query", "MODEL", "--layers", "-o", "/dev/null"},
+        {"render", "MODEL", "--size", "40x30", "-o", "/dev/null"}}) {
+    std::vector<std::string> a = args;
+    const std::string model = test::scratch_dir("cli_outputs_dev") + "/m.ttx";
+    if (a[1] == "MODEL") {
+      ASSERT_EQ(run_cli({"remesh", sphere(), "--exact-out", model}).status, 0);
+      a[1] = model;
+    }
+    const RunResult r = run_cli(a);
+    EXPECT_EQ(r.status, 0) << a[0] << ": " << describe(r);
+  }
+  // Through /dev/stdout: the content is the default format's.
+  RunResult r = run_cli({"remesh", sphere(), "--exact-out", "/dev/stdout"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(r.out.rfind("tetratree-model 2\n", 0), 0u) << r.out.substr(0, 80);
+  r = run_cli({"remesh", sphere(), "-o", "/dev/stdout"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(r.out.rfind("ply\nformat binary_little_endian", 0), 0u) << r.out.substr(0, 80);
+  const std::string dir = test::scratch_dir("cli_outputs_noext");
+  EXPECT_EQ(run_cli({"remesh", sphere(), "-o", dir + "/noext"}).status, 2);
+  EXPECT_TRUE(dir_entries(dir).empty());
+}
+
+TEST(CliOutputs, QueryLayersNeverOverwriteTheirInput) {
+  const std::string dir = test::scratch_dir("cli_outputs_query");
+  ASSERT_EQ(run_cli({"remesh", sphere(), "-o", dir + "/m.ply"}).status, 0);
+  const std::string before = file_text(dir + "/m.ply");
+  EXPECT_TRUE(fails_with_one_line(run_cli({"query", dir + "/m.ply", "--layers", "-o", dir + "/m.ply"}), "is the input"));
+  EXPECT_EQ(file_text(dir + "/m.ply"), before);
 }
 
 TEST(CliOutputs, LongLegalOutputNamesWork) {

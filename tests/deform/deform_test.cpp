@@ -449,7 +449,7 @@ TEST(Deform, CliDeformsVerifiesAndLocates) {
   const auto ql = test::run_cli({"query", dir + "/t.ttx", "--layers"});
   ASSERT_EQ(ql.status, 0) << ql.err;
   EXPECT_NE(ql.out.find("star-shaped from the apex: yes"), std::string::npos) << ql.out;
-  for (const std::vector<std::string> args : {std::vector<std::string>{"--color", "layer"}, {"--input", mesh, "--before-after"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--color", "layer"}, {"--input", mesh, "--before-after"}}) {
     std::vector<std::string> cmd{"render", dir + "/t.ttx", "--size", "80x60", "-o", dir + "/t.png"};
     cmd.insert(cmd.end(), args.begin(), args.end());
     const auto pic = test::run_cli(cmd);

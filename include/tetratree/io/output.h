@@ -21,14 +21,26 @@
 
 namespace tetratree {
 
+// A path's extension in lower case, with its dot ("" if none).
+std::string lower_extension(const std::string& path);
+// Whether `path` names a special file: an existing device (/dev/null) or
+// FIFO, links followed, or a stream name (/dev/stdout, /dev/stderr,
+// /dev/fd/N, /proc/self/fd/N), which is written to that descriptor itself.
+bool is_special_file(const std::string& path);
+// The extension that names an output's format: the path's own; for a special
+// file without one, `fallback` (so `-o /dev/stdout` writes the command's
+// default format); else "".
+std::string output_format(const std::string& path, const std::string& fallback);
+
 // One output file. The temporary's name is short (".tt-<pid>-<n>" and the
 // target's extension, in the target's directory), so any legal target name
 // works, and writers that go by the extension can write to it.
 class AtomicFile {
  public:
   // Creates the temporary; throws OutputError (missing directory, a directory
-  // as target, no permission...).
-  explicit AtomicFile(std::string path);
+  // as target, no permission...). `format` (an extension) names the
+  // temporary when the target has no extension of its own (output_format).
+  explicit AtomicFile(std::string path, const std::string& format = "");
   ~AtomicFile();  // uncommitted: removes the temporary
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -60,7 +72,8 @@ class OutputSet {
   // through symlinks, or the same resolved path for a file not yet existing)
   // as an input, or as another output (two names of one character device,
   // e.g. /dev/null twice, are allowed); OutputError if it cannot be created.
-  void add_output(const std::string& path);
+  // `format`: as for AtomicFile (the default format of an extensionless special file).
+  void add_output(const std::string& path, const std::string& format = "");
   // Where the writers write the registered output `path` (its temporary).
   const std::string& path(const std::string& output) const;
   // Renames every regular output onto its target, then writes the special
