@@ -351,7 +351,7 @@ if has deform; then
         t2=$(date +%s.%N)
         "$TT" deform "$WORK/m.ttx" --input "$m" --twist z,45 -o "$WORK/d.ply" >/dev/null
         t3=$(date +%s.%N)
-        echo "| $name | $d | $(echo "$t1 - $t0" | bc) | $(echo "$t2 - $t1" | bc) | $(echo "$t3 - $t2" | bc) |"
+        printf '| %s | %s | %.3f | %.3f | %.3f |\n' "$name" "$d" "$(echo "$t1 - $t0" | bc)" "$(echo "$t2 - $t1" | bc)" "$(echo "$t3 - $t2" | bc)"
         rm -f "$WORK/m.ttx" "$WORK/d.ttx" "$WORK/d.ply"
       done
     done
