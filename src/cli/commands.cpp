@@ -423,6 +423,8 @@ int run_table(const TableArgs& a) {
   for (const std::string& input : a.inputs) outputs.add_input(input);
   outputs.add_input(a.tree.tree_model);
   outputs.add_output(a.output);
+  if (!a.plot.empty())
+    for (const std::string& f : table_plot_files(a.plot)) outputs.add_output(f);
   std::vector<Mesh> meshes;
   for (const std::string& input : a.inputs) meshes.push_back(read_mesh(input));
   // One row per tree and mesh: the given tree, or per depth (uniform: depth d;
@@ -480,15 +482,13 @@ int run_table(const TableArgs& a) {
   }
   // One mesh: one JSON object, as before; several: an array of them.
   if (a.format == "json") text = (all.size() == 1 ? all[0] : all).dump(2) + "\n";
-  if (a.output.empty()) {
-    std::cout << text;
-  } else {
-    write_text_file(outputs.path(a.output), text);
-    outputs.commit();
-  }
-  // The plots (PNG and CSV beside them) come after the table.
+  if (!a.output.empty()) write_text_file(outputs.path(a.output), text);
+  // The plots (PNG and CSV beside them) with the table: all or nothing.
+  if (!a.plot.empty()) plot_table(a.plot, tables, outputs);
+  outputs.commit();
+  if (a.output.empty()) std::cout << text;
   if (!a.plot.empty())
-    for (const std::string& f : plot_table(a.plot, tables)) std::cerr << "table: wrote " << f << "\n";
+    for (const std::string& f : table_plot_files(a.plot)) std::cerr << "table: wrote " << f << "\n";
   return 0;
 }
 
@@ -504,6 +504,8 @@ int run_study(const StudyArgs& a) {
   outputs.add_output(a.output);
   outputs.add_output(a.csv);
   check_output_path(a.plot, {".png"}, "plot");
+  if (!a.plot.empty())
+    for (const std::string& f : study_plot_files(a.plot)) outputs.add_output(f);
   StudyOptions o;
   o.seed = a.seed;
   o.depth = a.depth;
@@ -523,9 +525,10 @@ int run_study(const StudyArgs& a) {
   if (a.output.empty()) std::cout << text;
   else write_text_file(outputs.path(a.output), text);
   if (!a.csv.empty()) write_text_file(outputs.path(a.csv), study_csv(rows));
+  if (!a.plot.empty()) plot_study(a.plot, rows, outputs);
   outputs.commit();
   if (!a.plot.empty())
-    for (const std::string& f : plot_study(a.plot, rows)) std::cerr << "study: wrote " << f << "\n";
+    for (const std::string& f : study_plot_files(a.plot)) std::cerr << "study: wrote " << f << "\n";
   std::size_t bad = 0;
   for (const auto& r : rows) bad += r.filtered_violations + r.exact_violations;
   if (bad) std::cerr << "tetratree: study: the exact paths have " << bad << " violation(s)\n";

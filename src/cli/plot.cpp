@@ -40,23 +40,27 @@ std::string beside(const std::string& png, const std::string& suffix, const std:
   return (p.parent_path() / (p.stem().string() + suffix + ext)).string();
 }
 
-void run_gnuplot(const std::string& png, const std::string& script, int width, int height) {
-  AtomicFile file(png);
+void run_gnuplot(const std::string& png, const std::string& out, const std::string& script, int width, int height) {
   const std::string full = "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) +
-                           " font 'Sans,10' noenhanced\nset output " + quoted(file.temp_path()) + "\n" + script + "\nset output\n";
+                           " font 'Sans,10' noenhanced\nset output " + quoted(out) + "\n" + script + "\nset output\n";
   std::FILE* g = ::popen("gnuplot 2>&1", "w");
   if (!g) throw OutputError(png, "cannot run gnuplot");
   const bool wrote = std::fwrite(full.data(), 1, full.size(), g) == full.size();
   const int status = ::pclose(g);
-  if (!wrote || status != 0 || !std::filesystem::exists(file.temp_path()) ||
-      std::filesystem::file_size(file.temp_path()) == 0)
+  std::error_code ec;
+  if (!wrote || status != 0 || std::filesystem::file_size(out, ec) == 0 || ec)
     throw OutputError(png, "gnuplot failed (status " + std::to_string(status) + "; is gnuplot with pngcairo installed?)");
-  file.commit();
 }
 
-std::vector<std::string> plot_table(const std::string& png, const std::vector<MeshTable>& tables) {
-  const std::string csv = beside(png, "", ".csv"), cases_png = beside(png, "_cases", ".png"),
-                    cases_csv = beside(png, "_cases", ".csv");
+std::vector<std::string> table_plot_files(const std::string& png) {
+  return {png, beside(png, "", ".csv"), beside(png, "_cases", ".png"), beside(png, "_cases", ".csv")};
+}
+
+void plot_table(const std::string& png, const std::vector<MeshTable>& tables, const OutputSet& outputs) {
+  const std::vector<std::string> names = table_plot_files(png);
+  // Everything goes to the run's temporaries; the script reads the CSV there.
+  const std::string &out = outputs.path(names[0]), &csv = outputs.path(names[1]), &cases_png = outputs.path(names[2]),
+                    &cases_csv = outputs.path(names[3]);
   // Figure 9 data: one block per mesh (two blank lines between: gnuplot's index).
   std::ostringstream data;
   data << "mesh,depth,tt_generated,final_triangles,final_points\n";
@@ -79,7 +83,7 @@ std::vector<std::string> plot_table(const std::string& png, const std::vector<Me
       << ", " << quoted(csv) << " index " << m << " skip " << (m ? 0 : 1) << " using 2:5 with linespoints lw 2 dt 2 pt 5 lc "
       << m + 1 << " title " << quoted(tables[m].name + " final points");
   }
-  run_gnuplot(png, g.str(), 800, 560);
+  run_gnuplot(png, out, g.str(), 800, 560);
 
   // Case distribution: the share of (triangle, leaf) pairs per case at each
   // depth, only the cases that occur somewhere.
@@ -120,12 +124,14 @@ std::vector<std::string> plot_table(const std::string& png, const std::vector<Me
       h << " lc rgb " << quoted(hex(case_color(codes[k]))) << " title " << (m ? std::string("''") : quoted(case_name(static_cast<Case>(codes[k]))));
     }
   }
-  run_gnuplot(cases_png, h.str(), 900, 560);
-  return {png, csv, cases_png, cases_csv};
+  run_gnuplot(names[2], cases_png, h.str(), 900, 560);
 }
 
-std::vector<std::string> plot_study(const std::string& png, const std::vector<StudyRow>& rows) {
-  const std::string csv = beside(png, "", ".csv");
+std::vector<std::string> study_plot_files(const std::string& png) { return {png, beside(png, "", ".csv")}; }
+
+void plot_study(const std::string& png, const std::vector<StudyRow>& rows, const OutputSet& outputs) {
+  const std::vector<std::string> names = study_plot_files(png);
+  const std::string &out = outputs.path(names[0]), &csv = outputs.path(names[1]);
   std::ostringstream d;
   d << "family,input_vertices,wrongly_located,percent_vertices,pairs,classified_differently,percent_pairs\n";
   for (const StudyRow& r : rows) {
@@ -147,8 +153,7 @@ std::vector<std::string> plot_study(const std::string& png, const std::vector<St
     << "set title 'Where the fast path goes wrong, per limit-case family'\n"
     << "plot " << quoted(csv) << " skip 1 using 4:xtic(1) lc 4 title 'input vertices located wrongly', " << quoted(csv)
     << " skip 1 using 7 lc 1 title '(triangle, leaf) pairs classified differently'\n";
-  run_gnuplot(png, g.str(), 1000, 600);
-  return {png, csv};
+  run_gnuplot(png, out, g.str(), 1000, 600);
 }
 
 }  // namespace tetratree::cli

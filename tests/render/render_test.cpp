@@ -322,6 +322,15 @@ TEST(Plots, TableDrawsGrowthAndCasesForSeveralMeshes) {
     EXPECT_GT(im.height, 300) << png;
   }
   EXPECT_EQ(test::run_cli({"table", a, "--plot", dir + "/growth.svg"}).status, 2);
+  // The table and its four plot files are one run's outputs: all or nothing.
+  const std::string bad = test::scratch_dir("plot_table_bad");
+  std::filesystem::create_directory(bad + "/g_cases.png");
+  const auto f = test::run_cli({"table", a, "--depths", "1", "-o", bad + "/t.md", "--plot", bad + "/g.png"});
+  EXPECT_EQ(f.status, 1) << f.err;
+  EXPECT_NE(f.err.find("g_cases.png"), std::string::npos) << f.err;
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(bad)) entries += e.path().filename() != "g_cases.png";
+  EXPECT_EQ(entries, 0u);
 }
 
 TEST(Plots, StudyDrawsTheFastPathsWrongShares) {
