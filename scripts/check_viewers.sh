@@ -8,16 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES="python3-vtk9 meshlab xvfb xauth"
-missing=""
-for p in $PACKAGES; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
-if [ -n "$missing" ]; then
-  echo "check_viewers: installing$missing"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends $missing
-fi
+. scripts/packages.sh
+# shellcheck disable=SC2086
+install_missing check_viewers $PACKAGES
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 mesh=data/meshes/sphere966.off

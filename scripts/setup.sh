@@ -5,16 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES="build-essential cmake libcgal-dev libboost-dev libgmp-dev libmpfr-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev gnuplot-nox libpng-dev clang libclang-rt-14-dev libembree-dev"
-missing=""
-for p in $PACKAGES; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
-if [ -n "$missing" ]; then
-  echo "setup: installing$missing"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends $missing
-fi
+. scripts/packages.sh
+# shellcheck disable=SC2086
+install_missing setup $PACKAGES
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 # The CLI and the tests; scripts/benchmark.sh builds the benchmark targets itself.
 cmake --build build -j"$(nproc)" --target tetratree tetratree_tests

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "tetratree/error.h"
@@ -76,6 +77,35 @@ Rational number(const std::string& w, const std::string& where) {
     throw UsageError(where + "bad number '" + w + "' (expected a decimal or p/q)");
   }
   return r;
+}
+
+// Every data line of a deformation file ('#' comments and blank lines
+// skipped) as `count` exact numbers: f(where = "line N: ", N, words, numbers).
+// Throws InputError(path, "line N: ...") for another count (`expected` says
+// what is expected) or a bad number.
+void for_each_number_line(
+    const std::string& path, std::size_t count, const std::string& expected,
+    const std::function<void(const std::string&, std::size_t, const std::vector<std::string>&, const std::vector<Rational>&)>& f) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open file");
+  std::string line;
+  std::size_t no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    const auto w = tokens(line);
+    if (w.empty()) continue;
+    const std::string where = "line " + std::to_string(no) + ": ";
+    if (w.size() != count) throw InputError(path, where + std::to_string(w.size()) + " numbers (expected " + expected + ")");
+    std::vector<Rational> x(count);
+    try {
+      for (std::size_t k = 0; k < count; ++k) x[k] = number(w[k], "");
+    } catch (const UsageError& e) {
+      throw InputError(path, where + e.what());
+    }
+    f(where, no, w, x);
+  }
 }
 
 }  // namespace
@@ -182,30 +212,15 @@ RVec3 parse_axis(const std::string& text, const std::string& what) {
 }
 
 AffineMap read_matrix_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open file");
   AffineMap a;
-  std::string line;
-  std::size_t no = 0;
-  int row = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    const auto w = tokens(line);
-    if (w.empty()) continue;
-    const std::string where = "line " + std::to_string(no) + ": ";
+  std::size_t row = 0;
+  for_each_number_line(path, 4, "4: m0 m1 m2 t", [&](const std::string& where, std::size_t, const std::vector<std::string>&,
+                                                      const std::vector<Rational>& x) {
     if (row == 3) throw InputError(path, where + "more than three rows (expected a 3x4 matrix)");
-    if (w.size() != 4)
-      throw InputError(path, where + std::to_string(w.size()) + " numbers (expected 4: m0 m1 m2 t)");
-    try {
-      for (int j = 0; j < 3; ++j) a.m[static_cast<std::size_t>(row)][static_cast<std::size_t>(j)] = number(w[static_cast<std::size_t>(j)], "");
-      a.t[static_cast<std::size_t>(row)] = number(w[3], "");
-    } catch (const UsageError& e) {
-      throw InputError(path, where + e.what());
-    }
+    a.m[row] = {x[0], x[1], x[2]};
+    a.t[row] = x[3];
     ++row;
-  }
+  });
   if (row < 3) throw InputError(path, std::to_string(row) + " rows (expected a 3x4 matrix)");
   const Rational d = a.det();
   if (d <= 0)
@@ -235,27 +250,11 @@ std::string ray_line(const Vec3& id, const RVec3& v) {
 namespace tetratree {
 
 std::vector<std::pair<Vec3, RVec3>> read_ray_file(const std::string& path, const TreeRays& rays) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open file");
   std::vector<std::pair<Vec3, RVec3>> out;
   std::vector<std::size_t> given(rays.ids.size(), 0);  // line that gave each ray
-  std::string line;
-  std::size_t no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    const auto w = tokens(line);
-    if (w.empty()) continue;
-    const std::string where = "line " + std::to_string(no) + ": ";
-    if (w.size() != 6)
-      throw InputError(path, where + std::to_string(w.size()) + " numbers (expected 6: the ray id x,y,z then its vector x,y,z)");
-    std::array<Rational, 6> x;
-    try {
-      for (std::size_t k = 0; k < 6; ++k) x[k] = number(w[k], "");
-    } catch (const UsageError& e) {
-      throw InputError(path, where + e.what());
-    }
+  for_each_number_line(path, 6, "6: the ray id x,y,z then its vector x,y,z", [&](const std::string& where, std::size_t no,
+                                                                                const std::vector<std::string>& w,
+                                                                                const std::vector<Rational>& x) {
     Vec3 id;
     bool dyadic = true;
     for (std::size_t k = 0; k < 3; ++k) {
@@ -273,7 +272,7 @@ std::vector<std::pair<Vec3, RVec3>> read_ray_file(const std::string& path, const
     const RVec3 v{x[3], x[4], x[5]};
     if (vec::is_zero(v)) throw InputError(path, where + "zero vector");
     out.push_back({id, v});
-  }
+  });
   if (out.empty()) throw InputError(path, "no rays");
   return out;
 }
