@@ -18,6 +18,7 @@
 #include "tetratree/io/model_io.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/io/text_lines.h"
 #include "tetratree/io/vtp.h"
 #include "tetratree/render/colors.h"
 #include "tetratree/remesh/remesh.h"
@@ -134,39 +135,12 @@ int run_info(const InfoArgs& a) {
   return 0;
 }
 
-// Calls f(line) for every data line of `file` (standard input when empty):
-// '#' starts a comment, blank lines are skipped. A UsageError from f becomes
-// InputError "FILE: line N: problem".
-template <class F>
-void for_each_data_line(const std::string& file, F f) {
-  auto read_stream = [&](std::istream& in, const std::string& name) {
-    std::string line;
-    std::size_t no = 0;
-    while (std::getline(in, line)) {
-      ++no;
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      if (line.find_first_not_of(" \t\r,") == std::string::npos) continue;
-      try {
-        f(line);
-      } catch (const UsageError& e) {
-        throw InputError(name, "line " + std::to_string(no) + ": " + e.what());
-      }
-    }
-  };
-  if (file.empty()) return read_stream(std::cin, "<stdin>");
-  if (std::filesystem::is_directory(file)) throw InputError(file, "is a directory");
-  std::ifstream in(file);
-  if (!in) throw InputError(file, "cannot open file");
-  read_stream(in, file);
-}
-
 // Points as `locate` takes them: --point x,y,z (repeated), --points FILE, or
 // standard input when neither is given.
 std::vector<Vec3> read_points(const std::vector<std::string>& list, const std::string& file) {
   std::vector<Vec3> pts;
   for (const auto& p : list) pts.push_back(parse_point(p));
-  if (!file.empty() || list.empty()) for_each_data_line(file, [&](const std::string& line) { pts.push_back(parse_point(line)); });
+  if (!file.empty() || list.empty()) for_each_data_line(file, [&](const std::string& line, std::size_t) { pts.push_back(parse_point(line)); });
   return pts;
 }
 
@@ -609,7 +583,7 @@ int run_query(const QueryArgs& a) {
   std::vector<Vec3> pts;
   std::vector<std::array<double, 6>> rays;
   if (a.inside) pts = read_points(a.point_list, a.points);
-  if (a.ray) for_each_data_line(a.rays, [&](const std::string& line) { rays.push_back(parse_ray(line)); });
+  if (a.ray) for_each_data_line(a.rays, [&](const std::string& line, std::size_t) { rays.push_back(parse_ray(line)); });
   Model m = query_model(a);
   std::ostringstream text, csv;
   nlohmann::json j;

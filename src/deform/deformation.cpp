@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
 #include "tetratree/error.h"
+#include "tetratree/io/text_lines.h"
 #include "tetratree/numbers/vec.h"
 
 namespace tetratree {
@@ -79,33 +81,23 @@ Rational number(const std::string& w, const std::string& where) {
   return r;
 }
 
-// Every data line of a deformation file ('#' comments and blank lines
-// skipped) as `count` exact numbers: f(where = "line N: ", N, words, numbers).
-// Throws InputError(path, "line N: ...") for another count (`expected` says
-// what is expected) or a bad number.
+// Every data line of a deformation file as `count` exact numbers:
+// f(line number, words, numbers). Throws InputError(path, "line N: ...") for
+// another count (`expected` says what is expected), a bad number, or a
+// UsageError from f.
 void for_each_number_line(
     const std::string& path, std::size_t count, const std::string& expected,
-    const std::function<void(const std::string&, std::size_t, const std::vector<std::string>&, const std::vector<Rational>&)>& f) {
+    const std::function<void(std::size_t, const std::vector<std::string>&, const std::vector<Rational>&)>& f) {
+  if (std::filesystem::is_directory(path)) throw InputError(path, "is a directory");
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open file");
-  std::string line;
-  std::size_t no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
+  for_each_data_line(in, path, [&](const std::string& line, std::size_t no) {
     const auto w = tokens(line);
-    if (w.empty()) continue;
-    const std::string where = "line " + std::to_string(no) + ": ";
-    if (w.size() != count) throw InputError(path, where + std::to_string(w.size()) + " numbers (expected " + expected + ")");
+    if (w.size() != count) throw UsageError(std::to_string(w.size()) + " numbers (expected " + expected + ")");
     std::vector<Rational> x(count);
-    try {
-      for (std::size_t k = 0; k < count; ++k) x[k] = number(w[k], "");
-    } catch (const UsageError& e) {
-      throw InputError(path, where + e.what());
-    }
-    f(where, no, w, x);
-  }
+    for (std::size_t k = 0; k < count; ++k) x[k] = number(w[k], "");
+    f(no, w, x);
+  });
 }
 
 }  // namespace
@@ -214,9 +206,8 @@ RVec3 parse_axis(const std::string& text, const std::string& what) {
 AffineMap read_matrix_file(const std::string& path) {
   AffineMap a;
   std::size_t row = 0;
-  for_each_number_line(path, 4, "4: m0 m1 m2 t", [&](const std::string& where, std::size_t, const std::vector<std::string>&,
-                                                      const std::vector<Rational>& x) {
-    if (row == 3) throw InputError(path, where + "more than three rows (expected a 3x4 matrix)");
+  for_each_number_line(path, 4, "4: m0 m1 m2 t", [&](std::size_t, const std::vector<std::string>&, const std::vector<Rational>& x) {
+    if (row == 3) throw UsageError("more than three rows (expected a 3x4 matrix)");
     a.m[row] = {x[0], x[1], x[2]};
     a.t[row] = x[3];
     ++row;
@@ -252,9 +243,8 @@ namespace tetratree {
 std::vector<std::pair<Vec3, RVec3>> read_ray_file(const std::string& path, const TreeRays& rays) {
   std::vector<std::pair<Vec3, RVec3>> out;
   std::vector<std::size_t> given(rays.ids.size(), 0);  // line that gave each ray
-  for_each_number_line(path, 6, "6: the ray id x,y,z then its vector x,y,z", [&](const std::string& where, std::size_t no,
-                                                                                const std::vector<std::string>& w,
-                                                                                const std::vector<Rational>& x) {
+  for_each_number_line(path, 6, "6: the ray id x,y,z then its vector x,y,z",
+                       [&](std::size_t no, const std::vector<std::string>& w, const std::vector<Rational>& x) {
     Vec3 id;
     bool dyadic = true;
     for (std::size_t k = 0; k < 3; ++k) {
@@ -262,15 +252,15 @@ std::vector<std::pair<Vec3, RVec3>> read_ray_file(const std::string& path, const
       dyadic = dyadic && Rational(id[k]) == x[k];
     }
     const long i = dyadic ? rays.find(id) : -1;
-    if (i < 0) throw InputError(path, where + "unknown ray id " + w[0] + "," + w[1] + "," + w[2] + " (see tetratree rays)");
+    if (i < 0) throw UsageError("unknown ray id " + w[0] + "," + w[1] + "," + w[2] + " (see tetratree rays)");
     const auto iu = static_cast<std::size_t>(i);
     if (rays.hanging[iu])
-      throw InputError(path, where + "ray " + ray_line(id, {x[3], x[4], x[5]}).substr(0, ray_line(id, {x[3], x[4], x[5]}).find(' ')) +
-                                 " hangs on a larger leaf's edge: it is derived, not given");
-    if (given[iu]) throw InputError(path, where + "ray given twice (first on line " + std::to_string(given[iu]) + ")");
+      throw UsageError("ray " + ray_line(id, {x[3], x[4], x[5]}).substr(0, ray_line(id, {x[3], x[4], x[5]}).find(' ')) +
+                       " hangs on a larger leaf's edge: it is derived, not given");
+    if (given[iu]) throw UsageError("ray given twice (first on line " + std::to_string(given[iu]) + ")");
     given[iu] = no;
     const RVec3 v{x[3], x[4], x[5]};
-    if (vec::is_zero(v)) throw InputError(path, where + "zero vector");
+    if (vec::is_zero(v)) throw UsageError("zero vector");
     out.push_back({id, v});
   });
   if (out.empty()) throw InputError(path, "no rays");
