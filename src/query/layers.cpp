@@ -85,10 +85,9 @@ bool separated_by(const Shadow& a, const Shadow& b) {
   return false;
 }
 
-// A point inside both shadows: the vertex mean of b clipped by a's half-spaces
-// (a convex polygon of positive area when the shadows overlap).
-RVec3 overlap_point(const Shadow& a, const Shadow& b) {
-  std::vector<RVec3> poly(b.v.begin(), b.v.end());
+// A convex polygon (on some plane) clipped by a's closed shadow: its three
+// half-spaces s·(X − O)·m_i >= 0 (planes through O).
+std::vector<RVec3> clip_to_shadow(std::vector<RVec3> poly, const Shadow& a) {
   for (int i = 0; i < 3; ++i) {
     std::vector<RVec3> next;
     for (std::size_t j = 0; j < poly.size(); ++j) {
@@ -102,11 +101,35 @@ RVec3 overlap_point(const Shadow& a, const Shadow& b) {
     }
     poly = std::move(next);
   }
-  RVec3 g{Rational(0), Rational(0), Rational(0)};
-  for (const RVec3& p : poly) g = vec::add(g, p);
-  const Rational inv(1, static_cast<long>(poly.size()));
-  for (auto& x : g) x *= inv;
-  return g;
+  return poly;
+}
+
+// Whether a convex polygon has positive area (its vector area is not zero).
+bool positive_area(const std::vector<RVec3>& poly) {
+  if (poly.size() < 3) return false;
+  RVec3 a{Rational(0), Rational(0), Rational(0)};
+  for (std::size_t i = 0; i < poly.size(); ++i) a = vec::add(a, vec::cross(poly[i], poly[(i + 1) % poly.size()]));
+  return !vec::is_zero(a);
+}
+
+// The largest number of shadows with a common interior point, over the sets
+// that contain `size` shadows whose common part (kept as the polygon `part`
+// on the first one's plane: every ray from O through it meets that triangle)
+// has positive area and grow by shadows from `cand` (each overlapping every
+// one so far, pair by pair). Branch and bound: a set that cannot beat `best`
+// even with every candidate is not grown.
+void deepest(const std::vector<Shadow>& sh, const std::vector<std::vector<bool>>& overlap, const std::vector<RVec3>& part,
+             int size, const std::vector<std::size_t>& cand, int& best) {
+  best = std::max(best, size);
+  for (std::size_t k = 0; k < cand.size(); ++k) {
+    if (size + static_cast<int>(cand.size() - k) <= best) return;
+    const std::vector<RVec3> next = clip_to_shadow(part, sh[cand[k]]);
+    if (!positive_area(next)) continue;
+    std::vector<std::size_t> rest;
+    for (std::size_t j = k + 1; j < cand.size(); ++j)
+      if (overlap[cand[k]][cand[j]]) rest.push_back(cand[j]);
+    deepest(sh, overlap, next, size + 1, rest, best);
+  }
 }
 
 template <class F>
@@ -148,17 +171,27 @@ LayerReport layers(const QueryIndex& index, int threads) {
     const std::uint32_t b = D.leaf_begin[leaf], e = D.leaf_begin[leaf + 1];
     std::vector<Shadow> sh;
     for (std::uint32_t i = b; i < e; ++i) sh.push_back(shadow(D, D.leaf_tris[i]));
-    int best = 0;
-    for (std::uint32_t i = b; i < e; ++i)
-      if (sh[i - b].s != 0) best = std::max(best, meets(D, vec::sub(centroid(D, D.leaf_tris[i]), D.apex_exact), false, ~0u));
-    std::vector<bool> involved(e - b, false);
-    for (std::uint32_t i = b; i < e; ++i)
-      for (std::uint32_t j = i + 1; j < e; ++j) {
-        const Shadow &x = sh[i - b], &y = sh[j - b];
+    // Overlap pair by pair (exact: two triangles' shadows have disjoint
+    // interiors iff an edge plane of one weakly separates them), then the
+    // deepest common part of mutually overlapping shadows.
+    const std::size_t m = e - b;
+    std::vector<std::vector<bool>> overlap(m, std::vector<bool>(m, false));
+    std::vector<bool> involved(m, false);
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = i + 1; j < m; ++j) {
+        const Shadow &x = sh[i], &y = sh[j];
         if (x.s == 0 || y.s == 0 || separated_by(x, y) || separated_by(y, x)) continue;
-        involved[i - b] = involved[j - b] = true;
-        best = std::max(best, meets(D, overlap_point(x, y), false, ~0u));
+        overlap[i][j] = overlap[j][i] = true;
+        involved[i] = involved[j] = true;
       }
+    int best = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (sh[i].s == 0) continue;
+      std::vector<std::size_t> cand;
+      for (std::size_t j = i + 1; j < m; ++j)
+        if (overlap[i][j]) cand.push_back(j);
+      deepest(sh, overlap, std::vector<RVec3>(sh[i].v.begin(), sh[i].v.end()), 1, cand, best);
+    }
     leaf_layers[leaf] = best;
     Concavity& c = conc[leaf];
     c.leaf = D.leaf_key[leaf];

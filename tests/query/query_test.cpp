@@ -311,6 +311,49 @@ TEST(QueryLayers, SphereFromItsCentreIsStarShaped) {
   for (int l : rep.triangle_layer) EXPECT_EQ(l, 0);
 }
 
+// Three thin triangles at depths 1, 1.5 and 2 in front of O whose shadows
+// share a small region, while no triangle's centroid and no vertex mean of a
+// pairwise overlap lies in the third shadow: three layers, which pair by pair
+// sampling would miss (it saw two).
+TEST(QueryLayers, ThreeShadowsSharingOnlyASmallRegion) {
+  const std::array<std::array<std::array<double, 2>, 3>, 3> shadow{{{{{0.328, 0.687}, {-0.396, -1.218}, {0.37, -1.35}}},
+                                                                    {{{-1.115, 0.572}, {0.755, -0.144}, {0.824, 0.069}}},
+                                                                    {{{-1.267, 0.215}, {0.649, -0.413}, {0.745, 0.083}}}}};
+  std::vector<Vec3> p;
+  std::vector<Tri> t;
+  const double depth[3] = {1, 1.5, 2};
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    for (const auto& xy : shadow[i]) {
+      // Shrunk and moved into the root cone x >= |y| of the +z face, then
+      // lifted to its depth along the rays from O = (0, 0, 0).
+      const double x = 0.6 + 0.2 * xy[0], y = 0.2 * xy[1];
+      p.push_back({x * depth[i], y * depth[i], depth[i]});
+    }
+    t.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+  }
+  TreeOptions o;
+  o.apex_mode = ApexMode::point;
+  o.apex_point = {0, 0, 0};
+  const Model m = model_of(test::make_mesh(p, t), 1, o);
+  const QueryIndex index(m);
+  const LayerReport rep = layers(index);
+  EXPECT_EQ(rep.max_layers, 3);
+  ASSERT_EQ(rep.leaf_layers.size(), 1u);
+  EXPECT_EQ(rep.leaf_layers[0].second, 3);
+  ASSERT_EQ(rep.concavities.size(), 1u);
+  EXPECT_EQ(rep.concavities[0].triangles, 3u);
+  // No ray from O crosses more often (the brute force on sampled rays).
+  const BruteForce bf(m);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  std::size_t most = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const RVec3 d = to_rational(Vec3{0.6 + u(rng), u(rng), 1});
+    most = std::max(most, bf.ray_hits(to_rational(Vec3{0, 0, 0}), d).size());
+  }
+  EXPECT_LE(most, 3u);
+}
+
 TEST(QueryHoles, MeshWithBorder) {
   const Mesh mesh = read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off");
   const Topology topo = topology(mesh.points, mesh.triangles);

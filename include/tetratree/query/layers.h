@@ -4,15 +4,16 @@
 // segments where the line lies in a triangle's plane) where the open segment
 // from O to the triangle's centroid meets the surface; 0 = seen from O.
 //
-// Layers of a leaf: the largest number of distinct places where a ray from O
-// inside the leaf meets the surface, taken over the rays through the centroids
-// of the leaf's triangles and through one interior point of every overlap of
-// two of its triangles' shadows (central projections from O). A leaf has at
-// most one layer exactly when no two of its triangles overlap as seen from O
-// (decided exactly, pair by pair), so the star-shaped test is exact; beyond
-// two, the count is a lower bound of the maximum over all rays. Triangles
-// seen edge-on (their plane holds O) cast no shadow and are left out of the
-// overlap test.
+// Layers of a leaf: the largest number of its triangles whose shadows
+// (central projections from O) share an interior point, i.e. the most times a
+// ray from O inside the leaf crosses the surface, over the rays that cross
+// each triangle they meet in its interior. Exact: pairs overlap unless an edge
+// plane of one weakly separates them; then a branch and bound over sets of
+// mutually overlapping shadows keeps each set's common part as an exact
+// polygon and grows it while its area stays positive. A leaf has at most one
+// layer exactly when no two of its triangles overlap as seen from O, so the
+// star-shaped test is exact. Triangles seen edge-on (their plane holds O) cast
+// no shadow and are left out.
 #pragma once
 #include <vector>
 
