@@ -1,6 +1,7 @@
 #include "tetratree/query/layers.h"
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "line_triangle.h"
@@ -64,6 +65,7 @@ int meets(const IndexData& D, const RVec3& qe, bool to_one, std::uint32_t skip) 
 struct Shadow {
   int s = 0;
   std::array<RVec3, 3> m, v;  // edge-plane normals and vertices, relative to O
+  std::array<IV3, 3> mi, vi;  // their interval enclosures (callers hold the rounding mode)
 };
 
 Shadow shadow(const IndexData& D, std::uint32_t tri) {
@@ -72,17 +74,75 @@ Shadow shadow(const IndexData& D, std::uint32_t tri) {
   for (int i = 0; i < 3; ++i) sh.v[i] = rel_exact(D, t[i], D.apex_exact);
   for (int i = 0; i < 3; ++i) sh.m[i] = vec::cross(sh.v[i], sh.v[(i + 1) % 3]);
   sh.s = sign_of(vec::dot(sh.v[2], sh.m[0]));
+  for (int i = 0; i < 3; ++i) sh.vi[i] = vec::sub(D.box[t[i]], D.apex_box);
+  for (int i = 0; i < 3; ++i) sh.mi[i] = vec::cross(sh.vi[i], sh.vi[(i + 1) % 3]);
   return sh;
 }
 
-// Whether some edge plane of `a` weakly separates b's vertices from a's shadow.
+// Whether some edge plane of `a` weakly separates b's vertices from a's
+// shadow (signs on intervals, exact where an interval holds 0).
 bool separated_by(const Shadow& a, const Shadow& b) {
   for (int i = 0; i < 3; ++i) {
     bool all = true;
-    for (int j = 0; j < 3 && all; ++j) all = a.s * sign_of(vec::dot(b.v[j], a.m[i])) <= 0;
+    for (int j = 0; j < 3 && all; ++j) {
+      int sg = sign_of(vec::dot(b.vi[j], a.mi[i]));
+      if (sg == kUnknown) sg = sign_of(vec::dot(b.v[j], a.m[i]));
+      all = a.s * sg <= 0;
+    }
     if (all) return true;
   }
   return false;
+}
+
+// The pairs of shadows (indices into sh, i < j) that may overlap: a sweep over
+// enclosing boxes in a central projection X ↦ (X·e1, X·e2) / X·d with X·d > 0
+// on every vertex (certified on intervals; when it is not, every pair).
+std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vector<Shadow>& sh) {
+  std::vector<std::size_t> live;
+  for (std::size_t i = 0; i < sh.size(); ++i)
+    if (sh[i].s != 0) live.push_back(i);
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  auto all_pairs = [&]() {
+    for (std::size_t a = 0; a < live.size(); ++a)
+      for (std::size_t b = a + 1; b < live.size(); ++b) out.push_back({live[a], live[b]});
+    return out;
+  };
+  Vec3 d{0, 0, 0};
+  for (std::size_t i : live)
+    for (const IV3& x : sh[i].vi) {
+      const Vec3 c{x[0].inf() + 0.5 * (x[0].sup() - x[0].inf()), x[1].inf() + 0.5 * (x[1].sup() - x[1].inf()),
+                   x[2].inf() + 0.5 * (x[2].sup() - x[2].inf())};
+      const double n = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+      if (!(n > 0) || !std::isfinite(n)) return all_pairs();
+      for (int k = 0; k < 3; ++k) d[k] += c[k] / n;
+    }
+  const int ax = std::fabs(d[0]) <= std::fabs(d[1]) && std::fabs(d[0]) <= std::fabs(d[2]) ? 0 : std::fabs(d[1]) <= std::fabs(d[2]) ? 1 : 2;
+  Vec3 e1{0, 0, 0};
+  e1[ax] = 1;
+  const Vec3 e2 = vec::cross(d, e1), e3 = vec::cross(e2, d);
+  const IV3 D3 = to_box(d), E2 = to_box(e2), E3 = to_box(e3);
+  struct Box {
+    double lo[2], hi[2];
+    std::size_t i;
+  };
+  std::vector<Box> boxes;
+  for (std::size_t i : live) {
+    Box b{{HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}, i};
+    for (const IV3& x : sh[i].vi) {
+      const I den = vec::dot(x, D3);
+      if (!(den.inf() > 0)) return all_pairs();
+      const I u = vec::dot(x, E2) / den, w = vec::dot(x, E3) / den;
+      b.lo[0] = std::min(b.lo[0], u.inf()), b.hi[0] = std::max(b.hi[0], u.sup());
+      b.lo[1] = std::min(b.lo[1], w.inf()), b.hi[1] = std::max(b.hi[1], w.sup());
+    }
+    boxes.push_back(b);
+  }
+  std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.lo[0] < b.lo[0]; });
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size() && boxes[b].lo[0] <= boxes[a].hi[0]; ++b)
+      if (boxes[b].lo[1] <= boxes[a].hi[1] && boxes[a].lo[1] <= boxes[b].hi[1])
+        out.push_back({std::min(boxes[a].i, boxes[b].i), std::max(boxes[a].i, boxes[b].i)});
+  return out;
 }
 
 // A convex polygon (on some plane) clipped by a's closed shadow: its three
@@ -112,23 +172,54 @@ bool positive_area(const std::vector<RVec3>& poly) {
   return !vec::is_zero(a);
 }
 
+using Adjacency = std::vector<std::vector<std::size_t>>;  // sorted neighbours
+bool adjacent(const Adjacency& g, std::size_t a, std::size_t b) { return std::binary_search(g[a].begin(), g[a].end(), b); }
+
 // The largest number of shadows with a common interior point, over the sets
 // that contain `size` shadows whose common part (kept as the polygon `part`
 // on the first one's plane: every ray from O through it meets that triangle)
 // has positive area and grow by shadows from `cand` (each overlapping every
-// one so far, pair by pair). Branch and bound: a set that cannot beat `best`
-// even with every candidate is not grown.
-void deepest(const std::vector<Shadow>& sh, const std::vector<std::vector<bool>>& overlap, const std::vector<RVec3>& part,
-             int size, const std::vector<std::size_t>& cand, int& best) {
+// one so far, pair by pair). Branch and bound as in maximum-clique search: a
+// greedy colouring of the candidates' overlap graph bounds how many of them
+// can join (mutually overlapping shadows need distinct colours), and a set
+// that cannot beat `best` is not grown.
+void deepest(const std::vector<Shadow>& sh, const Adjacency& overlap, const std::vector<RVec3>& part, int size,
+             std::vector<std::size_t> cand, int& best) {
   best = std::max(best, size);
-  for (std::size_t k = 0; k < cand.size(); ++k) {
-    if (size + static_cast<int>(cand.size() - k) <= best) return;
-    const std::vector<RVec3> next = clip_to_shadow(part, sh[cand[k]]);
+  // Colour classes, then the candidates in colour order with their colours.
+  std::vector<std::vector<std::size_t>> classes;
+  for (std::size_t v : cand) {
+    std::size_t c = 0;
+    for (; c < classes.size(); ++c) {
+      bool free = true;
+      for (std::size_t w : classes[c])
+        if (adjacent(overlap, v, w)) {
+          free = false;
+          break;
+        }
+      if (free) break;
+    }
+    if (c == classes.size()) classes.emplace_back();
+    classes[c].push_back(v);
+  }
+  std::vector<int> colour;
+  cand.clear();
+  for (std::size_t c = 0; c < classes.size(); ++c)
+    for (std::size_t v : classes[c]) {
+      cand.push_back(v);
+      colour.push_back(static_cast<int>(c) + 1);
+    }
+  while (!cand.empty()) {
+    if (size + colour.back() <= best) return;
+    const std::size_t v = cand.back();
+    cand.pop_back();
+    colour.pop_back();
+    const std::vector<RVec3> next = clip_to_shadow(part, sh[v]);
     if (!positive_area(next)) continue;
     std::vector<std::size_t> rest;
-    for (std::size_t j = k + 1; j < cand.size(); ++j)
-      if (overlap[cand[k]][cand[j]]) rest.push_back(cand[j]);
-    deepest(sh, overlap, next, size + 1, rest, best);
+    for (std::size_t w : cand)
+      if (adjacent(overlap, v, w)) rest.push_back(w);
+    deepest(sh, overlap, next, size + 1, std::move(rest), best);
   }
 }
 
@@ -175,22 +266,23 @@ LayerReport layers(const QueryIndex& index, int threads) {
     // interiors iff an edge plane of one weakly separates them), then the
     // deepest common part of mutually overlapping shadows.
     const std::size_t m = e - b;
-    std::vector<std::vector<bool>> overlap(m, std::vector<bool>(m, false));
+    Adjacency overlap(m);
     std::vector<bool> involved(m, false);
-    for (std::size_t i = 0; i < m; ++i)
-      for (std::size_t j = i + 1; j < m; ++j) {
-        const Shadow &x = sh[i], &y = sh[j];
-        if (x.s == 0 || y.s == 0 || separated_by(x, y) || separated_by(y, x)) continue;
-        overlap[i][j] = overlap[j][i] = true;
-        involved[i] = involved[j] = true;
-      }
+    for (const auto& [i, j] : candidate_pairs(sh)) {
+      if (separated_by(sh[i], sh[j]) || separated_by(sh[j], sh[i])) continue;
+      overlap[i].push_back(j);
+      overlap[j].push_back(i);
+      involved[i] = involved[j] = true;
+    }
+    for (auto& n : overlap) std::sort(n.begin(), n.end());
     int best = 0;
     for (std::size_t i = 0; i < m; ++i) {
       if (sh[i].s == 0) continue;
       std::vector<std::size_t> cand;
-      for (std::size_t j = i + 1; j < m; ++j)
-        if (overlap[i][j]) cand.push_back(j);
-      deepest(sh, overlap, std::vector<RVec3>(sh[i].v.begin(), sh[i].v.end()), 1, cand, best);
+      for (std::size_t j : overlap[i])
+        if (j > i) cand.push_back(j);
+      if (1 + static_cast<int>(cand.size()) <= best) continue;
+      deepest(sh, overlap, std::vector<RVec3>(sh[i].v.begin(), sh[i].v.end()), 1, std::move(cand), best);
     }
     leaf_layers[leaf] = best;
     Concavity& c = conc[leaf];
