@@ -1,26 +1,37 @@
 // The .ttb exact binary format: the content of a .ttx (io/model_io.h), little
-// endian, rationals as GMP limbs. Layout:
+// endian, rationals as GMP limbs, laid out in columns so that reading and
+// writing are mostly memcpy. Layout (version 3):
 //
-//   "TTB\n" u32 version (2)
+//   "TTB\n" u32 version (3)
 //   u8 roots (0 cube, 1 octahedron), u8 flags (1 uniform, 2 deformed)
 //   f64 apex[3]; u32 depth (uniform) | u32 n, u64 key[n] (adaptive)
 //   u64 fingerprint points, triangles, hash
 //   deformed: rational apex[3], u64 r, then r × (f64 id[3], rational v[3])
-//   u64 input_points, u64 new_vertices, u64 triangles
-//   input vertices: f64[3] each (deformed: f64[3] rounded, then rational[3])
-//   new vertices: u8 kind, u32 a, u32 b, i64 dir[3], f64[3] (the correctly
-//                 rounded doubles), rational[3] each
-//   triangles: u32 v[3], u32 node, u32 source, i32 case each
+//   u64 input_points N, u64 new_vertices M, u64 triangles F
+//   f64 point[3] × (N + M): the input vertices as given (deformed: the
+//       correctly rounded moved ones), then the new vertices' correctly
+//       rounded doubles
+//   M × (u8 kind, u32 a, u32 b, i64 dir[3]): the new vertices' definitions
+//   rational[3] × M (deformed: × (N + M), the input vertices first)
+//   u32 v[3] × F, then u32 node × F, u32 source × F, i32 case × F
 //   "END\n", u64 checksum of every byte before it
 //
 // A rational: u32 numerator limb count with the sign in its top bit, u32
 // denominator limb count, then the limbs (u64 little endian, least
-// significant first), in lowest terms. Counts are checked against the bytes
-// left before anything is reserved; the checksum (64-bit, word at a time) is
-// checked before anything is parsed, so that a damaged file is refused as a
-// whole and the stored doubles and lowest terms can be trusted.
+// significant first), in lowest terms. Version 2 (rows instead of columns,
+// a one-lane checksum) is refused, naming its version.
+//
+// Checks: the checksum (64-bit, four lanes, word at a time) is verified
+// before anything is parsed, so that a damaged file is refused as a whole;
+// counts are checked against the bytes left before anything is reserved;
+// every double must be finite, every index in range; a rational must be
+// normalized (no zero top limb, a denominator >= 1, zero as 0/1 without a
+// sign) and may not have both terms even. Lowest terms beyond that are
+// trusted as written by ttb_bytes: a full gcd test would cost four times the
+// rest of the reading (tested on man.off at depth 4).
 #include <gmp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -33,22 +44,25 @@ namespace tetratree {
 namespace {
 
 constexpr char kMagic[4] = {'T', 'T', 'B', '\n'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
+constexpr std::size_t kDefinitionBytes = 1 + 4 + 4 + 3 * 8;  // u8 kind, u32 a, u32 b, i64 dir[3]
+constexpr std::size_t kMinRationalBytes = 8 + 8;             // the counts and one denominator limb
+constexpr std::size_t kTriangleBytes = 6 * 4;                // v[3], node, source, case
 
-// Writes into a buffer sized beforehand (reserve), by memcpy: appending to a
-// std::string value by value cost more than the content itself.
+static_assert(sizeof(mp_limb_t) == 8, "the .ttb format stores 64-bit GMP limbs");
+static_assert(sizeof(Vec3) == 24 && sizeof(Tri) == 12, "points and triangles are copied as arrays");
+
+// Writes into a buffer sized beforehand (the exact size is computed first):
+// appending to a std::string value by value cost more than the content itself.
 class Writer {
  public:
   explicit Writer(std::size_t bytes) : out(bytes, '\0') {}
   template <class T>
   void raw(T v) {  // little endian host (x86-64, aarch64): checked below
-    grow(sizeof v);
-    std::memcpy(&out[pos], &v, sizeof v);
-    pos += sizeof v;
+    bytes(&v, sizeof v);
   }
-  void f64(double v) { raw(v); }
   void bytes(const void* p, std::size_t n) {
-    grow(n);
+    if (n > out.size() - pos) out.resize(std::max(out.size() * 2, pos + n));
     std::memcpy(&out[pos], p, n);
     pos += n;
   }
@@ -74,13 +88,12 @@ class Writer {
   }
 
  private:
-  void grow(std::size_t n) {
-    if (pos + n > out.size()) out.resize(std::max(out.size() * 2, pos + n));
-  }
   std::string out;
   std::size_t pos = 0;
 };
 
+// Reads from the bytes in memory: every read is bounds-checked, in bulk
+// (need) for the columns.
 class Reader {
  public:
   Reader(const std::string& data, const std::string& name) : d_(data), name_(name) {}
@@ -98,43 +111,89 @@ class Reader {
     pos_ += sizeof v;
     return v;
   }
-  double f64() { return raw<double>(); }
+  double finite(const char* what) {
+    const double x = raw<double>();
+    if (!std::isfinite(x)) fail(std::string(what) + " is not finite");
+    return x;
+  }
+  // n bytes copied to `to`.
+  void bytes(void* to, std::size_t n) {
+    need(n);
+    if (n) std::memcpy(to, d_.data() + pos_, n);
+    pos_ += n;
+  }
   // A count of items of at least `item_bytes` each, checked against what is left.
-  std::uint64_t count(std::uint64_t item_bytes, std::uint64_t max = UINT32_MAX) {
+  std::uint64_t count(std::uint64_t item_bytes) {
     const std::uint64_t n = raw<std::uint64_t>();
-    if (n > max || n > (d_.size() - pos_) / item_bytes) fail("count " + std::to_string(n) + " exceeds what the file can hold");
+    if (n > UINT32_MAX || n > left() / item_bytes) fail("count " + std::to_string(n) + " exceeds what the file can hold");
     return n;
   }
-  Rational rational() {
+  // Into r, a fresh Rational (0, not shared): the limbs go straight into its
+  // numerator and denominator, one allocation each, no canonicalisation.
+  void rational(Rational& r) {
     const std::uint32_t nn_s = raw<std::uint32_t>(), nd = raw<std::uint32_t>();
     const bool neg = nn_s & 0x80000000u;
     const std::uint32_t nn = nn_s & 0x7fffffffu;
     need(8ull * (static_cast<std::uint64_t>(nn) + nd));
-    if (nd == 0) fail("rational with a zero denominator");
-    // Limbs straight into the result (no temporary: allocation is most of
-    // the cost of reading).
-    Rational r;
+    const char* num = d_.data() + pos_;
+    const char* den = num + 8ull * nn;
+    if (nd == 0 || limb(den, nd - 1) == 0 || (nn > 0 && limb(num, nn - 1) == 0)) fail("rational not normalized");
+    if (nn == 0 ? (neg || nd != 1 || limb(den, 0) != 1) : ((limb(num, 0) | limb(den, 0)) & 1) == 0)
+      fail("rational not in lowest terms");
     const mpq_ptr q = r.mpq();
-    mpz_import(mpq_numref(q), nn, -1, 8, -1, 0, d_.data() + pos_);
-    pos_ += 8ull * nn;
-    mpz_import(mpq_denref(q), nd, -1, 8, -1, 0, d_.data() + pos_);
-    pos_ += 8ull * nd;
-    if (neg) mpz_neg(mpq_numref(q), mpq_numref(q));
-    // Lowest terms are trusted (the checksum matched); a zero must be 0/1.
-    if (mpz_sgn(mpq_numref(q)) == 0 && mpz_cmp_ui(mpq_denref(q), 1) != 0) fail("rational not in lowest terms");
-    return r;
+    limbs_into(mpq_numref(q), num, nn, neg);
+    limbs_into(mpq_denref(q), den, nd, false);
+    pos_ += 8ull * (static_cast<std::uint64_t>(nn) + nd);
   }
-  RVec3 rvec() { return {rational(), rational(), rational()}; }
-  bool at_end() const { return pos_ == d_.size(); }
+  void rvec(RVec3& v) {
+    for (Rational& x : v) rational(x);
+  }
   std::size_t left() const { return d_.size() - pos_; }
 
  private:
+  static mp_limb_t limb(const char* p, std::size_t i) {
+    mp_limb_t l;
+    std::memcpy(&l, p + 8 * i, 8);
+    return l;
+  }
+  static void limbs_into(mpz_ptr z, const char* p, std::uint32_t n, bool neg) {
+    if (n == 0) return;  // a fresh mpz is 0 and needs no limb
+    std::memcpy(mpz_limbs_write(z, n), p, 8ull * n);
+    const mp_size_t size = static_cast<mp_size_t>(n);
+    mpz_limbs_finish(z, neg ? -size : size);
+  }
   const std::string& d_;
   std::string name_;
   std::size_t pos_ = 0;
 };
 
-static_assert(sizeof(mp_limb_t) == 8, "the .ttb format stores 64-bit GMP limbs");
+// q (fresh: 0) = x exactly, finite x; what mpq_set_d gives, without its
+// temporaries when the numerator and the denominator fit in one limb (every
+// double of magnitude in [2^-63, 2^64)).
+void set_double(mpq_ptr q, double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, 8);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  std::uint64_t mant = bits & ((1ull << 52) - 1);
+  if (biased == 0 && mant == 0) {  // ±0
+    mpz_set_ui(mpq_denref(q), 1);
+    return;
+  }
+  if (biased != 0) mant |= 1ull << 52;
+  int e = (biased == 0 ? 1 : biased) - 1075;  // x = ±mant 2^e
+  const int tz = std::min(__builtin_ctzll(mant), std::max(-e, 0));
+  mant >>= tz;
+  e += tz;
+  if (e > 11 || e < -63) {  // more than one limb
+    mpq_set_d(q, x);
+    return;
+  }
+  const mpz_ptr num = mpq_numref(q), den = mpq_denref(q);
+  mpz_limbs_write(num, 1)[0] = e >= 0 ? mant << e : mant;
+  mpz_limbs_finish(num, bits >> 63 ? -1 : 1);
+  mpz_limbs_write(den, 1)[0] = e >= 0 ? 1 : 1ull << -e;
+  mpz_limbs_finish(den, 1);
+}
 
 bool host_little_endian() {
   const std::uint32_t one = 1;
@@ -143,21 +202,35 @@ bool host_little_endian() {
   return c == 1;
 }
 
-// A 64-bit checksum of bytes, eight at a time (multiply-xorshift mixing; not
-// cryptographic: it tells a damaged or truncated file from ours).
+// A 64-bit checksum of bytes: four lanes of multiply-xorshift over 8-byte
+// words (independent, so they run in parallel), then folded. Not
+// cryptographic: it tells a damaged or truncated file from ours. A change of
+// one word changes its lane's state (each step is a bijection) and so the fold.
 std::uint64_t checksum(const char* p, std::size_t n) {
-  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ n;
+  constexpr std::uint64_t kMul = 0xff51afd7ed558ccdull, kFold = 0xc4ceb9fe1a85ec53ull;
+  std::uint64_t lane[4];
+  for (std::uint64_t j = 0; j < 4; ++j) lane[j] = 0x9E3779B97F4A7C15ull ^ n ^ (j << 56);
   std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, p + i, 8);
-    h = (h ^ w) * 0xff51afd7ed558ccdull;
+  for (; i + 32 <= n; i += 32) {
+    std::uint64_t w[4];
+    std::memcpy(w, p + i, 32);
+    for (int j = 0; j < 4; ++j) {
+      lane[j] = (lane[j] ^ w[j]) * kMul;
+      lane[j] ^= lane[j] >> 32;
+    }
+  }
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (; i < n; i += 8) {  // the tail: whole words, then the last bytes zero-padded
+    std::uint64_t w = 0;
+    std::memcpy(&w, p + i, std::min<std::size_t>(8, n - i));
+    h = (h ^ w) * kMul;
     h ^= h >> 32;
   }
-  std::uint64_t w = 0;
-  std::memcpy(&w, p + i, n - i);
-  h = (h ^ w) * 0xc4ceb9fe1a85ec53ull;
-  return h ^ (h >> 29);
+  for (std::uint64_t l : lane) {
+    h = (h ^ l) * kFold;
+    h ^= h >> 29;
+  }
+  return h;
 }
 
 }  // namespace
@@ -165,22 +238,25 @@ std::uint64_t checksum(const char* p, std::size_t n) {
 std::string ttb_bytes(const Model& m) {
   require_exact_points(m, "a .ttb");
   if (!host_little_endian()) throw UsageError(".ttb needs a little-endian machine");
-  const bool have_doubles = m.points.size() == m.vertex_count();
-  std::size_t size = 256 + 8 * m.tree.leaf_count() + 24 * m.input_points + 57 * m.new_vertices.size() + 24 * m.triangles.size();
-  for (std::size_t i = m.deformed ? 0 : m.input_points; i < m.exact_points.size(); ++i)
+  const std::size_t nv = m.vertex_count(), nt = m.triangles.size();
+  const bool have_doubles = m.points.size() == nv;
+  TETRATREE_CHECK(m.node.size() == nt && m.source.size() == nt && m.kase.size() == nt, "ttb: a triangle without node, source or case");
+  const std::size_t first_exact = m.deformed ? 0 : m.input_points;
+  std::size_t size = 256 + 8 * m.tree.leaf_count() + 24 * nv + kDefinitionBytes * m.new_vertices.size() + kTriangleBytes * nt;
+  for (std::size_t i = first_exact; i < nv; ++i)
     for (const Rational& x : m.exact_points[i]) size += Writer::rational_bytes(x);
   Writer w(size);
   w.bytes(kMagic, 4);
   w.raw<std::uint32_t>(kVersion);
   w.raw<std::uint8_t>(m.tree.roots() == RootKind::cube ? 0 : 1);
   w.raw<std::uint8_t>(static_cast<std::uint8_t>((m.tree.is_uniform() ? 1 : 0) | (m.deformed ? 2 : 0)));
-  for (double x : m.tree.apex()) w.f64(x);
+  for (double x : m.tree.apex()) w.raw(x);
   if (m.tree.is_uniform()) {
     w.raw<std::uint32_t>(static_cast<std::uint32_t>(m.tree.uniform_depth()));
   } else {
     const auto leaves = m.tree.leaves();
     w.raw<std::uint32_t>(static_cast<std::uint32_t>(leaves.size()));
-    for (NodeKey k : leaves) w.raw<std::uint64_t>(k);
+    w.bytes(leaves.data(), sizeof(NodeKey) * leaves.size());
   }
   w.raw<std::uint64_t>(m.input.points);
   w.raw<std::uint64_t>(m.input.triangles);
@@ -189,46 +265,40 @@ std::string ttb_bytes(const Model& m) {
     w.rvec(m.deformed->apex);
     w.raw<std::uint64_t>(m.deformed->rays.size());
     for (const auto& [id, v] : m.deformed->rays) {
-      for (double x : id) w.f64(x);
+      w.bytes(id.data(), sizeof id);
       w.rvec(v);
     }
   }
   w.raw<std::uint64_t>(m.input_points);
   w.raw<std::uint64_t>(m.new_vertices.size());
-  w.raw<std::uint64_t>(m.triangles.size());
-  // Input vertices are doubles as given (the model's exact points of them are
-  // those doubles: Model's contract, checked by the readers).
-  // A deformed model's input vertices are moved: rationals, as new vertices.
-  for (std::size_t i = 0; i < m.input_points; ++i) {
-    Vec3 d;
-    if (m.deformed) {
-      d = have_doubles ? m.points[i] : to_double(m.exact_points[i]);
+  w.raw<std::uint64_t>(nt);
+  // The doubles: input vertices as given (the model's exact points of them
+  // are those doubles: Model's contract, checked by the readers) or moved
+  // (deformed), then the new vertices'.
+  if (have_doubles) {
+    w.bytes(m.points.data(), sizeof(Vec3) * nv);
+  } else {
+    for (std::size_t i = 0; i < nv; ++i) {
+      Vec3 d;
+      if (i < m.input_points && !m.deformed) {
+        for (int k = 0; k < 3; ++k) TETRATREE_CHECK(exact_double(m.exact_points[i][k], d[k]), "ttb: an input vertex is not a double point");
+      } else {
+        d = to_double(m.exact_points[i]);
+      }
       w.bytes(d.data(), sizeof d);
-      w.rvec(m.exact_points[i]);
-      continue;
     }
-    if (have_doubles) d = m.points[i];
-    else
-      for (int k = 0; k < 3; ++k) TETRATREE_CHECK(exact_double(m.exact_points[i][k], d[k]), "ttb: an input vertex is not a double point");
-    w.bytes(d.data(), sizeof d);
   }
-  for (std::size_t i = 0; i < m.new_vertices.size(); ++i) {
-    const NewVertex& v = m.new_vertices[i];
+  for (const NewVertex& v : m.new_vertices) {
     w.raw<std::uint8_t>(static_cast<std::uint8_t>(v.support.kind));
     w.raw<std::uint32_t>(v.support.a);
     w.raw<std::uint32_t>(v.support.b);
     w.bytes(v.dir.data(), sizeof v.dir);
-    const RVec3& q = m.exact_points[m.input_points + i];
-    const Vec3 d = have_doubles ? m.points[m.input_points + i] : to_double(q);
-    w.bytes(d.data(), sizeof d);
-    w.rvec(q);
   }
-  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-    w.bytes(m.triangles[i].data(), sizeof(Tri));
-    w.raw<std::uint32_t>(static_cast<std::uint32_t>(m.node[i]));
-    w.raw<std::uint32_t>(m.source[i]);
-    w.raw<std::int32_t>(m.kase[i]);
-  }
+  for (std::size_t i = first_exact; i < nv; ++i) w.rvec(m.exact_points[i]);
+  w.bytes(m.triangles.data(), sizeof(Tri) * nt);
+  for (NodeKey k : m.node) w.raw<std::uint32_t>(static_cast<std::uint32_t>(k));
+  w.bytes(m.source.data(), 4 * nt);
+  w.bytes(m.kase.data(), 4 * nt);
   w.bytes("END\n", 4);
   std::string out = w.finish();
   const std::uint64_t sum = checksum(out.data(), out.size());
@@ -241,21 +311,19 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
   Reader r(bytes, name);
   r.need(4);
   if (std::memcmp(bytes.data(), kMagic, 4) != 0) r.fail("not a tetratree binary model (no 'TTB' magic)");
+  (void)r.raw<std::uint32_t>();  // the magic, read as a word
+  const std::uint32_t version = r.raw<std::uint32_t>();
+  if (version != kVersion) r.fail("unsupported .ttb version " + std::to_string(version) + " (expected 3; write the model again)");
   {
     std::uint64_t stored = 0;
     if (bytes.size() < 16 || (std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8), stored) != checksum(bytes.data(), bytes.size() - 8))
       throw InputError(name, "damaged or truncated .ttb file (checksum mismatch)");
   }
-  (void)r.raw<std::uint32_t>();  // the magic, read as a word
-  if (r.raw<std::uint32_t>() != kVersion) r.fail("unsupported .ttb version (expected 2)");
   TreeRecord tree;
   const std::uint8_t roots = r.raw<std::uint8_t>(), flags = r.raw<std::uint8_t>();
   if (roots > 1 || flags > 3) r.fail("bad tree flags");
   tree.roots = roots == 0 ? RootKind::cube : RootKind::octahedron;
-  for (double& x : tree.apex) {
-    x = r.f64();
-    if (!std::isfinite(x)) r.fail("the apex is not finite");
-  }
+  for (double& x : tree.apex) x = r.finite("the apex");
   if (flags & 1) {
     const std::uint32_t depth = r.raw<std::uint32_t>();
     if (depth < 1 || depth > static_cast<std::uint32_t>(kMaxDepth)) r.fail("depth out of range");
@@ -264,7 +332,7 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
     const std::uint32_t n = r.raw<std::uint32_t>();
     r.need(8ull * n);
     tree.leaves.resize(n);
-    for (NodeKey& k : tree.leaves) k = r.raw<std::uint64_t>();
+    r.bytes(tree.leaves.data(), sizeof(NodeKey) * n);
   }
   Model m;
   m.tree = tree.build(name);
@@ -273,63 +341,58 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
   m.input.hash = r.raw<std::uint64_t>();
   if (flags & 2) {
     DeformedTree d;
-    d.apex = r.rvec();
-    const std::uint64_t nr = r.count(24 + 3 * 8);
-    d.rays.reserve(nr);
+    r.rvec(d.apex);
+    const std::uint64_t nr = r.count(24 + 3 * kMinRationalBytes);
+    d.rays.resize(nr);
     for (std::uint64_t i = 0; i < nr; ++i) {
-      Vec3 id;
-      for (double& x : id) {
-        x = r.f64();
-        if (!std::isfinite(x)) r.fail("a ray id is not finite");
-      }
-      if (!d.rays.empty() && !(d.rays.back().first < id)) r.fail("ray ids must be sorted and distinct");
-      d.rays.push_back({id, r.rvec()});
+      Vec3& id = d.rays[i].first;
+      for (double& x : id) x = r.finite("a ray id");
+      if (i > 0 && !(d.rays[i - 1].first < id)) r.fail("ray ids must be sorted and distinct");
+      r.rvec(d.rays[i].second);
     }
     m.deformed = std::move(d);
   }
   const std::uint64_t n_in = r.raw<std::uint64_t>(), n_new = r.raw<std::uint64_t>(), n_tri = r.raw<std::uint64_t>();
   if (n_in + n_new > UINT32_MAX || n_tri > UINT32_MAX) r.fail("counts out of range");
-  if (n_in * 24 + n_new * 85 + n_tri * 24 > r.left()) r.fail("counts exceed what the file can hold");
+  const std::uint64_t nv = n_in + n_new, n_exact = m.deformed ? nv : n_new;
+  if (nv * 24 + n_new * kDefinitionBytes + n_exact * 3 * kMinRationalBytes + n_tri * kTriangleBytes > r.left())
+    r.fail("counts exceed what the file can hold");
   m.input_points = n_in;
-  m.points.resize(n_in + n_new);
-  m.exact_points.resize(n_in + n_new);
+  m.points.resize(nv);
+  r.bytes(m.points.data(), sizeof(Vec3) * nv);
+  for (const Vec3& p : m.points)
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) r.fail("a vertex is not finite");
   m.new_vertices.resize(n_new);
-  for (std::uint64_t i = 0; i < n_in; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = r.f64();
-      if (!std::isfinite(x)) r.fail("an input vertex is not finite");
-      m.points[i][static_cast<std::size_t>(k)] = x;
-      m.exact_points[i][static_cast<std::size_t>(k)] = Rational(x);
-    }
-    if (m.deformed) m.exact_points[i] = r.rvec();
-  }
-  for (std::uint64_t i = 0; i < n_new; ++i) {
-    NewVertex& v = m.new_vertices[i];
+  r.need(kDefinitionBytes * n_new);
+  for (NewVertex& v : m.new_vertices) {
     const std::uint8_t kind = r.raw<std::uint8_t>();
     if (kind > VertexSupport::unknown) r.fail("bad support kind");
     v.support.kind = static_cast<VertexSupport::Kind>(kind);
     v.support.a = r.raw<std::uint32_t>();
     v.support.b = r.raw<std::uint32_t>();
-    for (auto& x : v.dir) x = r.raw<std::int64_t>();
-    for (double& x : m.points[n_in + i]) {
-      x = r.f64();
-      if (!std::isfinite(x)) r.fail("a coordinate is beyond the double range");
-    }
-    m.exact_points[n_in + i] = r.rvec();
+    r.bytes(v.dir.data(), sizeof v.dir);
+  }
+  // Input vertices are the doubles as given (Model's contract), unless moved.
+  m.exact_points.resize(nv);
+  for (std::uint64_t i = 0; i < nv; ++i) {
+    RVec3& q = m.exact_points[i];
+    if (i < n_in && !m.deformed)
+      for (int k = 0; k < 3; ++k) set_double(q[static_cast<std::size_t>(k)].mpq(), m.points[i][static_cast<std::size_t>(k)]);
+    else
+      r.rvec(q);
   }
   m.triangles.resize(n_tri);
+  r.bytes(m.triangles.data(), sizeof(Tri) * n_tri);
+  std::uint32_t top = 0;
+  for (const Tri& t : m.triangles) top = std::max({top, t[0], t[1], t[2]});
+  if (n_tri > 0 && top >= nv) r.fail("vertex index " + std::to_string(top) + " out of range");
   m.node.resize(n_tri);
+  r.need(4 * n_tri);
+  for (NodeKey& k : m.node) k = r.raw<std::uint32_t>();
   m.source.resize(n_tri);
+  r.bytes(m.source.data(), 4 * n_tri);
   m.kase.resize(n_tri);
-  for (std::uint64_t i = 0; i < n_tri; ++i) {
-    for (auto& v : m.triangles[i]) {
-      v = r.raw<std::uint32_t>();
-      if (v >= n_in + n_new) r.fail("vertex index out of range");
-    }
-    m.node[i] = r.raw<std::uint32_t>();
-    m.source[i] = r.raw<std::uint32_t>();
-    m.kase[i] = r.raw<std::int32_t>();
-  }
+  r.bytes(m.kase.data(), 4 * n_tri);
   if (r.raw<std::uint32_t>() != 0x0a444e45u) r.fail("no 'END' marker");
   if (r.left() != 8) r.fail("unexpected bytes after the end");
   return m;
