@@ -121,7 +121,7 @@ if(TETRATREE_BUILD_TESTS)
   #   DeformSlow.*                    deformations of every mesh at depth 4, verified
   #   QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow   point in solid against
   #                                   an Epeck brute force on four shared meshes
-  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*:SharedMeshes/VerifyApproximateSlow.*:UpdateSlow.*:LimitCases/UpdateSlowFamily.*:DeformSlow.*:QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow")
+  set(TETRATREE_SLOW_TESTS "Depth4/ReferenceFigures.*:Meshes/OracleOnEveryMesh.*:SharedMeshes/VerifyApproximateSlow.*:UpdateSlow.*:LimitCases/UpdateSlowFamily.*:DeformSlow.*:QuerySolid.AgreesWithBruteForceOnSharedMeshesSlow:ModelIoSlow.*")
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${TETRATREE_SLOW_TESTS}"
     PROPERTIES LABELS "unit" TIMEOUT 900)
   gtest_discover_tests(tetratree_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${TETRATREE_SLOW_TESTS}"

@@ -3,8 +3,12 @@
 // file (and the line).
 #include <gtest/gtest.h>
 
+#include <gmp.h>
+
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "test_support.h"
 #include "tetratree/error.h"
@@ -207,6 +211,72 @@ TEST(ModelIo, RejectsMalformedBinary) {
   }
 }
 
+// A .ttb of another version is refused naming it (the version is read
+// before the checksum, so this file is otherwise intact).
+TEST(ModelIo, TtbRefusesOtherVersions) {
+  const Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  std::string old = ttb_bytes(m);
+  ASSERT_EQ(old[4], 3);
+  old[4] = 2;
+  expect_rejected("ttb_version2", ".ttb", old, "version 2");
+}
+
+// Input vertices are stored as doubles and read back as the rationals
+// mpq_set_d gives, in lowest terms, for every kind of double: zeros,
+// integers, dyadic fractions, subnormals, the extremes, and values whose
+// numerator or denominator needs more than one limb.
+TEST(ModelIo, TtbReadsEveryKindOfInputDoubleExactly) {
+  Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  const double big = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::denorm_min();
+  const std::vector<double> specials = {0.0, -0.0, 1.0, -1.0, 0.5, -0.75, 3.0, 1e-300, -1e300, big, -big, tiny, -tiny,
+                                        std::numeric_limits<double>::min(), std::ldexp(1.0, 63), std::ldexp(1.0, 64),
+                                        std::ldexp(3.0, 63), std::ldexp(1.0, -63), std::ldexp(1.0, -64), std::ldexp(5.0, -66),
+                                        std::nextafter(1.0, 2.0), 0.1, -1.0 / 3.0, 12345678.9};
+  ASSERT_GE(m.input_points * 3, specials.size());
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    m.points[j / 3][j % 3] = specials[j];
+    m.exact_points[j / 3][j % 3] = Rational(specials[j]);
+  }
+  const Model back = parse_ttb(ttb_bytes(m), "specials.ttb");
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    const Rational& q = back.exact_points[j / 3][j % 3];
+    SCOPED_TRACE(specials[j]);
+    EXPECT_EQ(q, Rational(specials[j]));
+    mpq_t c;
+    mpq_init(c);
+    mpq_set(c, q.mpq());
+    mpq_canonicalize(c);
+    EXPECT_EQ(mpz_cmp(mpq_numref(c), mpq_numref(q.mpq())), 0);
+    EXPECT_EQ(mpz_cmp(mpq_denref(c), mpq_denref(q.mpq())), 0);
+    mpq_clear(c);
+  }
+  EXPECT_EQ(back.exact_points, m.exact_points);
+}
+
+// The reader takes rationals as written, without canonicalising them: what
+// is not normalized (a zero denominator, a zero that is not 0/1) or has both
+// terms even is refused, in a file whose checksum is right.
+TEST(ModelIo, TtbRejectsNonCanonicalRationals) {
+  const Model good = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  ASSERT_FALSE(good.new_vertices.empty());
+  const std::size_t v = good.input_points;  // the first new vertex
+  struct Bad {
+    const char* name;
+    long num;
+    unsigned long den;
+    const char* word;
+  };
+  for (const Bad& b : {Bad{"ttb_two_fourths", 2, 4, "lowest terms"}, Bad{"ttb_minus_six_tenths", -6, 10, "lowest terms"},
+                       Bad{"ttb_zero_halves", 0, 2, "lowest terms"}, Bad{"ttb_zero_denominator", 1, 0, "normalized"}}) {
+    Model m = good;
+    Rational q;  // not shared with `good`
+    mpz_set_si(mpq_numref(q.mpq()), b.num);
+    mpz_set_ui(mpq_denref(q.mpq()), b.den);
+    m.exact_points[v][1] = q;
+    expect_rejected(b.name, ".ttb", ttb_bytes(m), b.word);
+  }
+}
+
 TEST(ModelIo, CliVerifyChecksTheFingerprint) {
   const std::string dir = scratch_dir("model_fingerprint");
   const std::string sphere = repo_mesh_dir() + "/sphere966.off";
@@ -232,4 +302,22 @@ TEST(ModelIo, VerifyOfABadModelFileIsOneLine) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(path), std::string::npos);
+}
+
+// Every shared mesh at depth 4 (the benchmark's models): .ttb and .ttx keep
+// the model exactly, and writing what was read gives the same bytes.
+TEST(ModelIoSlow, RoundTripsBitForBitOnEveryMesh) {
+  for (const std::string& path : all_test_meshes()) {
+    SCOPED_TRACE(path);
+    const Model m = run(read_mesh(path), Arithmetic::filtered, 4);
+    const std::string bytes = ttb_bytes(m), text = ttx_text(m);
+    const Model from_ttb = parse_ttb(bytes, "m.ttb"), from_ttx = parse_ttx(text, "m.ttx");
+    expect_same(m, from_ttb);
+    expect_same(m, from_ttx);
+    EXPECT_TRUE(ttb_bytes(from_ttb) == bytes);
+    EXPECT_TRUE(ttx_text(from_ttb) == text);
+    EXPECT_TRUE(ttx_text(from_ttx) == text);
+    // (Not ttb_bytes(from_ttx): a .ttx holds rationals, so an input
+    // coordinate -0.0 reads back as +0.0, as in cube-meshed.off.)
+  }
 }
