@@ -131,9 +131,12 @@ class Reader {
   // Into r, a fresh Rational (0, not shared): the limbs go straight into its
   // numerator and denominator, one allocation each, no canonicalisation.
   void rational(Rational& r) {
-    const std::uint32_t nn_s = raw<std::uint32_t>(), nd = raw<std::uint32_t>();
-    const bool neg = nn_s & 0x80000000u;
-    const std::uint32_t nn = nn_s & 0x7fffffffu;
+    need(8);
+    std::uint32_t counts[2];
+    std::memcpy(counts, d_.data() + pos_, 8);
+    pos_ += 8;
+    const bool neg = counts[0] & 0x80000000u;
+    const std::uint32_t nn = counts[0] & 0x7fffffffu, nd = counts[1];
     need(8ull * (static_cast<std::uint64_t>(nn) + nd));
     const char* num = d_.data() + pos_;
     const char* den = num + 8ull * nn;
@@ -158,7 +161,13 @@ class Reader {
   }
   static void limbs_into(mpz_ptr z, const char* p, std::uint32_t n, bool neg) {
     if (n == 0) return;  // a fresh mpz is 0 and needs no limb
-    std::memcpy(mpz_limbs_write(z, n), p, 8ull * n);
+    mp_limb_t* d = mpz_limbs_write(z, n);
+    if (n <= 2) {  // most coordinates: inline copies rather than a call
+      d[0] = limb(p, 0);
+      if (n == 2) d[1] = limb(p, 1);
+    } else {
+      std::memcpy(d, p, 8ull * n);
+    }
     const mp_size_t size = static_cast<mp_size_t>(n);
     mpz_limbs_finish(z, neg ? -size : size);
   }
