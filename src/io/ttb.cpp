@@ -24,11 +24,13 @@
 // Checks: the checksum (64-bit, four lanes, word at a time) is verified
 // before anything is parsed, so that a damaged file is refused as a whole;
 // counts are checked against the bytes left before anything is reserved;
-// every double must be finite, every index in range; a rational must be
+// every double must be finite (the new vertices' are trusted to be their
+// rationals correctly rounded), every index in range, every support as a
+// .ttx can state it; a rational must be
 // normalized (no zero top limb, a denominator >= 1, zero as 0/1 without a
 // sign) and may not have both terms even. Lowest terms beyond that are
-// trusted as written by ttb_bytes: a full gcd test would cost four times the
-// rest of the reading (tested on man.off at depth 4).
+// trusted as written by ttb_bytes: a gcd per coordinate would cost more
+// than twice the whole reading (21.6 ms against 8 ms, man.off at depth 4).
 #include <gmp.h>
 
 #include <algorithm>
@@ -178,7 +180,7 @@ class Reader {
 
 // q (fresh: 0) = x exactly, finite x; what mpq_set_d gives, without its
 // temporaries when the numerator and the denominator fit in one limb (every
-// double of magnitude in [2^-63, 2^64)).
+// double of magnitude in [2^-11, 2^64), and more).
 void set_double(mpq_ptr q, double x) {
   std::uint64_t bits;
   std::memcpy(&bits, &x, 8);
@@ -380,6 +382,11 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
     v.support.a = r.raw<std::uint32_t>();
     v.support.b = r.raw<std::uint32_t>();
     r.bytes(v.dir.data(), sizeof v.dir);
+    // As a .ttx can say it: A < B on an edge, B = 0 in a face, nothing else when unknown.
+    if (kind == VertexSupport::edge ? !(v.support.a < v.support.b)
+        : kind == VertexSupport::face ? v.support.b != 0
+                                      : (v.support.a | v.support.b) != 0 || v.dir != IVec3{0, 0, 0})
+      r.fail("bad support");
   }
   // Input vertices are the doubles as given (Model's contract), unless moved.
   m.exact_points.resize(nv);

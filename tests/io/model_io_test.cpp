@@ -277,6 +277,19 @@ TEST(ModelIo, TtbRejectsNonCanonicalRationals) {
   }
 }
 
+// Supports that a .ttx cannot state are refused in a .ttb too.
+TEST(ModelIo, TtbRejectsBadSupports) {
+  const Model good = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  ASSERT_FALSE(good.new_vertices.empty());
+  Model edge = good, face = good, unknown = good;
+  edge.new_vertices[0].support = {VertexSupport::edge, 5, 5};
+  face.new_vertices[0].support = {VertexSupport::face, 5, 1};
+  unknown.new_vertices[0].support = {VertexSupport::unknown, 0, 0};  // its dir is not zero
+  expect_rejected("ttb_edge_a_b", ".ttb", ttb_bytes(edge), "bad support");
+  expect_rejected("ttb_face_b", ".ttb", ttb_bytes(face), "bad support");
+  expect_rejected("ttb_unknown_dir", ".ttb", ttb_bytes(unknown), "bad support");
+}
+
 TEST(ModelIo, CliVerifyChecksTheFingerprint) {
   const std::string dir = scratch_dir("model_fingerprint");
   const std::string sphere = repo_mesh_dir() + "/sphere966.off";
