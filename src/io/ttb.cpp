@@ -364,7 +364,7 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
     m.deformed = std::move(d);
   }
   const std::uint64_t n_in = r.raw<std::uint64_t>(), n_new = r.raw<std::uint64_t>(), n_tri = r.raw<std::uint64_t>();
-  if (n_in + n_new > UINT32_MAX || n_tri > UINT32_MAX) r.fail("counts out of range");
+  if (n_in > UINT32_MAX || n_new > UINT32_MAX || n_in + n_new > UINT32_MAX || n_tri > UINT32_MAX) r.fail("counts out of range");
   const std::uint64_t nv = n_in + n_new, n_exact = m.deformed ? nv : n_new;
   if (nv * 24 + n_new * kDefinitionBytes + n_exact * 3 * kMinRationalBytes + n_tri * kTriangleBytes > r.left())
     r.fail("counts exceed what the file can hold");

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include "test_support.h"
 #include "tetratree/error.h"
@@ -288,6 +290,98 @@ TEST(ModelIo, TtbRejectsBadSupports) {
   expect_rejected("ttb_edge_a_b", ".ttb", ttb_bytes(edge), "bad support");
   expect_rejected("ttb_face_b", ".ttb", ttb_bytes(face), "bad support");
   expect_rejected("ttb_unknown_dir", ".ttb", ttb_bytes(unknown), "bad support");
+}
+
+namespace {
+// The .ttb checksum as src/io/ttb.cpp specifies it (four lanes of
+// multiply-xorshift over 8-byte words, the tail zero-padded, then folded),
+// so that a test can forge files that pass it and reach the parser.
+std::uint64_t ttb_checksum(const std::string& s) {
+  constexpr std::uint64_t kMul = 0xff51afd7ed558ccdull, kFold = 0xc4ceb9fe1a85ec53ull;
+  const std::size_t n = s.size();
+  std::uint64_t lane[4];
+  for (std::uint64_t j = 0; j < 4; ++j) lane[j] = 0x9E3779B97F4A7C15ull ^ n ^ (j << 56);
+  std::size_t i = 0;
+  for (; i + 32 <= n; i += 32)
+    for (int j = 0; j < 4; ++j) {
+      std::uint64_t w;
+      std::memcpy(&w, s.data() + i + 8 * j, 8);
+      lane[j] = (lane[j] ^ w) * kMul;
+      lane[j] ^= lane[j] >> 32;
+    }
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (; i < n; i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, s.data() + i, std::min<std::size_t>(8, n - i));
+    h = (h ^ w) * kMul;
+    h ^= h >> 32;
+  }
+  for (std::uint64_t l : lane) {
+    h = (h ^ l) * kFold;
+    h ^= h >> 29;
+  }
+  return h;
+}
+// `body` (a .ttb without its checksum) with its checksum appended.
+std::string sealed(std::string body) {
+  const std::uint64_t c = ttb_checksum(body);
+  return body.append(reinterpret_cast<const char*>(&c), 8);
+}
+}  // namespace
+
+// Files that pass the checksum yet lie: counts that overflow or exceed the
+// file, an odd limb count, and random damage. Each is a model or one
+// InputError, never another exception, a crash or an index out of range.
+TEST(ModelIo, TtbForgedFilesAreModelsOrInputErrors) {
+  const Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  const std::string good = ttb_bytes(m), body = good.substr(0, good.size() - 8);
+  ASSERT_EQ(sealed(body), good);
+  ASSERT_TRUE(m.tree.is_uniform() && !m.deformed);
+  const std::size_t counts = 4 + 4 + 2 + 24 + 4 + 24;  // input_points, new_vertices, triangles
+  auto with_u64 = [&](std::size_t at, std::uint64_t v) {
+    std::string b = body;
+    std::memcpy(&b[at], &v, 8);
+    return sealed(b);
+  };
+  ASSERT_NO_THROW((void)parse_ttb(with_u64(counts, m.input_points), "same.ttb"));
+  expect_rejected("ttb_overflowing_counts", ".ttb", [&] {
+    std::string b = body;
+    const std::uint64_t huge = ~0ull, two = 2;
+    std::memcpy(&b[counts], &huge, 8);
+    std::memcpy(&b[counts + 8], &two, 8);
+    return sealed(b);
+  }(), "counts out of range");
+  expect_rejected("ttb_huge_triangles", ".ttb", with_u64(counts + 16, UINT32_MAX), "exceed");
+  expect_rejected("ttb_huge_new_vertices", ".ttb", with_u64(counts + 8, UINT32_MAX - m.input_points), "exceed");
+  std::mt19937_64 rng(7);
+  int models = 0, errors = 0;
+  for (int it = 0; it < 2000; ++it) {
+    std::string b = body;
+    for (int k = 1 + static_cast<int>(rng() % 3); k > 0; --k) {
+      const std::size_t at = rng() % b.size();
+      switch (rng() % 4) {
+        case 0: b[at] = static_cast<char>(b[at] ^ (1 << (rng() % 8))); break;
+        case 1: b.erase(at, rng() % 12); break;
+        case 2: b.insert(at, std::string(rng() % 12, static_cast<char>(rng()))); break;
+        default:
+          if (at + 4 <= b.size()) {
+            const std::uint32_t v = rng() % 4 == 0 ? 0xffffffffu : static_cast<std::uint32_t>(rng() % 6);
+            std::memcpy(&b[at], &v, 4);
+          }
+      }
+    }
+    try {
+      const Model back = parse_ttb(sealed(b), "forged.ttb");
+      for (const Tri& t : back.triangles)
+        for (std::uint32_t v : t) ASSERT_LT(v, back.exact_points.size());
+      ASSERT_EQ(back.exact_points.size(), back.vertex_count());
+      ++models;
+    } catch (const InputError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 500);  // the parser itself was reached, past the checksum
+  EXPECT_GT(models, 0);    // and damage it cannot see (a double, a hash) gives a model
 }
 
 TEST(ModelIo, CliVerifyChecksTheFingerprint) {
