@@ -199,11 +199,10 @@ void set_double(mpq_ptr q, double x) {
     mpq_set_d(q, x);
     return;
   }
-  const mpz_ptr num = mpq_numref(q), den = mpq_denref(q);
-  mpz_limbs_write(num, 1)[0] = e >= 0 ? mant << e : mant;
-  mpz_limbs_finish(num, bits >> 63 ? -1 : 1);
-  mpz_limbs_write(den, 1)[0] = e >= 0 ? 1 : 1ull << -e;
-  mpz_limbs_finish(den, 1);
+  const mpz_ptr num = mpq_numref(q);
+  mpz_set_ui(num, e >= 0 ? mant << e : mant);
+  if (bits >> 63) mpz_neg(num, num);
+  mpz_set_ui(mpq_denref(q), e >= 0 ? 1 : 1ull << -e);  // mpq_init gave it its limb
 }
 
 bool host_little_endian() {
