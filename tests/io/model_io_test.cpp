@@ -279,6 +279,17 @@ TEST(ModelIo, TtbRejectsNonCanonicalRationals) {
   }
 }
 
+// A model without doubles (Model::points empty) is written with the doubles
+// of its exact points: the input's exactly, the new vertices' rounded.
+TEST(ModelIo, TtbWritesAModelWithoutDoubles) {
+  const Model m = sphere_model(false);
+  Model bare = m;
+  bare.points.clear();
+  const Model back = parse_ttb(ttb_bytes(bare), "bare.ttb");
+  expect_same(m, back);
+  EXPECT_TRUE(ttb_bytes(back) == ttb_bytes(m));
+}
+
 // Supports that a .ttx cannot state are refused in a .ttb too.
 TEST(ModelIo, TtbRejectsBadSupports) {
   const Model good = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
