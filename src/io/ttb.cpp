@@ -21,9 +21,10 @@
 // significant first), in lowest terms. Version 2 (rows instead of columns,
 // a one-lane checksum) is refused, naming its version.
 //
-// Checks: the checksum (64-bit, four lanes, word at a time) is verified
-// before anything is parsed, so that a damaged file is refused as a whole;
-// counts are checked against the bytes left before anything is reserved;
+// Checks: the checksum (64-bit, four lanes, word at a time) is taken in as
+// the body is parsed and verified before the model is returned or any other
+// problem is reported, so that a damaged file is refused as a whole, as
+// such; counts are checked against the bytes left before anything is reserved;
 // every double must be finite (the new vertices' are trusted to be their
 // rationals correctly rounded), every index in range, every support as a
 // .ttx can state it; a rational must be
@@ -94,16 +95,64 @@ class Writer {
   std::size_t pos = 0;
 };
 
+// The 64-bit checksum of bytes [0, n): four lanes of multiply-xorshift over
+// the 32-byte blocks in order (independent, so they run in parallel), then
+// the tail word by word (the last one zero-padded), then the lanes folded in.
+// Not cryptographic: it tells a damaged or truncated file from ours; a change
+// of one word changes its lane's state (each step is a bijection) and so the
+// fold. Fed as the reader goes, while the bytes are in cache: the file is
+// then read from memory once, not twice.
+class Checksum {
+ public:
+  Checksum(const char* p, std::size_t n) : p_(p), n_(n) {
+    for (std::uint64_t j = 0; j < 4; ++j) lane_[j] = 0x9E3779B97F4A7C15ull ^ n ^ (j << 56);
+  }
+  // Takes in every whole block below `pos`.
+  void upto(std::size_t pos) {
+    const std::size_t end = std::min(pos, n_) / 32 * 32;
+    for (; done_ < end; done_ += 32) {
+      std::uint64_t w[4];
+      std::memcpy(w, p_ + done_, 32);
+      for (int j = 0; j < 4; ++j) {
+        lane_[j] = (lane_[j] ^ w[j]) * kMul;
+        lane_[j] ^= lane_[j] >> 32;
+      }
+    }
+  }
+  std::uint64_t value() {
+    upto(n_);
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (std::size_t i = done_; i < n_; i += 8) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, p_ + i, std::min<std::size_t>(8, n_ - i));
+      h = (h ^ w) * kMul;
+      h ^= h >> 32;
+    }
+    for (std::uint64_t l : lane_) {
+      h = (h ^ l) * kFold;
+      h ^= h >> 29;
+    }
+    return h;
+  }
+
+ private:
+  static constexpr std::uint64_t kMul = 0xff51afd7ed558ccdull, kFold = 0xc4ceb9fe1a85ec53ull;
+  const char* p_;
+  std::size_t n_, done_ = 0;
+  std::uint64_t lane_[4];
+};
+
 // Reads from the bytes in memory: every read is bounds-checked, in bulk
 // (need) for the columns.
 class Reader {
  public:
-  Reader(const std::string& data, const std::string& name) : d_(data), name_(name) {}
+  // The file's bytes before its checksum: [0, end).
+  Reader(const std::string& data, std::size_t end, const std::string& name) : d_(data), end_(end), name_(name), sum_(data.data(), end) {}
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(name_, "byte " + std::to_string(pos_) + ": " + what);
   }
   void need(std::uint64_t n) const {
-    if (n > d_.size() - pos_) fail("truncated file");
+    if (n > end_ - pos_) fail("truncated file");
   }
   template <class T>
   T raw() {
@@ -153,7 +202,11 @@ class Reader {
   void rvec(RVec3& v) {
     for (Rational& x : v) rational(x);
   }
-  std::size_t left() const { return d_.size() - pos_; }
+  std::size_t left() const { return end_ - pos_; }
+  // The checksum of what was read so far (call after each section).
+  void sum_read() { sum_.upto(pos_); }
+  // Whether the whole body's checksum is `stored`.
+  bool sealed(std::uint64_t stored) { return sum_.value() == stored; }
 
  private:
   static mp_limb_t limb(const char* p, std::size_t i) {
@@ -174,7 +227,9 @@ class Reader {
     mpz_limbs_finish(z, neg ? -size : size);
   }
   const std::string& d_;
+  std::size_t end_;
   std::string name_;
+  Checksum sum_;
   std::size_t pos_ = 0;
 };
 
@@ -210,37 +265,6 @@ bool host_little_endian() {
   unsigned char c;
   std::memcpy(&c, &one, 1);
   return c == 1;
-}
-
-// A 64-bit checksum of bytes: four lanes of multiply-xorshift over 8-byte
-// words (independent, so they run in parallel), then folded. Not
-// cryptographic: it tells a damaged or truncated file from ours. A change of
-// one word changes its lane's state (each step is a bijection) and so the fold.
-std::uint64_t checksum(const char* p, std::size_t n) {
-  constexpr std::uint64_t kMul = 0xff51afd7ed558ccdull, kFold = 0xc4ceb9fe1a85ec53ull;
-  std::uint64_t lane[4];
-  for (std::uint64_t j = 0; j < 4; ++j) lane[j] = 0x9E3779B97F4A7C15ull ^ n ^ (j << 56);
-  std::size_t i = 0;
-  for (; i + 32 <= n; i += 32) {
-    std::uint64_t w[4];
-    std::memcpy(w, p + i, 32);
-    for (int j = 0; j < 4; ++j) {
-      lane[j] = (lane[j] ^ w[j]) * kMul;
-      lane[j] ^= lane[j] >> 32;
-    }
-  }
-  std::uint64_t h = 0x9E3779B97F4A7C15ull;
-  for (; i < n; i += 8) {  // the tail: whole words, then the last bytes zero-padded
-    std::uint64_t w = 0;
-    std::memcpy(&w, p + i, std::min<std::size_t>(8, n - i));
-    h = (h ^ w) * kMul;
-    h ^= h >> 32;
-  }
-  for (std::uint64_t l : lane) {
-    h = (h ^ l) * kFold;
-    h ^= h >> 29;
-  }
-  return h;
 }
 
 }  // namespace
@@ -311,24 +335,15 @@ std::string ttb_bytes(const Model& m) {
   w.bytes(m.kase.data(), 4 * nt);
   w.bytes("END\n", 4);
   std::string out = w.finish();
-  const std::uint64_t sum = checksum(out.data(), out.size());
+  const std::uint64_t sum = Checksum(out.data(), out.size()).value();
   out.append(reinterpret_cast<const char*>(&sum), 8);
   return out;
 }
 
-Model parse_ttb(const std::string& bytes, const std::string& name) {
-  if (!host_little_endian()) throw InputError(name, ".ttb needs a little-endian machine");
-  Reader r(bytes, name);
-  r.need(4);
-  if (std::memcmp(bytes.data(), kMagic, 4) != 0) r.fail("not a tetratree binary model (no 'TTB' magic)");
-  (void)r.raw<std::uint32_t>();  // the magic, read as a word
-  const std::uint32_t version = r.raw<std::uint32_t>();
-  if (version != kVersion) r.fail("unsupported .ttb version " + std::to_string(version) + " (expected 3; write the model again)");
-  {
-    std::uint64_t stored = 0;
-    if (bytes.size() < 16 || (std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8), stored) != checksum(bytes.data(), bytes.size() - 8))
-      throw InputError(name, "damaged or truncated .ttb file (checksum mismatch)");
-  }
+namespace {
+
+// Everything after the version.
+Model read_body(Reader& r, const std::string& name) {
   TreeRecord tree;
   const std::uint8_t roots = r.raw<std::uint8_t>(), flags = r.raw<std::uint8_t>();
   if (roots > 1 || flags > 3) r.fail("bad tree flags");
@@ -370,6 +385,7 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
   m.input_points = n_in;
   m.points.resize(nv);
   r.bytes(m.points.data(), sizeof(Vec3) * nv);
+  r.sum_read();
   for (const Vec3& p : m.points)
     if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) r.fail("a vertex is not finite");
   m.new_vertices.resize(n_new);
@@ -387,6 +403,7 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
                                       : (v.support.a | v.support.b) != 0 || v.dir != IVec3{0, 0, 0})
       r.fail("bad support");
   }
+  r.sum_read();
   // Input vertices are the doubles as given (Model's contract), unless moved.
   m.exact_points.resize(nv);
   for (std::uint64_t i = 0; i < nv; ++i) {
@@ -395,9 +412,11 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
       for (int k = 0; k < 3; ++k) set_double(q[static_cast<std::size_t>(k)].mpq(), m.points[i][static_cast<std::size_t>(k)]);
     else
       r.rvec(q);
+    r.sum_read();
   }
   m.triangles.resize(n_tri);
   r.bytes(m.triangles.data(), sizeof(Tri) * n_tri);
+  r.sum_read();
   std::uint32_t top = 0;
   for (const Tri& t : m.triangles) top = std::max({top, t[0], t[1], t[2]});
   if (n_tri > 0 && top >= nv) r.fail("vertex index " + std::to_string(top) + " out of range");
@@ -405,11 +424,44 @@ Model parse_ttb(const std::string& bytes, const std::string& name) {
   r.need(4 * n_tri);
   for (NodeKey& k : m.node) k = r.raw<std::uint32_t>();
   m.source.resize(n_tri);
+  r.sum_read();
   r.bytes(m.source.data(), 4 * n_tri);
+  r.sum_read();
   m.kase.resize(n_tri);
   r.bytes(m.kase.data(), 4 * n_tri);
   if (r.raw<std::uint32_t>() != 0x0a444e45u) r.fail("no 'END' marker");
-  if (r.left() != 8) r.fail("unexpected bytes after the end");
+  if (r.left() != 0) r.fail("unexpected bytes after the end");
+  return m;
+}
+
+}  // namespace
+
+Model parse_ttb(const std::string& bytes, const std::string& name) {
+  if (!host_little_endian()) throw InputError(name, ".ttb needs a little-endian machine");
+  if (bytes.size() >= 4 && std::memcmp(bytes.data(), kMagic, 4) != 0)
+    throw InputError(name, "byte 0: not a tetratree binary model (no 'TTB' magic)");
+  if (bytes.size() < 16) throw InputError(name, "damaged or truncated .ttb file (checksum mismatch)");
+  std::uint32_t version;
+  std::memcpy(&version, bytes.data() + 4, 4);
+  if (version != kVersion)
+    throw InputError(name, "byte 4: unsupported .ttb version " + std::to_string(version) + " (expected 3; write the model again)");
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  Reader r(bytes, bytes.size() - 8, name);
+  const auto damaged = [&] { return InputError(name, "damaged or truncated .ttb file (checksum mismatch)"); };
+  // The checksum is taken in as the body is read, and checked before the
+  // model is returned or any other problem reported: a damaged file is
+  // refused as a whole, as such, and a model returned can trust its bytes.
+  Model m = [&] {
+    try {
+      (void)r.raw<std::uint64_t>();  // magic and version, checked above
+      return read_body(r, name);
+    } catch (const InputError&) {
+      if (!r.sealed(stored)) throw damaged();
+      throw;
+    }
+  }();
+  if (!r.sealed(stored)) throw damaged();
   return m;
 }
 
