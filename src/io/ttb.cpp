@@ -55,53 +55,13 @@ constexpr std::size_t kTriangleBytes = 6 * 4;                // v[3], node, sour
 static_assert(sizeof(mp_limb_t) == 8, "the .ttb format stores 64-bit GMP limbs");
 static_assert(sizeof(Vec3) == 24 && sizeof(Tri) == 12, "points and triangles are copied as arrays");
 
-// Writes into a buffer sized beforehand (the exact size is computed first):
-// appending to a std::string value by value cost more than the content itself.
-class Writer {
- public:
-  explicit Writer(std::size_t bytes) : out(bytes, '\0') {}
-  template <class T>
-  void raw(T v) {  // little endian host (x86-64, aarch64): checked below
-    bytes(&v, sizeof v);
-  }
-  void bytes(const void* p, std::size_t n) {
-    if (n > out.size() - pos) out.resize(std::max(out.size() * 2, pos + n));
-    std::memcpy(&out[pos], p, n);
-    pos += n;
-  }
-  static std::size_t rational_bytes(const Rational& r) {
-    const mpq_srcptr q = r.mpq();
-    return 8 + 8 * (mpz_size(mpq_numref(q)) + mpz_size(mpq_denref(q)));
-  }
-  void rational(const Rational& r) {
-    const mpq_srcptr q = r.mpq();
-    const mpz_srcptr num = mpq_numref(q), den = mpq_denref(q);
-    const std::uint32_t nn = static_cast<std::uint32_t>(mpz_size(num)), nd = static_cast<std::uint32_t>(mpz_size(den));
-    raw<std::uint32_t>(nn | (mpz_sgn(num) < 0 ? 0x80000000u : 0u));
-    raw<std::uint32_t>(nd);
-    bytes(mpz_limbs_read(num), 8 * nn);
-    bytes(mpz_limbs_read(den), 8 * nd);
-  }
-  void rvec(const RVec3& v) {
-    for (const Rational& x : v) rational(x);
-  }
-  std::string finish() {
-    out.resize(pos);
-    return std::move(out);
-  }
-
- private:
-  std::string out;
-  std::size_t pos = 0;
-};
-
 // The 64-bit checksum of bytes [0, n): four lanes of multiply-xorshift over
 // the 32-byte blocks in order (independent, so they run in parallel), then
 // the tail word by word (the last one zero-padded), then the lanes folded in.
 // Not cryptographic: it tells a damaged or truncated file from ours; a change
 // of one word changes its lane's state (each step is a bijection) and so the
-// fold. Fed as the reader goes, while the bytes are in cache: the file is
-// then read from memory once, not twice.
+// fold. Fed as the writer and the reader go, while the bytes are in cache:
+// the file is then gone through once, not twice.
 class Checksum {
  public:
   Checksum(const char* p, std::size_t n) : p_(p), n_(n) {
@@ -140,6 +100,53 @@ class Checksum {
   const char* p_;
   std::size_t n_, done_ = 0;
   std::uint64_t lane_[4];
+};
+
+// Writes into a buffer of the file's exact size, computed first (appending
+// to a std::string value by value cost more than the content itself), and
+// takes the checksum in as it goes (sum_written), while the bytes are in cache.
+class Writer {
+ public:
+  explicit Writer(std::size_t body) : out_(body + 8, '\0'), sum_(out_.data(), body), body_(body) {}
+  template <class T>
+  void raw(T v) {  // little endian host (x86-64, aarch64): checked below
+    bytes(&v, sizeof v);
+  }
+  void bytes(const void* p, std::size_t n) {
+    TETRATREE_CHECK(n <= body_ - pos_, "ttb: more bytes than the size computed");
+    if (n) std::memcpy(&out_[pos_], p, n);
+    pos_ += n;
+  }
+  static std::size_t rational_bytes(const Rational& r) {
+    const mpq_srcptr q = r.mpq();
+    return 8 + 8 * (mpz_size(mpq_numref(q)) + mpz_size(mpq_denref(q)));
+  }
+  static std::size_t rvec_bytes(const RVec3& v) { return rational_bytes(v[0]) + rational_bytes(v[1]) + rational_bytes(v[2]); }
+  void rational(const Rational& r) {
+    const mpq_srcptr q = r.mpq();
+    const mpz_srcptr num = mpq_numref(q), den = mpq_denref(q);
+    const std::uint32_t nn = static_cast<std::uint32_t>(mpz_size(num)), nd = static_cast<std::uint32_t>(mpz_size(den));
+    raw<std::uint32_t>(nn | (mpz_sgn(num) < 0 ? 0x80000000u : 0u));
+    raw<std::uint32_t>(nd);
+    bytes(mpz_limbs_read(num), 8 * nn);
+    bytes(mpz_limbs_read(den), 8 * nd);
+  }
+  void rvec(const RVec3& v) {
+    for (const Rational& x : v) rational(x);
+  }
+  void sum_written() { sum_.upto(pos_); }
+  // The file: the body, then its checksum.
+  std::string finish() {
+    TETRATREE_CHECK(pos_ == body_, "ttb: fewer bytes than the size computed");
+    const std::uint64_t sum = sum_.value();
+    std::memcpy(&out_[body_], &sum, 8);
+    return std::move(out_);
+  }
+
+ private:
+  std::string out_;  // never reallocated: sum_ points into it
+  Checksum sum_;
+  std::size_t body_, pos_ = 0;
 };
 
 // Reads from the bytes in memory: every read is bounds-checked, in bulk
@@ -276,9 +283,16 @@ std::string ttb_bytes(const Model& m) {
   const bool have_doubles = m.points.size() == nv;
   TETRATREE_CHECK(m.node.size() == nt && m.source.size() == nt && m.kase.size() == nt, "ttb: a triangle without node, source or case");
   const std::size_t first_exact = m.deformed ? 0 : m.input_points;
-  std::size_t size = 256 + 8 * m.tree.leaf_count() + 24 * nv + kDefinitionBytes * m.new_vertices.size() + kTriangleBytes * nt;
-  for (std::size_t i = first_exact; i < nv; ++i)
-    for (const Rational& x : m.exact_points[i]) size += Writer::rational_bytes(x);
+  const std::vector<NodeKey> leaves = m.tree.is_uniform() ? std::vector<NodeKey>() : m.tree.leaves();
+  // The exact size, in the order of the layout.
+  std::size_t size = 4 + 4 + 2 + 24 + (m.tree.is_uniform() ? 4 : 4 + sizeof(NodeKey) * leaves.size()) + 24;
+  if (m.deformed) {
+    size += Writer::rvec_bytes(m.deformed->apex) + 8;
+    for (const auto& ray : m.deformed->rays) size += 24 + Writer::rvec_bytes(ray.second);
+  }
+  size += 24 + 24 * nv + kDefinitionBytes * m.new_vertices.size();
+  for (std::size_t i = first_exact; i < nv; ++i) size += Writer::rvec_bytes(m.exact_points[i]);
+  size += kTriangleBytes * nt + 4;
   Writer w(size);
   w.bytes(kMagic, 4);
   w.raw<std::uint32_t>(kVersion);
@@ -288,7 +302,6 @@ std::string ttb_bytes(const Model& m) {
   if (m.tree.is_uniform()) {
     w.raw<std::uint32_t>(static_cast<std::uint32_t>(m.tree.uniform_depth()));
   } else {
-    const auto leaves = m.tree.leaves();
     w.raw<std::uint32_t>(static_cast<std::uint32_t>(leaves.size()));
     w.bytes(leaves.data(), sizeof(NodeKey) * leaves.size());
   }
@@ -322,22 +335,27 @@ std::string ttb_bytes(const Model& m) {
       w.bytes(d.data(), sizeof d);
     }
   }
+  w.sum_written();
   for (const NewVertex& v : m.new_vertices) {
     w.raw<std::uint8_t>(static_cast<std::uint8_t>(v.support.kind));
     w.raw<std::uint32_t>(v.support.a);
     w.raw<std::uint32_t>(v.support.b);
     w.bytes(v.dir.data(), sizeof v.dir);
   }
-  for (std::size_t i = first_exact; i < nv; ++i) w.rvec(m.exact_points[i]);
+  w.sum_written();
+  for (std::size_t i = first_exact; i < nv; ++i) {
+    w.rvec(m.exact_points[i]);
+    w.sum_written();
+  }
   w.bytes(m.triangles.data(), sizeof(Tri) * nt);
+  w.sum_written();
   for (NodeKey k : m.node) w.raw<std::uint32_t>(static_cast<std::uint32_t>(k));
+  w.sum_written();
   w.bytes(m.source.data(), 4 * nt);
+  w.sum_written();
   w.bytes(m.kase.data(), 4 * nt);
   w.bytes("END\n", 4);
-  std::string out = w.finish();
-  const std::uint64_t sum = Checksum(out.data(), out.size()).value();
-  out.append(reinterpret_cast<const char*>(&sum), 8);
-  return out;
+  return w.finish();
 }
 
 namespace {
