@@ -423,9 +423,10 @@ Model read_body(Reader& r, const std::string& name) {
   }
   r.sum_read();
   // Input vertices are the doubles as given (Model's contract), unless moved.
-  m.exact_points.resize(nv);
+  // Each made and filled at once, while its blocks are in cache.
+  m.exact_points.reserve(nv);
   for (std::uint64_t i = 0; i < nv; ++i) {
-    RVec3& q = m.exact_points[i];
+    RVec3& q = m.exact_points.emplace_back();
     if (i < n_in && !m.deformed)
       for (int k = 0; k < 3; ++k) set_double(q[static_cast<std::size_t>(k)].mpq(), m.points[i][static_cast<std::size_t>(k)]);
     else
