@@ -187,7 +187,7 @@ class Reader {
     return n;
   }
   // Into r, a fresh Rational (0, not shared): the limbs go straight into its
-  // numerator and denominator, one allocation each, no canonicalisation.
+  // numerator and denominator (no temporary, no canonicalisation).
   void rational(Rational& r) {
     need(8);
     std::uint32_t counts[2];
@@ -360,8 +360,8 @@ std::string ttb_bytes(const Model& m) {
 
 namespace {
 
-// Everything after the version.
-Model read_body(Reader& r, const std::string& name) {
+// The tree, the input's fingerprint and the deformed tree.
+Model read_head(Reader& r, const std::string& name) {
   TreeRecord tree;
   const std::uint8_t roots = r.raw<std::uint8_t>(), flags = r.raw<std::uint8_t>();
   if (roots > 1 || flags > 3) r.fail("bad tree flags");
@@ -395,11 +395,11 @@ Model read_body(Reader& r, const std::string& name) {
     }
     m.deformed = std::move(d);
   }
-  const std::uint64_t n_in = r.raw<std::uint64_t>(), n_new = r.raw<std::uint64_t>(), n_tri = r.raw<std::uint64_t>();
-  if (n_in > UINT32_MAX || n_new > UINT32_MAX || n_in + n_new > UINT32_MAX || n_tri > UINT32_MAX) r.fail("counts out of range");
-  const std::uint64_t nv = n_in + n_new, n_exact = m.deformed ? nv : n_new;
-  if (nv * 24 + n_new * kDefinitionBytes + n_exact * 3 * kMinRationalBytes + n_tri * kTriangleBytes > r.left())
-    r.fail("counts exceed what the file can hold");
+  return m;
+}
+
+void read_vertices(Reader& r, Model& m, std::uint64_t n_in, std::uint64_t n_new) {
+  const std::uint64_t nv = n_in + n_new;
   m.input_points = n_in;
   m.points.resize(nv);
   r.bytes(m.points.data(), sizeof(Vec3) * nv);
@@ -433,12 +433,15 @@ Model read_body(Reader& r, const std::string& name) {
       r.rvec(q);
     r.sum_read();
   }
+}
+
+void read_triangles(Reader& r, Model& m, std::uint64_t n_tri) {
   m.triangles.resize(n_tri);
   r.bytes(m.triangles.data(), sizeof(Tri) * n_tri);
   r.sum_read();
   std::uint32_t top = 0;
   for (const Tri& t : m.triangles) top = std::max({top, t[0], t[1], t[2]});
-  if (n_tri > 0 && top >= nv) r.fail("vertex index " + std::to_string(top) + " out of range");
+  if (n_tri > 0 && top >= m.vertex_count()) r.fail("vertex index " + std::to_string(top) + " out of range");
   m.node.resize(n_tri);
   r.need(4 * n_tri);
   for (NodeKey& k : m.node) k = r.raw<std::uint32_t>();
@@ -448,6 +451,18 @@ Model read_body(Reader& r, const std::string& name) {
   r.sum_read();
   m.kase.resize(n_tri);
   r.bytes(m.kase.data(), 4 * n_tri);
+}
+
+// Everything after the version.
+Model read_body(Reader& r, const std::string& name) {
+  Model m = read_head(r, name);
+  const std::uint64_t n_in = r.raw<std::uint64_t>(), n_new = r.raw<std::uint64_t>(), n_tri = r.raw<std::uint64_t>();
+  if (n_in > UINT32_MAX || n_new > UINT32_MAX || n_in + n_new > UINT32_MAX || n_tri > UINT32_MAX) r.fail("counts out of range");
+  const std::uint64_t nv = n_in + n_new, n_exact = m.deformed ? nv : n_new;
+  if (nv * 24 + n_new * kDefinitionBytes + n_exact * 3 * kMinRationalBytes + n_tri * kTriangleBytes > r.left())
+    r.fail("counts exceed what the file can hold");
+  read_vertices(r, m, n_in, n_new);
+  read_triangles(r, m, n_tri);
   if (r.raw<std::uint32_t>() != 0x0a444e45u) r.fail("no 'END' marker");
   if (r.left() != 0) r.fail("unexpected bytes after the end");
   return m;
