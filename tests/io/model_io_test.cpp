@@ -3,8 +3,14 @@
 // file (and the line).
 #include <gtest/gtest.h>
 
+#include <gmp.h>
+
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <random>
 
 #include "test_support.h"
 #include "tetratree/error.h"
@@ -207,6 +213,188 @@ TEST(ModelIo, RejectsMalformedBinary) {
   }
 }
 
+// A .ttb of another version is refused naming it (the version is read
+// before the checksum, so this file is otherwise intact).
+TEST(ModelIo, TtbRefusesOtherVersions) {
+  const Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  std::string old = ttb_bytes(m);
+  ASSERT_EQ(old[4], 3);
+  old[4] = 2;
+  expect_rejected("ttb_version2", ".ttb", old, "version 2");
+}
+
+// Input vertices are stored as doubles and read back as the rationals
+// mpq_set_d gives, in lowest terms, for every kind of double: zeros,
+// integers, dyadic fractions, subnormals, the extremes, and values whose
+// numerator or denominator needs more than one limb.
+TEST(ModelIo, TtbReadsEveryKindOfInputDoubleExactly) {
+  Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  const double big = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::denorm_min();
+  const std::vector<double> specials = {0.0, -0.0, 1.0, -1.0, 0.5, -0.75, 3.0, 1e-300, -1e300, big, -big, tiny, -tiny,
+                                        std::numeric_limits<double>::min(), std::ldexp(1.0, 63), std::ldexp(1.0, 64),
+                                        std::ldexp(3.0, 63), std::ldexp(1.0, -63), std::ldexp(1.0, -64), std::ldexp(5.0, -66),
+                                        std::nextafter(1.0, 2.0), 0.1, -1.0 / 3.0, 12345678.9};
+  ASSERT_GE(m.input_points * 3, specials.size());
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    m.points[j / 3][j % 3] = specials[j];
+    m.exact_points[j / 3][j % 3] = Rational(specials[j]);
+  }
+  const Model back = parse_ttb(ttb_bytes(m), "specials.ttb");
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    const Rational& q = back.exact_points[j / 3][j % 3];
+    SCOPED_TRACE(specials[j]);
+    EXPECT_EQ(q, Rational(specials[j]));
+    mpq_t c;
+    mpq_init(c);
+    mpq_set(c, q.mpq());
+    mpq_canonicalize(c);
+    EXPECT_EQ(mpz_cmp(mpq_numref(c), mpq_numref(q.mpq())), 0);
+    EXPECT_EQ(mpz_cmp(mpq_denref(c), mpq_denref(q.mpq())), 0);
+    mpq_clear(c);
+  }
+  EXPECT_EQ(back.exact_points, m.exact_points);
+}
+
+// The reader takes rationals as written, without canonicalising them: what
+// is not normalized (a zero denominator, a zero that is not 0/1) or has both
+// terms even is refused, in a file whose checksum is right.
+TEST(ModelIo, TtbRejectsNonCanonicalRationals) {
+  const Model good = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  ASSERT_FALSE(good.new_vertices.empty());
+  const std::size_t v = good.input_points;  // the first new vertex
+  struct Bad {
+    const char* name;
+    long num;
+    unsigned long den;
+    const char* word;
+  };
+  for (const Bad& b : {Bad{"ttb_two_fourths", 2, 4, "lowest terms"}, Bad{"ttb_minus_six_tenths", -6, 10, "lowest terms"},
+                       Bad{"ttb_zero_halves", 0, 2, "lowest terms"}, Bad{"ttb_zero_denominator", 1, 0, "normalized"}}) {
+    Model m = good;
+    Rational q;  // not shared with `good`
+    mpz_set_si(mpq_numref(q.mpq()), b.num);
+    mpz_set_ui(mpq_denref(q.mpq()), b.den);
+    m.exact_points[v][1] = q;
+    expect_rejected(b.name, ".ttb", ttb_bytes(m), b.word);
+  }
+}
+
+// A model without doubles (Model::points empty) is written with the doubles
+// of its exact points: the input's exactly, the new vertices' rounded.
+TEST(ModelIo, TtbWritesAModelWithoutDoubles) {
+  const Model m = sphere_model(false);
+  Model bare = m;
+  bare.points.clear();
+  const Model back = parse_ttb(ttb_bytes(bare), "bare.ttb");
+  expect_same(m, back);
+  EXPECT_TRUE(ttb_bytes(back) == ttb_bytes(m));
+}
+
+// Supports that a .ttx cannot state are refused in a .ttb too.
+TEST(ModelIo, TtbRejectsBadSupports) {
+  const Model good = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  ASSERT_FALSE(good.new_vertices.empty());
+  Model edge = good, face = good, unknown = good;
+  edge.new_vertices[0].support = {VertexSupport::edge, 5, 5};
+  face.new_vertices[0].support = {VertexSupport::face, 5, 1};
+  unknown.new_vertices[0].support = {VertexSupport::unknown, 0, 0};  // its dir is not zero
+  expect_rejected("ttb_edge_a_b", ".ttb", ttb_bytes(edge), "bad support");
+  expect_rejected("ttb_face_b", ".ttb", ttb_bytes(face), "bad support");
+  expect_rejected("ttb_unknown_dir", ".ttb", ttb_bytes(unknown), "bad support");
+}
+
+namespace {
+// The .ttb checksum as src/io/ttb.cpp specifies it (four lanes of
+// multiply-xorshift over 8-byte words, the tail zero-padded, then folded),
+// so that a test can forge files that pass it and reach the parser.
+std::uint64_t ttb_checksum(const std::string& s) {
+  constexpr std::uint64_t kMul = 0xff51afd7ed558ccdull, kFold = 0xc4ceb9fe1a85ec53ull;
+  const std::size_t n = s.size();
+  std::uint64_t lane[4];
+  for (std::uint64_t j = 0; j < 4; ++j) lane[j] = 0x9E3779B97F4A7C15ull ^ n ^ (j << 56);
+  std::size_t i = 0;
+  for (; i + 32 <= n; i += 32)
+    for (int j = 0; j < 4; ++j) {
+      std::uint64_t w;
+      std::memcpy(&w, s.data() + i + 8 * j, 8);
+      lane[j] = (lane[j] ^ w) * kMul;
+      lane[j] ^= lane[j] >> 32;
+    }
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (; i < n; i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, s.data() + i, std::min<std::size_t>(8, n - i));
+    h = (h ^ w) * kMul;
+    h ^= h >> 32;
+  }
+  for (std::uint64_t l : lane) {
+    h = (h ^ l) * kFold;
+    h ^= h >> 29;
+  }
+  return h;
+}
+// `body` (a .ttb without its checksum) with its checksum appended.
+std::string sealed(std::string body) {
+  const std::uint64_t c = ttb_checksum(body);
+  return body.append(reinterpret_cast<const char*>(&c), 8);
+}
+}  // namespace
+
+// Files that pass the checksum yet lie: counts that overflow or exceed the
+// file, an odd limb count, and random damage. Each is a model or one
+// InputError, never another exception, a crash or an index out of range.
+TEST(ModelIo, TtbForgedFilesAreModelsOrInputErrors) {
+  const Model m = run(read_mesh(repo_mesh_dir() + "/sphere966.off"), Arithmetic::filtered, 1);
+  const std::string good = ttb_bytes(m), body = good.substr(0, good.size() - 8);
+  ASSERT_EQ(sealed(body), good);
+  ASSERT_TRUE(m.tree.is_uniform() && !m.deformed);
+  const std::size_t counts = 4 + 4 + 2 + 24 + 4 + 24;  // input_points, new_vertices, triangles
+  auto with_u64 = [&](std::size_t at, std::uint64_t v) {
+    std::string b = body;
+    std::memcpy(&b[at], &v, 8);
+    return sealed(b);
+  };
+  ASSERT_NO_THROW((void)parse_ttb(with_u64(counts, m.input_points), "same.ttb"));
+  expect_rejected("ttb_overflowing_counts", ".ttb", [&] {
+    std::string b = body;
+    const std::uint64_t huge = ~0ull, two = 2;
+    std::memcpy(&b[counts], &huge, 8);
+    std::memcpy(&b[counts + 8], &two, 8);
+    return sealed(b);
+  }(), "counts out of range");
+  expect_rejected("ttb_huge_triangles", ".ttb", with_u64(counts + 16, UINT32_MAX), "exceed");
+  expect_rejected("ttb_huge_new_vertices", ".ttb", with_u64(counts + 8, UINT32_MAX - m.input_points), "exceed");
+  std::mt19937_64 rng(7);
+  int models = 0, errors = 0;
+  for (int it = 0; it < 2000; ++it) {
+    std::string b = body;
+    for (int k = 1 + static_cast<int>(rng() % 3); k > 0; --k) {
+      const std::size_t at = rng() % b.size();
+      switch (rng() % 4) {
+        case 0: b[at] = static_cast<char>(b[at] ^ (1 << (rng() % 8))); break;
+        case 1: b.erase(at, rng() % 12); break;
+        case 2: b.insert(at, std::string(rng() % 12, static_cast<char>(rng()))); break;
+        default:
+          if (at + 4 <= b.size()) {
+            const std::uint32_t v = rng() % 4 == 0 ? 0xffffffffu : static_cast<std::uint32_t>(rng() % 6);
+            std::memcpy(&b[at], &v, 4);
+          }
+      }
+    }
+    try {
+      const Model back = parse_ttb(sealed(b), "forged.ttb");
+      for (const Tri& t : back.triangles)
+        for (std::uint32_t v : t) ASSERT_LT(v, back.exact_points.size());
+      ASSERT_EQ(back.exact_points.size(), back.vertex_count());
+      ++models;
+    } catch (const InputError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 500);  // the parser itself was reached, past the checksum
+  EXPECT_GT(models, 0);    // and damage it cannot see (a double, a hash) gives a model
+}
+
 TEST(ModelIo, CliVerifyChecksTheFingerprint) {
   const std::string dir = scratch_dir("model_fingerprint");
   const std::string sphere = repo_mesh_dir() + "/sphere966.off";
@@ -232,4 +420,22 @@ TEST(ModelIo, VerifyOfABadModelFileIsOneLine) {
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(path), std::string::npos);
+}
+
+// Every shared mesh at depth 4 (the benchmark's models): .ttb and .ttx keep
+// the model exactly, and writing what was read gives the same bytes.
+TEST(ModelIoSlow, RoundTripsBitForBitOnEveryMesh) {
+  for (const std::string& path : all_test_meshes()) {
+    SCOPED_TRACE(path);
+    const Model m = run(read_mesh(path), Arithmetic::filtered, 4);
+    const std::string bytes = ttb_bytes(m), text = ttx_text(m);
+    const Model from_ttb = parse_ttb(bytes, "m.ttb"), from_ttx = parse_ttx(text, "m.ttx");
+    expect_same(m, from_ttb);
+    expect_same(m, from_ttx);
+    EXPECT_TRUE(ttb_bytes(from_ttb) == bytes);
+    EXPECT_TRUE(ttx_text(from_ttb) == text);
+    EXPECT_TRUE(ttx_text(from_ttx) == text);
+    // (Not ttb_bytes(from_ttx): a .ttx holds rationals, so an input
+    // coordinate -0.0 reads back as +0.0, as in cube-meshed.off.)
+  }
 }
