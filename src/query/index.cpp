@@ -12,6 +12,132 @@ namespace tetratree {
 
 using namespace query_detail;
 
+namespace {
+
+// Per triangle (corner lists in model numbering) the interval terms relative to O.
+std::vector<ApexTerms> apex_terms(const IndexData& D, const std::vector<Tri>& tris) {
+  const IV3& o = D.apex_box;
+  std::vector<ApexTerms> out(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const Tri& tri = tris[t];
+    const IV3 A = vec::sub(D.box[tri[0]], o), B = vec::sub(D.box[tri[1]], o), C = vec::sub(D.box[tri[2]], o);
+    ApexTerms& T = out[t];
+    T.n = vec::cross(vec::sub(B, A), vec::sub(C, A));
+    T.k = vec::dot(T.n, A);
+    T.m = {vec::cross(A, B), vec::cross(B, C), vec::cross(C, A)};
+  }
+  return out;
+}
+
+// The double terms: midpoints and radii of the intervals (upward rounding
+// is on, so sup − mid and mid − inf are rounded up), k's sign exactly.
+std::vector<FastTerms> fast_terms(const IndexData& D, const std::vector<Tri>& tris, const std::vector<ApexTerms>& terms) {
+  std::vector<FastTerms> out(tris.size());
+  const double u16 = 16 * std::ldexp(1.0, -53);
+  auto fill_vec = [&](const IV3& v, double* c, double& R) {
+    double r = 0, cmax = 0;
+    for (int i = 0; i < 3; ++i) {
+      c[i] = 0.5 * (v[i].inf() + v[i].sup());
+      r = std::max({r, v[i].sup() - c[i], c[i] - v[i].inf()});
+      cmax = std::max(cmax, std::fabs(c[i]));
+    }
+    R = 1.01 * (r + u16 * cmax) + 1e-300;
+  };
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const ApexTerms& T = terms[t];
+    FastTerms& F = out[t];
+    fill_vec(T.n, F.n, F.Rn);
+    for (int i = 0; i < 3; ++i) fill_vec(T.m[i], F.m[i], F.Rm[i]);
+    F.k = 0.5 * (T.k.inf() + T.k.sup());
+    F.Rk = 1.01 * (std::max(T.k.sup() - F.k, F.k - T.k.inf()) + u16 * std::fabs(F.k)) + 1e-300;
+    F.sk = sign_of(T.k);
+    if (F.sk == kUnknown) {
+      const Tri& tri = tris[t];
+      const RVec3 A = rel_exact(D, tri[0], D.apex_exact), B = rel_exact(D, tri[1], D.apex_exact),
+                  C = rel_exact(D, tri[2], D.apex_exact);
+      F.sk = sign_of(vec::dot(vec::cross(vec::sub(B, A), vec::sub(C, A)), A));
+    }
+  }
+  return out;
+}
+
+std::vector<FastTerms> in_leaf_order(const std::vector<FastTerms>& by_id, const std::vector<std::uint32_t>& ids) {
+  std::vector<FastTerms> out(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) out[i] = by_id[ids[i]];
+  return out;
+}
+
+// The flat tree (IndexData::nodes), roots first, then children in groups of four.
+void build_nodes(IndexData& D) {
+  const Tree& tree = D.model->tree;
+  const std::size_t R = tree.root_count();
+  std::vector<NodeKey> keys;
+  for (std::size_t r = 0; r < R; ++r) keys.push_back(root_key(static_cast<int>(r)));
+  D.nodes.assign(R, 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const NodeKey k = keys[i];
+    if (tree.is_leaf(k)) {
+      const auto it = D.leaf_id.find(k);
+      D.nodes[i] = ((it == D.leaf_id.end() ? IndexData::kNoLeaf : it->second) << 1) | 1u;
+      continue;
+    }
+    TETRATREE_CHECK(keys.size() < (1u << 30), "tree too large for the query index");
+    D.nodes[i] = static_cast<std::uint32_t>(keys.size()) << 1;
+    for (int c = 0; c < 4; ++c) {
+      keys.push_back(child_key(k, c));
+      D.nodes.push_back(0);
+    }
+  }
+}
+
+// The input triangles (IndexData::by_source): a source's corners are the
+// input points among its pieces' vertices (new vertices are numbered after
+// them, and a piece's vertices are its source's corners or new vertices on
+// it, DESIGN §2), so exactly three; otherwise the model is left without.
+void build_sources(IndexData& D) {
+  const Model& M = *D.model;
+  std::uint32_t nsrc = 0;
+  for (std::uint32_t s : M.source) nsrc = std::max(nsrc, s + 1);
+  constexpr std::uint32_t kNone = ~0u;
+  std::vector<std::uint32_t> id(nsrc, kNone);
+  std::vector<Tri> corners;
+  std::vector<std::uint8_t> count;
+  for (std::size_t t = 0; t < M.triangles.size(); ++t) {
+    std::uint32_t& k = id[M.source[t]];
+    if (k == kNone) {
+      k = static_cast<std::uint32_t>(corners.size());
+      corners.push_back({0, 0, 0});
+      count.push_back(0);
+      D.src_input.push_back(M.source[t]);
+    }
+    for (std::uint32_t v : M.triangles[t]) {
+      if (v >= M.input_points) continue;
+      Tri& c = corners[k];
+      if (std::find(c.begin(), c.begin() + count[k], v) != c.begin() + count[k]) continue;
+      if (count[k] == 3) return;
+      c[count[k]++] = v;
+    }
+  }
+  for (std::uint8_t c : count)
+    if (c != 3) return;
+  D.src_corners = std::move(corners);
+  D.src_begin.assign(D.leaf_key.size() + 1, 0);
+  std::vector<std::uint32_t> ids;
+  for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf) {
+    ids.clear();
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) ids.push_back(id[M.source[D.leaf_tris[i]]]);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    D.src_ids.insert(D.src_ids.end(), ids.begin(), ids.end());
+    D.src_begin[leaf + 1] = static_cast<std::uint32_t>(D.src_ids.size());
+  }
+  D.src_terms = apex_terms(D, D.src_corners);
+  D.src_fast = in_leaf_order(fast_terms(D, D.src_corners, D.src_terms), D.src_ids);
+  D.by_source = true;
+}
+
+}  // namespace
+
 QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()) {
   bool exact = !model.exact_points.empty() && model.node.size() == model.triangles.size();
   for (const Tri& t : model.triangles)
@@ -33,44 +159,8 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   CGAL::Protect_FPU_rounding<true> guard;
   D.box.reserve(model.exact_points.size());
   for (const RVec3& p : model.exact_points) D.box.push_back(to_box(p));
-  const IV3& o = D.apex_box;
-  D.terms.resize(model.triangles.size());
-  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
-    const Tri& tri = model.triangles[t];
-    const IV3 A = vec::sub(D.box[tri[0]], o), B = vec::sub(D.box[tri[1]], o), C = vec::sub(D.box[tri[2]], o);
-    ApexTerms& T = D.terms[t];
-    T.n = vec::cross(vec::sub(B, A), vec::sub(C, A));
-    T.k = vec::dot(T.n, A);
-    T.m = {vec::cross(A, B), vec::cross(B, C), vec::cross(C, A)};
-  }
-  // The double terms: midpoints and radii of the intervals (upward rounding
-  // is on, so sup − mid and mid − inf are rounded up), k's sign exactly.
-  D.fast.resize(model.triangles.size());
-  const double u16 = 16 * std::ldexp(1.0, -53);
-  auto fill_vec = [&](const IV3& v, double* c, double& R) {
-    double r = 0, cmax = 0;
-    for (int i = 0; i < 3; ++i) {
-      c[i] = 0.5 * (v[i].inf() + v[i].sup());
-      r = std::max({r, v[i].sup() - c[i], c[i] - v[i].inf()});
-      cmax = std::max(cmax, std::fabs(c[i]));
-    }
-    R = 1.01 * (r + u16 * cmax) + 1e-300;
-  };
-  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
-    const ApexTerms& T = D.terms[t];
-    FastTerms& F = D.fast[t];
-    fill_vec(T.n, F.n, F.Rn);
-    for (int i = 0; i < 3; ++i) fill_vec(T.m[i], F.m[i], F.Rm[i]);
-    F.k = 0.5 * (T.k.inf() + T.k.sup());
-    F.Rk = 1.01 * (std::max(T.k.sup() - F.k, F.k - T.k.inf()) + u16 * std::fabs(F.k)) + 1e-300;
-    F.sk = sign_of(T.k);
-    if (F.sk == kUnknown) {
-      const Tri& tri = model.triangles[t];
-      const RVec3 A = rel_exact(D, tri[0], D.apex_exact), B = rel_exact(D, tri[1], D.apex_exact),
-                  C = rel_exact(D, tri[2], D.apex_exact);
-      F.sk = sign_of(vec::dot(vec::cross(vec::sub(B, A), vec::sub(C, A)), A));
-    }
-  }
+  D.terms = apex_terms(D, model.triangles);
+  D.fast = fast_terms(D, model.triangles, D.terms);
   // Per-leaf lists (CSR), leaves numbered in the tree's depth-first order.
   for (NodeKey k : model.node)
     if (!D.leaf_id.count(k)) D.leaf_id.emplace(k, 0);
@@ -97,10 +187,10 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
     }
   }
   // The double terms in leaf order: a leaf's are contiguous in memory.
-  {
-    std::vector<FastTerms> by_leaf(D.leaf_tris.size());
-    for (std::size_t i = 0; i < D.leaf_tris.size(); ++i) by_leaf[i] = D.fast[D.leaf_tris[i]];
-    D.fast = std::move(by_leaf);
+  D.fast = in_leaf_order(D.fast, D.leaf_tris);
+  if (!frames) {
+    build_nodes(D);
+    if (!model.approximate) build_sources(D);
   }
   // Triangles holding O, exactly (their plane holds O: k = 0).
   const RVec3 zero{Rational(0), Rational(0), Rational(0)};

@@ -81,7 +81,42 @@ struct IndexData {
   std::vector<std::uint32_t> leaf_begin;  // triangles of leaf i: leaf_tris[leaf_begin[i], leaf_begin[i+1])
   std::vector<std::uint32_t> leaf_tris;
   std::vector<std::uint32_t> apex_triangles;  // closed triangles holding O (decided exactly)
+  // The input triangles the model's triangles come from (undeformed exact
+  // models only: `by_source`), each listed in every leaf holding one of its
+  // pieces: the same surface (the pieces tile it, DESIGN §2), but lines
+  // along tree rays and faces meet its interior where they meet the pieces'
+  // edges. Corners in model numbering (input points), terms as for `terms`.
+  bool by_source = false;
+  std::vector<Tri> src_corners;            // per source id (compact)
+  std::vector<std::uint32_t> src_input;    // its input triangle
+  std::vector<ApexTerms> src_terms;        // per source id
+  std::vector<FastTerms> src_fast;         // per position in src_ids (leaf order)
+  std::vector<std::uint32_t> src_begin;    // sources of leaf i: src_ids[src_begin[i], src_begin[i+1])
+  std::vector<std::uint32_t> src_ids;
+  // The tree as a flat array (undeformed models): node i is a leaf iff
+  // nodes[i] & 1, then nodes[i] >> 1 is its leaf index (kNoLeaf: no
+  // triangles); else its four children are nodes[nodes[i] >> 1 ...]. Roots
+  // are nodes 0 .. roots − 1.
+  static constexpr std::uint32_t kNoLeaf = 0x7fffffff;
+  std::vector<std::uint32_t> nodes;
 };
+
+// One per-leaf triangle list with its terms: the model's triangles or the sources.
+struct TriList {
+  const std::uint32_t* begin;  // per leaf
+  const std::uint32_t* ids;    // per position
+  const FastTerms* fast;       // per position
+  const ApexTerms* terms;      // per id
+  const Tri* corners;          // per id
+};
+inline TriList pieces_list(const IndexData& D) {
+  return {D.leaf_begin.data(), D.leaf_tris.data(), D.fast.data(), D.terms.data(), D.model->triangles.data()};
+}
+// What point in solid scans: the sources when the model has them.
+inline TriList solid_list(const IndexData& D) {
+  if (!D.by_source) return pieces_list(D);
+  return {D.src_begin.data(), D.src_ids.data(), D.src_fast.data(), D.src_terms.data(), D.src_corners.data()};
+}
 
 template <class NT>
 struct LineValues {
@@ -164,16 +199,15 @@ inline bool may_meet_cone(const Coords<I>& u, const Coords<I>& v, bool positive)
 }
 
 template <class Visit>
-bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Coords<I>& u, const Coords<I>& v,
-                     bool positive, Visit& visit) {
+bool walk_ray_leaves(const IndexData& D, std::uint32_t node, const Coords<I>& u, const Coords<I>& v, bool positive,
+                     Visit& visit) {
   if (!may_meet_cone(u, v, positive)) return false;
-  const Tree& tree = D.model->tree;
-  if (tree.is_leaf(key)) {
-    const auto it = D.leaf_id.find(key);
-    return it != D.leaf_id.end() && visit(it->second);
-  }
-  for (int c = 0; c < 4; ++c)
-    if (walk_ray_leaves(D, root, child_key(key, c), child_coords(u, c), child_coords(v, c), positive, visit)) return true;
+  const std::uint32_t x = D.nodes[node];
+  if (x & 1) return (x >> 1) != IndexData::kNoLeaf && visit(x >> 1);
+  for (std::uint32_t c = 0; c < 4; ++c)
+    if (walk_ray_leaves(D, (x >> 1) + c, child_coords(u, static_cast<int>(c)), child_coords(v, static_cast<int>(c)),
+                        positive, visit))
+      return true;
   return false;
 }
 
@@ -181,17 +215,32 @@ bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Co
 // descent the sum S of a point's cone coordinates is preserved (each child map
 // keeps α+β+γ for points of the child) and each level adds at most 3u·S of
 // rounding, so a coordinate below −1e-12·S is certainly negative. A superset.
+// Walks the flat tree (IndexData::nodes): where the three split values
+// (cone_coords.h) say clearly which child holds the point, only that one.
 template <class Visit>
-bool walk_point_leaves(const IndexData& D, NodeKey key, const Coords<double>& c, Visit& visit) {
-  const double tol = 1e-12 * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
-  if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
-  if (D.model->tree.is_leaf(key)) {
-    const auto it = D.leaf_id.find(key);
-    return it != D.leaf_id.end() && visit(it->second);
+bool walk_point_leaves(const IndexData& D, std::uint32_t node, Coords<double> c, double tol, Visit& visit) {
+  for (;;) {
+    if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
+    const std::uint32_t v = D.nodes[node];
+    if (v & 1) return (v >> 1) != IndexData::kNoLeaf && visit(v >> 1);
+    const std::uint32_t first = v >> 1;
+    const double a = c[0], b = c[1], g = c[2];
+    const double s0 = a - b - g, s1 = b - g - a, s2 = g - a - b;
+    // Child i holds the point iff s_i >= 0 (at most one s_i > 0), the centre
+    // iff all are <= 0; with every s_i away from 0 only one child may.
+    const double t = 4 * tol;
+    int child;
+    if (s0 > t) child = 0, c = {s0, b + b, g + g};
+    else if (s1 > t) child = 1, c = {a + a, s1, g + g};
+    else if (s2 > t) child = 2, c = {a + a, b + b, s2};
+    else if (s0 < -t && s1 < -t && s2 < -t) child = 3, c = {-s0, -s1, -s2};
+    else {
+      for (std::uint32_t i = 0; i < 4; ++i)
+        if (walk_point_leaves(D, first + i, child_coords(c, static_cast<int>(i)), tol, visit)) return true;
+      return false;
+    }
+    node = first + static_cast<std::uint32_t>(child);
   }
-  for (int i = 0; i < 4; ++i)
-    if (walk_point_leaves(D, child_key(key, i), child_coords(c, i), visit)) return true;
-  return false;
 }
 
 // A deformed model's leaves that may meet the ray (or hold the point, d = 0):
@@ -207,14 +256,44 @@ bool for_deformed_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, boo
   return false;
 }
 
+// The roots whose closed cone may hold direction q (q ≠ 0): cube roots lie
+// around the axis of the largest |q_i| (face-major order, four per face),
+// octant roots by the signs of q; a relative tolerance admits ties. Calls
+// f(root index).
+template <class F>
+void for_candidate_roots(RootKind kind, const std::array<double, 3>& q, F f) {
+  const double m = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])}), tol = 1e-12 * m;
+  if (kind == RootKind::cube) {
+    for (int ax = 0; ax < 3; ++ax) {
+      if (std::fabs(q[ax]) < m - tol) continue;
+      for (int side = 0; side < 2; ++side) {
+        if (side == 0 ? q[ax] < -tol : q[ax] > tol) continue;
+        for (int r = 0; r < 4; ++r) f(8 * ax + 4 * side + r);
+      }
+    }
+    return;
+  }
+  for (int r = 0; r < 8; ++r) {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) ok = ok && ((r >> k) & 1 ? q[k] <= tol : q[k] >= -tol);
+    if (ok) f(r);
+  }
+}
+
 // q: O + q in double (undeformed models), q_box its enclosure (deformed ones).
 template <class Visit>
 bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, Visit visit) {
   if (D.deformed) return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, visit);
-  const auto& roots = root_cones(D.model->tree.roots());
-  for (std::size_t r = 0; r < roots.size(); ++r)
-    if (walk_point_leaves(D, root_key(static_cast<int>(r)), cone_coords<double>(roots[r], q), visit)) return true;
-  return false;
+  const RootKind kind = D.model->tree.roots();
+  const auto& roots = root_cones(kind);
+  bool stop = false;
+  for_candidate_roots(kind, q, [&](int r) {
+    if (stop) return;
+    const Coords<double> c = cone_coords<double>(roots[static_cast<std::size_t>(r)], q);
+    const double tol = 1e-12 * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
+    stop = walk_point_leaves(D, static_cast<std::uint32_t>(r), c, tol, visit);
+  });
+  return stop;
 }
 
 // Sign of a fast dot product with its bound: kUnknown when |v| <= bound.
@@ -225,7 +304,7 @@ bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit vi
   if (D.deformed) return for_deformed_leaves(D, o_rel, d, positive, visit);
   const auto& roots = root_cones(D.model->tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r)
-    if (walk_ray_leaves(D, roots[r], root_key(static_cast<int>(r)), cone_coords<I>(roots[r], o_rel),
+    if (walk_ray_leaves(D, static_cast<std::uint32_t>(r), cone_coords<I>(roots[r], o_rel),
                         cone_coords<I>(roots[r], d), positive, visit))
       return true;
   return false;

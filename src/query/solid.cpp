@@ -1,5 +1,6 @@
 #include "tetratree/query/solid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <thread>
@@ -43,6 +44,18 @@ IVec3 fallback_direction(int i) {
   return d;
 }
 
+// The positions (in list L) of the triangles of `leaves`, each triangle once
+// (a source may be listed in several of them).
+void gather(const TriList& L, const std::vector<std::uint32_t>& leaves, std::vector<std::uint32_t>& pos) {
+  pos.clear();
+  for (std::uint32_t leaf : leaves)
+    for (std::uint32_t i = L.begin[leaf]; i < L.begin[leaf + 1]; ++i) pos.push_back(i);
+  if (leaves.size() < 2) return;
+  std::sort(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] < L.ids[b]; });
+  pos.erase(std::unique(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] == L.ids[b]; }),
+            pos.end());
+}
+
 // Parity of the crossings of {p + t d, t > 0} with the surface, or nothing
 // when the ray meets an edge, a vertex or a triangle's plane. Precondition: p
 // is not on the surface.
@@ -52,30 +65,30 @@ std::optional<bool> ray_parity(const IndexData& D, const RVec3& p, const IV3& pb
                 Rational(static_cast<double>(dir[2]))};
   const IV3 di{I(static_cast<double>(dir[0])), I(static_cast<double>(dir[1])), I(static_cast<double>(dir[2]))};
   const IV3& o = D.apex_box;
-  bool odd = false, bad = false;
+  const TriList L = solid_list(D);
   const bool from_apex = p == D.apex_exact;  // then only t > 0 matters (O is on no triangle)
+  std::vector<std::uint32_t> leaves, pos;
   for_ray_leaves(D, vec::sub(pbox, o), di, [&](std::uint32_t leaf) {
-    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
-      const Tri& t = D.model->triangles[D.leaf_tris[i]];
-      const auto v = line_values(vec::sub(D.box[t[0]], pbox), vec::sub(D.box[t[1]], pbox), vec::sub(D.box[t[2]], pbox), di);
-      const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) continue;
-      if (m.kind == Cross::proper && m.t0 == 1) {
-        odd = !odd;
-        continue;
-      }
-      ++exact_tests;
-      const ExactMeet e = exact_meet(rel_exact(D, t[0], p), rel_exact(D, t[1], p), rel_exact(D, t[2], p), d);
-      if (e.kind == Cross::none || e.t1 <= 0) continue;
-      if (e.kind != Cross::proper) {
-        bad = true;
-        return true;
-      }
-      odd = !odd;
-    }
+    leaves.push_back(leaf);
     return false;
   }, from_apex);
-  if (bad) return std::nullopt;
+  gather(L, leaves, pos);
+  bool odd = false;
+  for (std::uint32_t i : pos) {
+    const Tri& t = L.corners[L.ids[i]];
+    const auto v = line_values(vec::sub(D.box[t[0]], pbox), vec::sub(D.box[t[1]], pbox), vec::sub(D.box[t[2]], pbox), di);
+    const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
+    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) continue;
+    if (m.kind == Cross::proper && m.t0 == 1) {
+      odd = !odd;
+      continue;
+    }
+    ++exact_tests;
+    const ExactMeet e = exact_meet(rel_exact(D, t[0], p), rel_exact(D, t[1], p), rel_exact(D, t[2], p), d);
+    if (e.kind == Cross::none || e.t1 <= 0) continue;
+    if (e.kind != Cross::proper) return std::nullopt;
+    odd = !odd;
+  }
   return odd;
 }
 
@@ -140,54 +153,69 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
   const double u16 = 16 * std::ldexp(1.0, -53);
   auto dot = [&](const double* c) { return c[0] * qd[0] + c[1] * qd[1] + c[2] * qd[2]; };
-  for_point_leaves(D, qd, q, [&](std::uint32_t leaf) {
-    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
-      const std::uint32_t tri = D.leaf_tris[i];
-      if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
-        const FastTerms& F = D.fast[i];
-        const double nd = dot(F.n), bnd = F.Rn * qs;
-        const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
-        const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp),
-                                {fast_sign(dot(F.m[0]), F.Rm[0] * qs), fast_sign(dot(F.m[1]), F.Rm[1] * qs),
-                                 fast_sign(dot(F.m[2]), F.Rm[2] * qs)});
-        if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
-        if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
-          (m.t1 < 0 ? in_odd : out_odd) ^= true;
-          continue;
-        }
-      }
-      // Stage 2: intervals.
-      const ApexTerms& T = D.terms[tri];
-      const I nd = vec::dot(T.n, q);
-      const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),
-                              {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))});
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
+  const TriList L = solid_list(D);
+  // Tests the triangle at position i; true when P is on it.
+  auto test = [&](std::uint32_t i) {
+    const std::uint32_t tri = L.ids[i];
+    if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
+      const FastTerms& F = L.fast[i];
+      const double nd = dot(F.n), bnd = F.Rn * qs;
+      const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
+      const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp),
+                              {fast_sign(dot(F.m[0]), F.Rm[0] * qs), fast_sign(dot(F.m[1]), F.Rm[1] * qs),
+                               fast_sign(dot(F.m[2]), F.Rm[2] * qs)});
+      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
       if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
         (m.t1 < 0 ? in_odd : out_odd) ^= true;
-        continue;
-      }
-      ++exact_tests;
-      if (!pe) {
-        pe = to_rational(p);
-        qe = vec::sub(*pe, D.apex_exact);
-      }
-      const Tri& t = D.model->triangles[tri];
-      const ExactMeet e = exact_meet(rel_exact(D, t[0], D.apex_exact), rel_exact(D, t[1], D.apex_exact),
-                                     rel_exact(D, t[2], D.apex_exact), *qe);
-      if (e.kind == Cross::none || e.t1 <= 0) continue;
-      if (e.t0 <= 1 && e.t1 >= 1) {
-        on = true;
-        return true;
-      }
-      if (e.kind == Cross::proper) {
-        (e.t0 < 1 ? in_odd : out_odd) ^= true;
-      } else {
-        if (e.t0 < 1) in_bad = true;
-        if (e.t1 > 1) out_bad = true;
+        return false;
       }
     }
+    // Stage 2: intervals.
+    const ApexTerms& T = L.terms[tri];
+    const I nd = vec::dot(T.n, q);
+    const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),
+                            {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))});
+    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
+    if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
+      (m.t1 < 0 ? in_odd : out_odd) ^= true;
+      return false;
+    }
+    ++exact_tests;
+    if (!pe) {
+      pe = to_rational(p);
+      qe = vec::sub(*pe, D.apex_exact);
+    }
+    const Tri& t = L.corners[tri];
+    const ExactMeet e = exact_meet(rel_exact(D, t[0], D.apex_exact), rel_exact(D, t[1], D.apex_exact),
+                                   rel_exact(D, t[2], D.apex_exact), *qe);
+    if (e.kind == Cross::none || e.t1 <= 0) return false;
+    if (e.t0 <= 1 && e.t1 >= 1) return true;
+    if (e.kind == Cross::proper) {
+      (e.t0 < 1 ? in_odd : out_odd) ^= true;
+    } else {
+      if (e.t0 < 1) in_bad = true;
+      if (e.t1 > 1) out_bad = true;
+    }
+    return false;
+  };
+  // The leaves holding P: usually one; on a tree ray or face several, which
+  // may list the same source.
+  std::uint32_t first = 0, nleaves = 0;
+  thread_local std::vector<std::uint32_t> leaves, pos;
+  for_point_leaves(D, qd, q, [&](std::uint32_t leaf) {
+    if (nleaves++ == 0) {
+      first = leaf;
+      leaves.clear();
+    }
+    leaves.push_back(leaf);
     return false;
   });
+  if (nleaves == 1) {
+    for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
+  } else if (nleaves > 1) {
+    gather(L, leaves, pos);
+    for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
+  }
   exact_ += exact_tests;
   if (on) return Side::on_surface;
   if (!out_bad) {
