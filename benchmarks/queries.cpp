@@ -2,7 +2,7 @@
 // in solid and rays on tetratree's model against what users use today.
 //
 //   tetratree_query_bench MESH [--settings d3,d4,a32] [--points N] [--sample S]
-//                         [--rays R] [--epeck N] [--threads T]
+//                         [--rays R] [--epeck N] [--threads T] [--reps K]
 //
 // Query points: N uniform random points in the bounding box (grown by 5%),
 // plus limit points: mesh vertices, edge midpoints (rounded), points exactly
@@ -15,6 +15,7 @@
 // all_intersections and first_intersection, Embree 3 rtcIntersect1 (first hit,
 // float). Agreement: with an exact Epeck brute force on a sample (S points of
 // each kind; all triangles tested), and between tools on every query.
+// Each timing is the best of K repetitions (default 3: the machine is shared).
 // Output: one "key: value" block per measurement (parsed by the script).
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -43,6 +44,18 @@
 using namespace tetratree;
 using Clock = std::chrono::steady_clock;
 static double secs(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+static int g_reps = 3;
+// The least time of g_reps runs of f.
+template <class F>
+static double best_of(F f) {
+  double best = HUGE_VAL;
+  for (int r = 0; r < g_reps; ++r) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, secs(t0));
+  }
+  return best;
+}
 
 template <class K>
 struct CgalSolid {
@@ -86,6 +99,7 @@ int main(int argc, char** argv) {
     else if (s == "--rays") a.rays = std::stoul(next());
     else if (s == "--epeck") a.epeck = std::stoul(next());
     else if (s == "--threads") a.threads = std::stoi(next());
+    else if (s == "--reps") g_reps = std::max(1, std::stoi(next()));
     else a.mesh = s;
   }
   const Mesh mesh = read_mesh(a.mesh);
@@ -157,12 +171,12 @@ int main(int argc, char** argv) {
   std::vector<Side> epick(pts.size());
   {
     CgalSolid<CGAL::Epick> cg(mesh);
-    const auto t0 = Clock::now();
-    for (std::size_t i = 0; i < a.points; ++i) epick[i] = cg(pts[i]);
-    const double sr = secs(t0);
-    const auto t1 = Clock::now();
-    for (std::size_t i = a.points; i < pts.size(); ++i) epick[i] = cg(pts[i]);
-    const double sl = secs(t1);
+    const double sr = best_of([&] {
+      for (std::size_t i = 0; i < a.points; ++i) epick[i] = cg(pts[i]);
+    });
+    const double sl = best_of([&] {
+      for (std::size_t i = a.points; i < pts.size(); ++i) epick[i] = cg(pts[i]);
+    });
     std::cout << "tool: cgal_side_epick\nbuild_seconds: " << cg.build << "\nquery_seconds: " << sr + sl
               << "\nqueries_per_second: " << pts.size() / (sr + sl) << "\nrandom_per_second: " << a.points / sr
               << "\nlimit_per_second: " << (pts.size() - a.points) / sl << "\n";
@@ -215,20 +229,17 @@ int main(int argc, char** argv) {
     const double t_index = secs(t1);
     const std::vector<Vec3> rnd(pts.begin(), pts.begin() + static_cast<long>(a.points)),
         lim(pts.begin() + static_cast<long>(a.points), pts.end());
-    const auto t2 = Clock::now();
-    ours = solid.sides(rnd, a.threads);
-    const double sr = secs(t2);
-    const auto t3 = Clock::now();
-    const auto ol = solid.sides(lim, a.threads);
-    const double sl = secs(t3), s = sr + sl;
+    const double sr = best_of([&] { ours = solid.sides(rnd, a.threads); });
+    std::vector<Side> ol;
+    const double sl = best_of([&] { ol = solid.sides(lim, a.threads); }), s = sr + sl;
     ours.insert(ours.end(), ol.begin(), ol.end());
     const SolidCounters c = solid.counters();
     std::cout << "tool: tetratree_" << setting << "\nmodel_triangles: " << m->triangles.size() << "\nleaves: " << m->tree.leaf_count()
               << "\nbuild_seconds: " << t_remesh + t_index << "\nremesh_seconds: " << t_remesh << "\nindex_seconds: " << t_index
               << "\nquery_seconds: " << s << "\nqueries_per_second: " << pts.size() / s << "\nrandom_per_second: "
               << a.points / sr << "\nlimit_per_second: " << lim.size() / sl << "\nthreads: " << a.threads
-              << "\ndecided_outward: " << c.outward << "\ndecided_inward: " << c.inward << "\nfallback_rays: " << c.fallback
-              << "\nexact_triangle_tests: " << c.exact_tests << "\n";
+              << "\ndecided_outward: " << c.outward / g_reps << "\ndecided_inward: " << c.inward / g_reps
+              << "\nfallback_rays: " << c.fallback / g_reps << "\nexact_triangle_tests: " << c.exact_tests / g_reps << "\n";
     report_agreement("tetratree_" + setting, ours, pts.size());
     std::size_t diff = 0;
     std::map<std::string, std::size_t> dk;
@@ -258,17 +269,18 @@ int main(int argc, char** argv) {
     rays.push_back({apex, {v[0] - apex[0], v[1] - apex[1], v[2] - apex[2]}});  // from the apex through a vertex
   }
   const QueryIndex index(*best_model);
-  auto t0 = Clock::now();
   std::vector<std::vector<RayHit>> all(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) all[i] = ray_hits(index, rays[i].first, rays[i].second);
-  double s = secs(t0);
+  double s = best_of([&] {
+    for (std::size_t i = 0; i < rays.size(); ++i) all[i] = ray_hits(index, rays[i].first, rays[i].second);
+  });
+  auto t0 = Clock::now();
   std::size_t nh = 0;
   for (const auto& h : all) nh += h.size();
   std::cout << "tool: tetratree_rays_all\nrays: " << rays.size() << "\nhits: " << nh << "\nquery_seconds: " << s
             << "\nqueries_per_second: " << rays.size() / s << "\n";
-  t0 = Clock::now();
-  for (const auto& r : rays) (void)first_hit(index, r.first, r.second);
-  s = secs(t0);
+  s = best_of([&] {
+    for (const auto& r : rays) (void)first_hit(index, r.first, r.second);
+  });
   std::cout << "tool: tetratree_rays_first\nquery_seconds: " << s << "\nqueries_per_second: " << rays.size() / s << "\n";
   // Exact first-hit sources per ray (every source at the least t).
   auto first_sources = [&](const std::vector<RayHit>& h) {
@@ -306,10 +318,12 @@ int main(int argc, char** argv) {
     Tr tree(faces(sm).first, faces(sm).second, sm);
     tree.build();
     const double build = secs(tb2);
-    t0 = Clock::now();
     std::size_t nall = 0;
     std::vector<std::set<std::uint32_t>> cg_all(rays.size());
+    s = best_of([&] {
+    nall = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
+      cg_all[i].clear();
       std::vector<Tr::Intersection_and_primitive_id<K::Ray_3>::Type> out;
       const K::Ray_3 r(K::Point_3(rays[i].first[0], rays[i].first[1], rays[i].first[2]),
                        K::Vector_3(rays[i].second[0], rays[i].second[1], rays[i].second[2]));
@@ -317,7 +331,7 @@ int main(int argc, char** argv) {
       nall += out.size();
       for (const auto& x : out) cg_all[i].insert(static_cast<std::uint32_t>(x.second.idx()));
     }
-    s = secs(t0);
+    });
     std::size_t same_all = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
       std::set<std::uint32_t> os;
@@ -327,16 +341,20 @@ int main(int argc, char** argv) {
     std::cout << "tool: cgal_aabb_rays_all\nbuild_seconds: " << build << "\nhits: " << nall << "\nquery_seconds: " << s
               << "\nqueries_per_second: " << rays.size() / s << "\nsame_hit_triangles_as_tetratree: " << same_all << "/"
               << rays.size() << "\n";
-    t0 = Clock::now();
+    std::vector<long> first_idx(rays.size(), -1);
+    s = best_of([&] {
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const K::Ray_3 r(K::Point_3(rays[i].first[0], rays[i].first[1], rays[i].first[2]),
+                         K::Vector_3(rays[i].second[0], rays[i].second[1], rays[i].second[2]));
+        const auto h = tree.first_intersection(r);
+        first_idx[i] = h ? static_cast<long>(h->second.idx()) : -1;
+      }
+    });
     std::size_t same_first = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-      const K::Ray_3 r(K::Point_3(rays[i].first[0], rays[i].first[1], rays[i].first[2]),
-                       K::Vector_3(rays[i].second[0], rays[i].second[1], rays[i].second[2]));
-      const auto h = tree.first_intersection(r);
       const auto fs = all[i].empty() ? std::set<std::uint32_t>{} : first_sources(all[i]);
-      same_first += h ? fs.count(static_cast<std::uint32_t>(h->second.idx())) > 0 : fs.empty();
+      same_first += first_idx[i] >= 0 ? fs.count(static_cast<std::uint32_t>(first_idx[i])) > 0 : fs.empty();
     }
-    s = secs(t0);
     std::cout << "tool: cgal_aabb_rays_first\nquery_seconds: " << s << "\nqueries_per_second: " << rays.size() / s
               << "\nsame_first_hit_as_tetratree: " << same_first << "/" << rays.size() << "\n";
   }

@@ -90,6 +90,58 @@ void build_nodes(IndexData& D) {
   }
 }
 
+// The per-leaf grids (IndexData::grid_g): a leaf listing n sources gets
+// g = ⌊√(8n)⌋ (at most 32; none below 4 sources). Shadow boxes on intervals:
+// a vertex's leaf coordinates (α, β, γ) = forms · (v − O), normalised; a
+// piece with a vertex whose α + β + γ is not certainly > 0 (O itself) covers
+// the whole leaf.
+void build_grids(IndexData& D, const std::vector<std::uint32_t>& src_id) {
+  const Model& M = *D.model;
+  const std::size_t L = D.leaf_key.size();
+  D.grid_g.assign(L, 0);
+  D.grid_first.assign(L, 0);
+  D.cell_begin.assign(1, 0);
+  constexpr double m = IndexData::kGridMargin;
+  std::vector<std::array<double, 4>> box;  // per position of the leaf: a_lo, a_hi, b_lo, b_hi
+  std::vector<std::vector<std::uint32_t>> cells;
+  for (std::size_t leaf = 0; leaf < L; ++leaf) {
+    const std::uint32_t b0 = D.src_begin[leaf], b1 = D.src_begin[leaf + 1], n = b1 - b0;
+    if (n < 4) continue;
+    const int g = std::min(32, static_cast<int>(std::sqrt(8.0 * n)));
+    const Cone cone = M.tree.cone(D.leaf_key[leaf]);
+    box.assign(n, {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL});
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
+      const std::uint32_t sid = src_id[M.source[D.leaf_tris[i]]];
+      const std::uint32_t p = static_cast<std::uint32_t>(std::lower_bound(D.src_ids.begin() + b0, D.src_ids.begin() + b1, sid) -
+                                                         (D.src_ids.begin() + b0));
+      std::array<double, 4>& bx = box[p];
+      for (std::uint32_t v : M.triangles[D.leaf_tris[i]]) {
+        const IV3 r = vec::sub(D.box[v], D.apex_box);
+        const Coords<I> c = cone_coords<I>(cone, r);
+        const I S = c[0] + c[1] + c[2];
+        if (!(S.inf() > 0)) {
+          bx = {-1, 2, -1, 2};
+          break;
+        }
+        const I a = c[0] / S, b = c[1] / S;
+        bx = {std::min(bx[0], a.inf()), std::max(bx[1], a.sup()), std::min(bx[2], b.inf()), std::max(bx[3], b.sup())};
+      }
+    }
+    cells.assign(static_cast<std::size_t>(g * g), {});
+    for (std::uint32_t p = 0; p < n; ++p) {
+      const std::array<double, 4>& bx = box[p];
+      for (int i = grid_cell(bx[0] - m, g); i <= grid_cell(bx[1] + m, g); ++i)
+        for (int j = grid_cell(bx[2] - m, g); j <= grid_cell(bx[3] + m, g); ++j) cells[static_cast<std::size_t>(i * g + j)].push_back(b0 + p);
+    }
+    D.grid_g[leaf] = static_cast<std::uint8_t>(g);
+    D.grid_first[leaf] = static_cast<std::uint32_t>(D.cell_begin.size() - 1);
+    for (const auto& c : cells) {
+      D.cell_pos.insert(D.cell_pos.end(), c.begin(), c.end());
+      D.cell_begin.push_back(static_cast<std::uint32_t>(D.cell_pos.size()));
+    }
+  }
+}
+
 // The input triangles (IndexData::by_source): a source's corners are the
 // input points among its pieces' vertices (new vertices are numbered after
 // them, and a piece's vertices are its source's corners or new vertices on
@@ -120,6 +172,14 @@ void build_sources(IndexData& D) {
   }
   for (std::uint8_t c : count)
     if (c != 3) return;
+  for (std::size_t v = 0; v < M.input_points; ++v) {
+    D.src_points.push_back({rational_to_double(M.exact_points[v][0]), rational_to_double(M.exact_points[v][1]),
+                            rational_to_double(M.exact_points[v][2])});
+    if (to_rational(D.src_points.back()) != M.exact_points[v]) {
+      D.src_points.clear();
+      return;
+    }
+  }
   D.src_corners = std::move(corners);
   D.src_begin.assign(D.leaf_key.size() + 1, 0);
   std::vector<std::uint32_t> ids;
@@ -131,8 +191,24 @@ void build_sources(IndexData& D) {
     D.src_ids.insert(D.src_ids.end(), ids.begin(), ids.end());
     D.src_begin[leaf + 1] = static_cast<std::uint32_t>(D.src_ids.size());
   }
+  build_grids(D, id);
   D.src_terms = apex_terms(D, D.src_corners);
   D.src_fast = in_leaf_order(fast_terms(D, D.src_corners, D.src_terms), D.src_ids);
+  D.leaf_r2.assign(D.leaf_key.size(), {0, HUGE_VAL});
+  for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf) {
+    double lo = HUGE_VAL, hi = 0;
+    for (std::uint32_t i = D.src_begin[leaf]; i < D.src_begin[leaf + 1]; ++i) {
+      const ApexTerms& T = D.src_terms[D.src_ids[i]];
+      const I nn = vec::dot(T.n, T.n);
+      lo = std::min(lo, nn.inf() > 0 ? (CGAL::square(T.k) / nn).inf() : 0.0);
+    }
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i)
+      for (std::uint32_t v : M.triangles[D.leaf_tris[i]]) {
+        const IV3 r = vec::sub(D.box[v], D.apex_box);
+        hi = std::max(hi, vec::dot(r, r).sup());
+      }
+    D.leaf_r2[leaf] = {lo * (1 - 1e-10), hi * (1 + 1e-10)};
+  }
   D.by_source = true;
 }
 

@@ -88,6 +88,7 @@ struct IndexData {
   // edges. Corners in model numbering (input points), terms as for `terms`.
   bool by_source = false;
   std::vector<Tri> src_corners;            // per source id (compact)
+  std::vector<Vec3> src_points;            // the input points (doubles, exactly)
   std::vector<std::uint32_t> src_input;    // its input triangle
   std::vector<ApexTerms> src_terms;        // per source id
   std::vector<FastTerms> src_fast;         // per position in src_ids (leaf order)
@@ -99,7 +100,28 @@ struct IndexData {
   // are nodes 0 .. roots − 1.
   static constexpr std::uint32_t kNoLeaf = 0x7fffffff;
   std::vector<std::uint32_t> nodes;
+  // Per leaf, a g × g grid on the sources' shadows seen from O, in the
+  // leaf's normalised cone coordinates (a, b) = (α, β) / (α + β + γ) ∈ [0, 1]²:
+  // cell (i, j) lists (positions in src_ids) the sources of the leaf whose
+  // pieces there have a shadow box, grown by kGridMargin, meeting the cell.
+  // g = 0: no grid (scan the leaf).
+  static constexpr double kGridMargin = 1e-9;
+  // Per leaf (with sources) bounds on |X − O|² over its sources' pieces: a
+  // lower bound (the least squared distance from O to a source's plane) and
+  // an upper one (the farthest piece vertex), both already widened by the
+  // relative tolerance point in solid needs for its double |q|².
+  std::vector<std::array<double, 2>> leaf_r2;
+  std::vector<std::uint8_t> grid_g;       // per leaf
+  std::vector<std::uint32_t> grid_first;  // per leaf: its cells' entries in cell_begin
+  std::vector<std::uint32_t> cell_begin;  // cell c of the leaf: cell_pos[cell_begin[f + c], cell_begin[f + c + 1])
+  std::vector<std::uint32_t> cell_pos;
 };
+
+// The grid cell index along one axis of a normalised coordinate x.
+inline int grid_cell(double x, int g) {
+  const int i = static_cast<int>(x * g);
+  return i < 0 ? 0 : i >= g ? g - 1 : i;
+}
 
 // One per-leaf triangle list with its terms: the model's triangles or the sources.
 struct TriList {
@@ -222,7 +244,7 @@ bool walk_point_leaves(const IndexData& D, std::uint32_t node, Coords<double> c,
   for (;;) {
     if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
     const std::uint32_t v = D.nodes[node];
-    if (v & 1) return (v >> 1) != IndexData::kNoLeaf && visit(v >> 1);
+    if (v & 1) return (v >> 1) != IndexData::kNoLeaf && visit(v >> 1, &c);
     const std::uint32_t first = v >> 1;
     const double a = c[0], b = c[1], g = c[2];
     const double s0 = a - b - g, s1 = b - g - a, s2 = g - a - b;
@@ -280,10 +302,15 @@ void for_candidate_roots(RootKind kind, const std::array<double, 3>& q, F f) {
   }
 }
 
-// q: O + q in double (undeformed models), q_box its enclosure (deformed ones).
+// q: O + q in double (undeformed models), q_box its enclosure (deformed
+// ones). visit(leaf, c): c = the point's leaf coordinates in double (as
+// walk_point_leaves computes them; nullptr in a deformed model).
 template <class Visit>
 bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, Visit visit) {
-  if (D.deformed) return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, visit);
+  if (D.deformed) {
+    auto v = [&](std::uint32_t leaf) { return visit(leaf, static_cast<const Coords<double>*>(nullptr)); };
+    return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, v);
+  }
   const RootKind kind = D.model->tree.roots();
   const auto& roots = root_cones(kind);
   bool stop = false;

@@ -5,6 +5,8 @@
 #include <optional>
 #include <thread>
 
+#include <CGAL/Mpzf.h>
+
 #include "line_triangle.h"
 #include "tetratree/error.h"
 #include "tetratree/query/holes.h"
@@ -42,6 +44,32 @@ IVec3 fallback_direction(int i) {
     x = static_cast<std::int64_t>(s % 2001) - 1000;
   }
   return d;
+}
+
+// The exact signs of the line O→P against a triangle whose corners are
+// doubles (a source), O and P doubles: ring operations only, exact in Mpzf,
+// for the signs the intervals left unknown (sk: k's sign, known; snd, sp
+// (of nd − k = n·(P − a)), se: the interval signs).
+Meet double_corner_meet(const IndexData& D, const Tri& t, const Vec3& p, int sk, int snd, int sp, std::array<int, 3> se) {
+  using Z = CGAL::Mpzf;
+  using Z3 = std::array<Z, 3>;
+  auto rel = [&](const Vec3& x, const Vec3& o) { return Z3{Z(x[0]) - Z(o[0]), Z(x[1]) - Z(o[1]), Z(x[2]) - Z(o[2])}; };
+  auto sg = [](const Z& z) { return static_cast<int>(z.sign()); };
+  const Vec3* xyz = D.src_points.data();
+  const Vec3 &a = xyz[t[0]], &b = xyz[t[1]], &c = xyz[t[2]];
+  if (snd == kUnknown || sp == kUnknown) {
+    const Z3 n = vec::cross(rel(b, a), rel(c, a));
+    if (snd == kUnknown) snd = sg(vec::dot(n, rel(p, D.apex)));
+    if (sp == kUnknown) sp = sg(vec::dot(n, rel(p, a)));
+  }
+  std::optional<Z3> q;
+  const Vec3* v[3] = {&a, &b, &c};
+  for (int i = 0; i < 3; ++i) {
+    if (se[i] != kUnknown) continue;
+    if (!q) q = rel(p, D.apex);
+    se[i] = sg(vec::dot(*q, vec::cross(rel(*v[i], D.apex), rel(*v[(i + 1) % 3], D.apex))));
+  }
+  return classify(sk, snd, sp, se);
 }
 
 // The positions (in list L) of the triangles of `leaves`, each triangle once
@@ -159,11 +187,14 @@ Side SolidQuery::side_protected(const Vec3& p) const {
     const std::uint32_t tri = L.ids[i];
     if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
       const FastTerms& F = L.fast[i];
+      // The edge signs first: two opposite ones mean no meet (most candidates).
+      const int e0 = fast_sign(dot(F.m[0]), F.Rm[0] * qs), e1 = fast_sign(dot(F.m[1]), F.Rm[1] * qs);
+      if (e0 * e1 == -1) return false;
+      const int e2 = fast_sign(dot(F.m[2]), F.Rm[2] * qs);
+      if (e2 * e0 == -1 || e2 * e1 == -1) return false;
       const double nd = dot(F.n), bnd = F.Rn * qs;
       const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
-      const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp),
-                              {fast_sign(dot(F.m[0]), F.Rm[0] * qs), fast_sign(dot(F.m[1]), F.Rm[1] * qs),
-                               fast_sign(dot(F.m[2]), F.Rm[2] * qs)});
+      const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp), {e0, e1, e2});
       if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
       if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
         (m.t1 < 0 ? in_odd : out_odd) ^= true;
@@ -173,14 +204,27 @@ Side SolidQuery::side_protected(const Vec3& p) const {
     // Stage 2: intervals.
     const ApexTerms& T = L.terms[tri];
     const I nd = vec::dot(T.n, q);
-    const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),
-                            {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))});
+    const int sk = sign_of(T.k), snd = sign_of(nd), sp = sign_of(nd - T.k);
+    const std::array<int, 3> se{sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))};
+    const Meet m = classify(sk, snd, sp, se);
     if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
     if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
       (m.t1 < 0 ? in_odd : out_odd) ^= true;
       return false;
     }
     ++exact_tests;
+    if (D.by_source && D.apex_double) {  // Stage 3: exact signs on the doubles (corners, O and P are doubles).
+      for (std::uint32_t v : L.corners[tri])
+        if (D.src_points[v] == p) return true;  // P is a corner
+      const Meet x = double_corner_meet(D, L.corners[tri], p, L.fast[i].sk, snd, sp, se);
+      if (x.kind != Cross::coplanar) {
+        if (x.kind == Cross::none || x.t0 <= 0) return false;
+        if (x.t1 == 0) return true;
+        if (x.kind == Cross::proper) (x.t1 < 0 ? in_odd : out_odd) ^= true;
+        else (x.t1 < 0 ? in_bad : out_bad) = true;
+        return false;
+      }
+    }
     if (!pe) {
       pe = to_rational(p);
       qe = vec::sub(*pe, D.apex_exact);
@@ -201,16 +245,40 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   // The leaves holding P: usually one; on a tree ray or face several, which
   // may list the same source.
   std::uint32_t first = 0, nleaves = 0;
+  Coords<double> fc{0, 0, 0};
+  bool has_fc = false;
   thread_local std::vector<std::uint32_t> leaves, pos;
-  for_point_leaves(D, qd, q, [&](std::uint32_t leaf) {
+  for_point_leaves(D, qd, q, [&](std::uint32_t leaf, const Coords<double>* c) {
     if (nleaves++ == 0) {
       first = leaf;
       leaves.clear();
+      if (c) fc = *c, has_fc = true;
     }
     leaves.push_back(leaf);
     return false;
   });
-  if (nleaves == 1) {
+  if (nleaves > 0 && D.by_source && D.apex_double) {
+    // P beyond every piece of its leaves: nothing beyond P, outside; P nearer
+    // than every source plane: nothing on O→P, the status of O. |q|² in
+    // double is within a relative 1e-15 of the true one (the bounds allow 1e-10).
+    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+    double lo = HUGE_VAL, hi = 0;
+    for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
+    if (qq > hi) {
+      ++outward_;
+      return Side::outside;
+    }
+    if (qq < lo && apex_side_ != Side::on_surface) {
+      ++inward_;
+      return apex_side_;
+    }
+  }
+  const int g = has_fc && D.by_source ? D.grid_g[first] : 0;
+  if (nleaves == 1 && g > 0) {  // the sources whose shadow box may hold P's direction
+    const double S = fc[0] + fc[1] + fc[2];
+    const std::uint32_t c = D.grid_first[first] + static_cast<std::uint32_t>(grid_cell(fc[0] / S, g) * g + grid_cell(fc[1] / S, g));
+    for (std::uint32_t j = D.cell_begin[c]; j < D.cell_begin[c + 1] && !on; ++j) on = test(D.cell_pos[j]);
+  } else if (nleaves == 1) {
     for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
   } else if (nleaves > 1) {
     gather(L, leaves, pos);
