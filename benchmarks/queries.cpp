@@ -276,8 +276,16 @@ int main(int argc, char** argv) {
   auto t0 = Clock::now();
   std::size_t nh = 0;
   for (const auto& h : all) nh += h.size();
+  // The random rays and the rays from the apex (along tree rays, through vertices) apart.
+  const double s_random = best_of([&] {
+    for (std::size_t i = 0; i < a.rays; ++i) (void)ray_hits(index, rays[i].first, rays[i].second);
+  });
+  const double s_apex = best_of([&] {
+    for (std::size_t i = a.rays; i < rays.size(); ++i) (void)ray_hits(index, rays[i].first, rays[i].second);
+  });
   std::cout << "tool: tetratree_rays_all\nrays: " << rays.size() << "\nhits: " << nh << "\nquery_seconds: " << s
-            << "\nqueries_per_second: " << rays.size() / s << "\n";
+            << "\nqueries_per_second: " << rays.size() / s << "\nrandom_per_second: " << a.rays / s_random
+            << "\napex_per_second: " << (rays.size() - a.rays) / s_apex << "\n";
   s = best_of([&] {
     for (const auto& r : rays) (void)first_hit(index, r.first, r.second);
   });

@@ -31,18 +31,21 @@ std::vector<ApexTerms> apex_terms(const IndexData& D, const std::vector<Tri>& tr
 
 // The double terms: midpoints and radii of the intervals (upward rounding
 // is on, so sup − mid and mid − inf are rounded up), k's sign exactly.
+// An interval vector as doubles c with one radius R (FastTerms).
+void fill_vec(const IV3& v, double* c, double& R) {
+  const double u16 = 16 * std::ldexp(1.0, -53);
+  double r = 0, cmax = 0;
+  for (int i = 0; i < 3; ++i) {
+    c[i] = 0.5 * (v[i].inf() + v[i].sup());
+    r = std::max({r, v[i].sup() - c[i], c[i] - v[i].inf()});
+    cmax = std::max(cmax, std::fabs(c[i]));
+  }
+  R = 1.01 * (r + u16 * cmax) + 1e-300;
+}
+
 std::vector<FastTerms> fast_terms(const IndexData& D, const std::vector<Tri>& tris, const std::vector<ApexTerms>& terms) {
   std::vector<FastTerms> out(tris.size());
   const double u16 = 16 * std::ldexp(1.0, -53);
-  auto fill_vec = [&](const IV3& v, double* c, double& R) {
-    double r = 0, cmax = 0;
-    for (int i = 0; i < 3; ++i) {
-      c[i] = 0.5 * (v[i].inf() + v[i].sup());
-      r = std::max({r, v[i].sup() - c[i], c[i] - v[i].inf()});
-      cmax = std::max(cmax, std::fabs(c[i]));
-    }
-    R = 1.01 * (r + u16 * cmax) + 1e-300;
-  };
   for (std::size_t t = 0; t < tris.size(); ++t) {
     const ApexTerms& T = terms[t];
     FastTerms& F = out[t];
@@ -160,7 +163,6 @@ void build_sources(IndexData& D) {
       k = static_cast<std::uint32_t>(corners.size());
       corners.push_back({0, 0, 0});
       count.push_back(0);
-      D.src_input.push_back(M.source[t]);
     }
     for (std::uint32_t v : M.triangles[t]) {
       if (v >= M.input_points) continue;
@@ -181,6 +183,8 @@ void build_sources(IndexData& D) {
     }
   }
   D.src_corners = std::move(corners);
+  D.src_of.resize(M.triangles.size());
+  for (std::size_t t = 0; t < M.triangles.size(); ++t) D.src_of[t] = id[M.source[t]];
   D.src_begin.assign(D.leaf_key.size() + 1, 0);
   std::vector<std::uint32_t> ids;
   for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf) {
@@ -262,8 +266,27 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
       for (int k = 0; k < 3; ++k) D.leaf_normals[it->second][k] = to_box(frames->normals[i][k]);
     }
   }
+  D.leaf_box.assign(D.leaf_key.size(), {Vec3{HUGE_VAL, HUGE_VAL, HUGE_VAL}, Vec3{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}});
+  for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf)
+    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i)
+      for (std::uint32_t v : model.triangles[D.leaf_tris[i]])
+        for (int k = 0; k < 3; ++k) {
+          D.leaf_box[leaf][0][k] = std::min(D.leaf_box[leaf][0][k], D.box[v][k].inf());
+          D.leaf_box[leaf][1][k] = std::max(D.leaf_box[leaf][1][k], D.box[v][k].sup());
+        }
   // The double terms in leaf order: a leaf's are contiguous in memory.
   D.fast = in_leaf_order(D.fast, D.leaf_tris);
+  D.edges.resize(D.leaf_tris.size());
+  for (std::size_t i = 0; i < D.leaf_tris.size(); ++i) {
+    const Tri& t = model.triangles[D.leaf_tris[i]];
+    EdgeTerms& G = D.edges[i];
+    for (int k = 0; k < 3; ++k) {
+      fill_vec(vec::sub(D.box[t[(k + 1) % 3]], D.box[t[k]]), G.E[k], G.RE[k]);
+      G.ME[k] = std::max({std::fabs(G.E[k][0]), std::fabs(G.E[k][1]), std::fabs(G.E[k][2])});
+      const double* m = D.fast[i].m[k];
+      G.Mm[k] = std::max({std::fabs(m[0]), std::fabs(m[1]), std::fabs(m[2])});
+    }
+  }
   if (!frames) {
     build_nodes(D);
     if (!model.approximate) build_sources(D);

@@ -61,6 +61,14 @@ struct FastTerms {
   int sk;  // exact sign of k
 };
 
+// Per triangle, its edges E_i = V_{i+1} − V_i as doubles with an error radius
+// (R as in FastTerms) and the largest |component| of E_i and of m_i: with
+// m_i (FastTerms) the Plücker form of a general ray's edge signs,
+// e_i = d·((V_i − o) × (V_{i+1} − o)) = d·m_i + (o × d)·E_i (o, V relative to O).
+struct EdgeTerms {
+  double E[3][3], RE[3], ME[3], Mm[3];
+};
+
 struct IndexData {
   const Model* model = nullptr;
   // The apex: O, or O' in a deformed model (a rational, rounded in `apex`).
@@ -76,6 +84,7 @@ struct IndexData {
   std::vector<IV3> box;          // enclosure of each exact point
   std::vector<ApexTerms> terms;  // per triangle
   std::vector<FastTerms> fast;   // per position in leaf_tris (leaf order)
+  std::vector<EdgeTerms> edges;  // per position in leaf_tris
   std::unordered_map<NodeKey, std::uint32_t> leaf_id;
   std::vector<NodeKey> leaf_key;
   std::vector<std::uint32_t> leaf_begin;  // triangles of leaf i: leaf_tris[leaf_begin[i], leaf_begin[i+1])
@@ -89,7 +98,7 @@ struct IndexData {
   bool by_source = false;
   std::vector<Tri> src_corners;            // per source id (compact)
   std::vector<Vec3> src_points;            // the input points (doubles, exactly)
-  std::vector<std::uint32_t> src_input;    // its input triangle
+  std::vector<std::uint32_t> src_of;       // per model triangle: its source id
   std::vector<ApexTerms> src_terms;        // per source id
   std::vector<FastTerms> src_fast;         // per position in src_ids (leaf order)
   std::vector<std::uint32_t> src_begin;    // sources of leaf i: src_ids[src_begin[i], src_begin[i+1])
@@ -111,11 +120,29 @@ struct IndexData {
   // an upper one (the farthest piece vertex), both already widened by the
   // relative tolerance point in solid needs for its double |q|².
   std::vector<std::array<double, 2>> leaf_r2;
+  // Per leaf, the box of its triangles' vertices (outward: interval bounds).
+  std::vector<std::array<Vec3, 2>> leaf_box;
   std::vector<std::uint8_t> grid_g;       // per leaf
   std::vector<std::uint32_t> grid_first;  // per leaf: its cells' entries in cell_begin
   std::vector<std::uint32_t> cell_begin;  // cell c of the leaf: cell_pos[cell_begin[f + c], cell_begin[f + c + 1])
   std::vector<std::uint32_t> cell_pos;
 };
+
+// Whether the ray {o + t d, t >= 0} may meet the box (decided on intervals;
+// callers hold the upward rounding).
+inline bool ray_may_meet_box(const std::array<Vec3, 2>& box, const Vec3& o, const Vec3& d) {
+  double lo = 0, hi = HUGE_VAL;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < box[0][k] || o[k] > box[1][k]) return false;
+      continue;
+    }
+    const I a = (I(box[0][k]) - I(o[k])) / I(d[k]), b = (I(box[1][k]) - I(o[k])) / I(d[k]);
+    lo = std::max(lo, d[k] > 0 ? a.inf() : b.inf());
+    hi = std::min(hi, d[k] > 0 ? b.sup() : a.sup());
+  }
+  return lo <= hi;
+}
 
 // The grid cell index along one axis of a normalised coordinate x.
 inline int grid_cell(double x, int g) {

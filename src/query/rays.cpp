@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <CGAL/Mpzf.h>
+
 #include "line_triangle.h"
 #include "tetratree/error.h"
 
@@ -19,29 +21,77 @@ const char* hit_kind_name(HitKind k) {
   return "?";
 }
 
+namespace {
+// t where the ray o + t d meets the plane of the triangle with double
+// corners t (given that it crosses it: n·d ≠ 0), exactly.
+Rational source_plane_t(const IndexData& D, const Tri& t, const Vec3& o, const Vec3& d) {
+  using Z = CGAL::Mpzf;
+  using Z3 = std::array<Z, 3>;
+  auto rel = [](const Vec3& x, const Vec3& y) { return Z3{Z(x[0]) - Z(y[0]), Z(x[1]) - Z(y[1]), Z(x[2]) - Z(y[2])}; };
+  const Vec3 &a = D.src_points[t[0]], &b = D.src_points[t[1]], &c = D.src_points[t[2]];
+  const Z3 n = vec::cross(rel(b, a), rel(c, a));
+  const Z k = vec::dot(n, rel(a, o)), nd = vec::dot(n, Z3{Z(d[0]), Z(d[1]), Z(d[2])});
+  return Rational(k) / Rational(nd);
+}
+}  // namespace
+
 std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const Vec3& direction) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(origin[i]) || !std::isfinite(direction[i])) throw UsageError("ray is not finite");
   if (direction[0] == 0 && direction[1] == 0 && direction[2] == 0) throw UsageError("ray direction is zero");
   const IndexData& D = index.data();
   const Model& M = *D.model;
-  const RVec3 oe = to_rational(origin), de = to_rational(direction);
+  std::optional<RVec3> oe, de;  // made on first need
   std::vector<RayHit> hits;
   CGAL::Protect_FPU_rounding<true> guard;
   const IV3 ob = to_box(origin), db = to_box(direction);
   // From the apex, every cone holds the origin: leaves met for t > 0, and the
   // triangles holding O for t = 0.
   const bool from_apex = D.apex_double && origin == D.apex;
+  // The double filter (EdgeTerms), in the upward rounding (each operation
+  // off by at most 2u): ô = fl(o − O), ŵ = fl(ô × d), |w − ŵ|₁ <= 36u·|ô|∞·|d|∞
+  // (ô's rounding and the products'; 64u allowed), F.Rm and G.RE cover the
+  // radii and the dots' rounding, 2u·(...) the final sum's, so each e_i is
+  // known within B_i below; two certainly opposite signs: no meet.
+  const double u = std::ldexp(1.0, -53);
+  const Vec3 od{origin[0] - D.apex[0], origin[1] - D.apex[1], origin[2] - D.apex[2]};
+  const Vec3 w = vec::cross(od, direction);
+  const double d1 = std::fabs(direction[0]) + std::fabs(direction[1]) + std::fabs(direction[2]);
+  const double w1 = std::fabs(w[0]) + std::fabs(w[1]) + std::fabs(w[2]);
+  const double dw = 64 * u * std::max({std::fabs(od[0]), std::fabs(od[1]), std::fabs(od[2])}) *
+                    std::max({std::fabs(direction[0]), std::fabs(direction[1]), std::fabs(direction[2])});
+  auto misses = [&](std::uint32_t i) {
+    const FastTerms& F = D.fast[i];
+    const EdgeTerms& G = D.edges[i];
+    int pos = 0, neg = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = vec::dot(direction, Vec3{F.m[k][0], F.m[k][1], F.m[k][2]}) + vec::dot(w, Vec3{G.E[k][0], G.E[k][1], G.E[k][2]});
+      const double B = 1.01 * (F.Rm[k] * d1 + G.RE[k] * w1 + dw * (G.ME[k] + G.RE[k]) + 2 * u * (d1 * G.Mm[k] + w1 * G.ME[k])) + 1e-300;
+      pos += e > B;
+      neg += e < -B;
+    }
+    return pos > 0 && neg > 0;
+  };
   auto test = [&](std::uint32_t tri) {
       const Tri& t = M.triangles[tri];
       const auto v = line_values(vec::sub(D.box[t[0]], ob), vec::sub(D.box[t[1]], ob), vec::sub(D.box[t[2]], ob), db);
       const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
       if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) return;
-      const ExactMeet e = exact_meet(rel_exact(D, t[0], oe), rel_exact(D, t[1], oe), rel_exact(D, t[2], oe), de);
-      if (e.kind == Cross::none || e.t1 < 0) return;
       RayHit h;
       h.triangle = tri;
       h.source = M.source[tri];
+      if (m.kind == Cross::proper && m.t0 == 1 && D.by_source) {
+        // Through the piece's interior: only t is needed, exactly, from its
+        // source's plane (double corners, ring operations in Mpzf).
+        h.kind = HitKind::interior;
+        h.t = source_plane_t(D, D.src_corners[D.src_of[tri]], origin, direction);
+        h.t_double = rational_to_double(h.t);
+        hits.push_back(std::move(h));
+        return;
+      }
+      if (!oe) oe = to_rational(origin), de = to_rational(direction);
+      const ExactMeet e = exact_meet(rel_exact(D, t[0], *oe), rel_exact(D, t[1], *oe), rel_exact(D, t[2], *oe), *de);
+      if (e.kind == Cross::none || e.t1 < 0) return;
       h.kind = e.kind == Cross::proper ? HitKind::interior : e.kind == Cross::boundary ? HitKind::boundary : HitKind::in_plane;
       h.t = e.t0 < 0 ? Rational(0) : e.t0;
       h.t_double = rational_to_double(h.t);
@@ -50,7 +100,9 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
   for_ray_leaves(
       D, vec::sub(ob, D.apex_box), db,
       [&](std::uint32_t leaf) {
-        for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) test(D.leaf_tris[i]);
+        if (!ray_may_meet_box(D.leaf_box[leaf], origin, direction)) return false;
+        for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i)
+          if (!D.apex_double || !misses(i)) test(D.leaf_tris[i]);
         return false;
       },
       from_apex);
