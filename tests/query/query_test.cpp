@@ -122,6 +122,77 @@ TEST(QuerySolid, AgreesWithBruteForceOnLimitCaseFamilies) {
     }
 }
 
+// Points exactly on and next to the surface on models whose leaves hold many
+// input triangles (depth 2: per-leaf grids, radial bounds, the exact stage on
+// the input doubles): input vertices, edge midpoints and centroids, each also
+// moved by one ulp along every axis; plus points near O and far out.
+TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
+  std::vector<std::string> meshes{test::repo_mesh_dir() + "/sphere966.off"};
+  if (!test::shared_mesh_dir().empty()) meshes.push_back(test::shared_mesh_dir() + "/elephant.off");
+  for (const std::string& path : meshes) {
+    const Mesh mesh = read_mesh(path);
+    const Model m = model_of(mesh, 2);
+    std::mt19937_64 rng(5);
+    std::vector<Vec3> pts;
+    auto nudged = [&](const Vec3& p) {
+      pts.push_back(p);
+      const int k = static_cast<int>(rng() % 3);
+      Vec3 a = p, b = p;
+      a[k] = std::nextafter(p[k], HUGE_VAL);
+      b[k] = std::nextafter(p[k], -HUGE_VAL);
+      pts.push_back(a);
+      pts.push_back(b);
+    };
+    for (int i = 0; i < 25; ++i) {
+      const Tri& t = mesh.triangles[rng() % mesh.triangles.size()];
+      const Vec3 &a = mesh.points[t[0]], &b = mesh.points[t[1]], &c = mesh.points[t[2]];
+      nudged(a);
+      nudged({0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])});
+      nudged({(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3});
+    }
+    const Vec3& o = m.tree.apex();
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (double s : {1e-6, 1e-3, 1e3}) {
+      const Vec3 d{u(rng), u(rng), u(rng)};
+      pts.push_back({o[0] + s * d[0], o[1] + s * d[1], o[2] + s * d[2]});
+    }
+    const QueryIndex index(m);
+    const SolidQuery solid(index);
+    expect_agreement(m, pts, path + " depth 2");
+    for (const Vec3& p : pts) (void)solid.side(p);
+    const SolidCounters c = solid.counters();
+    EXPECT_GT(c.exact_tests, 0u) << path;  // the exact stage was reached (points on the surface)
+    EXPECT_EQ(solid.side(mesh.points[mesh.triangles[0][0]]), Side::on_surface);
+  }
+}
+
+// Lines from O through an input vertex and in the plane of input edges: the
+// input triangles (not only their pieces) meet the line at their boundary on
+// one side of P, so the other side decides.
+TEST(QuerySolid, LineAlongAnInputEdge) {
+  // An octahedron around O = (0.1, 0.2, 0.3) whose vertex (0.1, 0.2, 1.3) lies
+  // straight above O: the line from O up runs through that vertex.
+  const Vec3 O{0.1, 0.2, 0.3};
+  std::vector<Vec3> p{{1.1, 0.2, 0.3}, {-0.9, 0.2, 0.3}, {0.1, 1.2, 0.3}, {0.1, -0.8, 0.3}, {0.1, 0.2, 1.3}, {0.1, 0.2, -0.7}};
+  const std::vector<Tri> t{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  const Mesh mesh = test::make_mesh(p, t);
+  TreeOptions to;
+  to.apex_mode = ApexMode::point;
+  to.apex_point = O;
+  const Model m = model_of(mesh, 2, to);
+  std::vector<Vec3> pts;
+  for (double z : {0.5, 1.0, 1.3, 1.7, 2.5}) pts.push_back({0.1, 0.2, z});      // above O through vertex 4
+  for (double s : {0.25, 0.5, 1.0, 1.5}) pts.push_back({0.1 + s, 0.2, 1.3 - s});  // on the line of edge 0-4
+  for (double s : {0.25, 0.5, 1.0, 1.5}) pts.push_back({0.1 + 0.5 * s, 0.2 + 0.5 * s, 0.3});  // between vertices 0 and 2
+  expect_agreement(m, pts, "octahedron");
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  for (const Vec3& q : pts) (void)solid.side(q);
+  // Degenerate beyond P (inside: decided by O→P) and before P (outside: by the ray beyond).
+  EXPECT_GT(solid.counters().inward, 0u);
+  EXPECT_GT(solid.counters().outward, 0u);
+}
+
 // The segment O→P, or the ray beyond P, passes exactly through a vertex of the
 // surface (a cube's corners seen from its centre).
 TEST(QuerySolid, SegmentThroughSurfaceVertex) {
@@ -218,6 +289,12 @@ TEST(QueryRays, HitsAgreeWithBruteForce) {
     for (int i = 0; i < 40; ++i) rays.push_back({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}});
     for (int i = 0; i < 10; ++i) rays.push_back({o, {u(rng), u(rng), u(rng)}});                   // from the apex
     for (int i = 0; i < 10; ++i) rays.push_back({m.points[rng() % m.points.size()], {u(rng), u(rng), u(rng)}});  // from a vertex
+    for (int i = 0; i < 10; ++i) {  // through an input vertex, and from the apex through one
+      const Vec3& v = m.points[rng() % m.input_points];
+      const Vec3 from{u(rng), u(rng), u(rng)};
+      rays.push_back({from, {v[0] - from[0], v[1] - from[1], v[2] - from[2]}});
+      rays.push_back({o, {v[0] - o[0], v[1] - o[1], v[2] - o[2]}});
+    }
     const Cone c = m.tree.cone(m.tree.leaves()[5]);
     rays.push_back({o, c.ray[0]});  // along a tree ray
     rays.push_back({o, {c.ray[0][0] + c.ray[1][0], c.ray[0][1] + c.ray[1][1], c.ray[0][2] + c.ray[1][2]}});  // in a face
