@@ -103,7 +103,7 @@ void build_grids(IndexData& D, const std::vector<std::uint32_t>& src_id) {
   const std::size_t L = D.leaf_key.size();
   D.grid_g.assign(L, 0);
   D.grid_first.assign(L, 0);
-  D.cell_begin.assign(1, 0);
+  D.cells.clear();
   constexpr double m = IndexData::kGridMargin;
   std::vector<std::array<double, 4>> box;  // per position of the leaf: a_lo, a_hi, b_lo, b_hi
   std::vector<std::vector<std::uint32_t>> cells;
@@ -137,10 +137,11 @@ void build_grids(IndexData& D, const std::vector<std::uint32_t>& src_id) {
         for (int j = grid_cell(bx[2] - m, g); j <= grid_cell(bx[3] + m, g); ++j) cells[static_cast<std::size_t>(i * g + j)].push_back(b0 + p);
     }
     D.grid_g[leaf] = static_cast<std::uint8_t>(g);
-    D.grid_first[leaf] = static_cast<std::uint32_t>(D.cell_begin.size() - 1);
+    D.grid_first[leaf] = static_cast<std::uint32_t>(D.cells.size());
     for (const auto& c : cells) {
+      const std::uint32_t b = static_cast<std::uint32_t>(D.cell_pos.size());
       D.cell_pos.insert(D.cell_pos.end(), c.begin(), c.end());
-      D.cell_begin.push_back(static_cast<std::uint32_t>(D.cell_pos.size()));
+      D.cells.push_back({{HUGE_VAL, 0}, b, static_cast<std::uint32_t>(D.cell_pos.size())});
     }
   }
 }
@@ -195,24 +196,37 @@ void build_sources(IndexData& D) {
     D.src_ids.insert(D.src_ids.end(), ids.begin(), ids.end());
     D.src_begin[leaf + 1] = static_cast<std::uint32_t>(D.src_ids.size());
   }
-  build_grids(D, id);
   D.src_terms = apex_terms(D, D.src_corners);
   D.src_fast = in_leaf_order(fast_terms(D, D.src_corners, D.src_terms), D.src_ids);
-  D.leaf_r2.assign(D.leaf_key.size(), {0, HUGE_VAL});
+  // Per position (a source in a leaf): the least squared distance from O to
+  // its plane, and the farthest of its pieces' vertices there.
+  std::vector<std::array<double, 2>> pos_r2(D.src_ids.size(), {HUGE_VAL, 0});
   for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf) {
-    double lo = HUGE_VAL, hi = 0;
-    for (std::uint32_t i = D.src_begin[leaf]; i < D.src_begin[leaf + 1]; ++i) {
+    const std::uint32_t b0 = D.src_begin[leaf], b1 = D.src_begin[leaf + 1];
+    for (std::uint32_t i = b0; i < b1; ++i) {
       const ApexTerms& T = D.src_terms[D.src_ids[i]];
       const I nn = vec::dot(T.n, T.n);
-      lo = std::min(lo, nn.inf() > 0 ? (CGAL::square(T.k) / nn).inf() : 0.0);
+      pos_r2[i][0] = (nn.inf() > 0 ? (CGAL::square(T.k) / nn).inf() : 0.0) * (1 - 1e-10);
     }
-    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i)
-      for (std::uint32_t v : M.triangles[D.leaf_tris[i]]) {
+    for (std::uint32_t j = D.leaf_begin[leaf]; j < D.leaf_begin[leaf + 1]; ++j) {
+      const std::uint32_t sid = id[M.source[D.leaf_tris[j]]];
+      const std::uint32_t i = static_cast<std::uint32_t>(std::lower_bound(D.src_ids.begin() + b0, D.src_ids.begin() + b1, sid) - D.src_ids.begin());
+      for (std::uint32_t v : M.triangles[D.leaf_tris[j]]) {
         const IV3 r = vec::sub(D.box[v], D.apex_box);
-        hi = std::max(hi, vec::dot(r, r).sup());
+        pos_r2[i][1] = std::max(pos_r2[i][1], vec::dot(r, r).sup() * (1 + 1e-10));
       }
-    D.leaf_r2[leaf] = {lo * (1 - 1e-10), hi * (1 + 1e-10)};
+    }
   }
+  D.leaf_r2.assign(D.leaf_key.size(), {HUGE_VAL, 0});
+  for (std::size_t leaf = 0; leaf < D.leaf_key.size(); ++leaf)
+    for (std::uint32_t i = D.src_begin[leaf]; i < D.src_begin[leaf + 1]; ++i)
+      D.leaf_r2[leaf] = {std::min(D.leaf_r2[leaf][0], pos_r2[i][0]), std::max(D.leaf_r2[leaf][1], pos_r2[i][1])};
+  build_grids(D, id);
+  for (IndexData::Cell& c : D.cells)
+    for (std::uint32_t j = c.begin; j < c.end; ++j) {
+      c.r2[0] = std::min(c.r2[0], pos_r2[D.cell_pos[j]][0]);
+      c.r2[1] = std::max(c.r2[1], pos_r2[D.cell_pos[j]][1]);
+    }
   D.by_source = true;
 }
 

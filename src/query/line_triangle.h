@@ -124,7 +124,13 @@ struct IndexData {
   std::vector<std::array<Vec3, 2>> leaf_box;
   std::vector<std::uint8_t> grid_g;       // per leaf
   std::vector<std::uint32_t> grid_first;  // per leaf: its cells' entries in cell_begin
-  std::vector<std::uint32_t> cell_begin;  // cell c of the leaf: cell_pos[cell_begin[f + c], cell_begin[f + c + 1])
+  // Cell f + c of the leaf: cell_pos[begin, end), and the bounds of leaf_r2
+  // over its sources (one cache line per lookup).
+  struct Cell {
+    double r2[2];
+    std::uint32_t begin, end;
+  };
+  std::vector<Cell> cells;
   std::vector<std::uint32_t> cell_pos;
 };
 

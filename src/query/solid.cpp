@@ -147,7 +147,18 @@ SolidQuery::SolidQuery(const QueryIndex& index) : index_(&index) {
 
 Side SolidQuery::side(const Vec3& p) const {
   CGAL::Protect_FPU_rounding<true> guard;
-  return side_protected(p);
+  SolidCounters n;
+  const Side s = side_protected(p, n);
+  add(n);
+  return s;
+}
+
+void SolidQuery::add(const SolidCounters& n) const {
+  queries_ += n.queries;
+  outward_ += n.outward;
+  inward_ += n.inward;
+  fallback_ += n.fallback;
+  exact_ += n.exact_tests;
 }
 
 std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
@@ -157,7 +168,9 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
   for (std::size_t w = 0; w < nt; ++w)
     pool.emplace_back([&, w]() {
       CGAL::Protect_FPU_rounding<true> guard;
-      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i]);
+      SolidCounters n;  // counted per thread, added once
+      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i], n);
+      add(n);
     });
   for (auto& t : pool) t.join();
   return out;
@@ -165,9 +178,9 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
 
 SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_}; }
 
-Side SolidQuery::side_protected(const Vec3& p) const {
+Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
   const IndexData& D = index_->data();
-  ++queries_;
+  ++n_.queries;
   if (D.apex_double && p == D.apex) return apex_side_;
   for (double x : p)
     if (!std::isfinite(x)) throw UsageError("query point is not finite");
@@ -265,11 +278,11 @@ Side SolidQuery::side_protected(const Vec3& p) const {
     double lo = HUGE_VAL, hi = 0;
     for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
     if (qq > hi) {
-      ++outward_;
+      ++n_.outward;
       return Side::outside;
     }
     if (qq < lo && apex_side_ != Side::on_surface) {
-      ++inward_;
+      ++n_.inward;
       return apex_side_;
     }
   }
@@ -277,28 +290,38 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   if (nleaves == 1 && g > 0) {  // the sources whose shadow box may hold P's direction
     const double S = fc[0] + fc[1] + fc[2];
     const std::uint32_t c = D.grid_first[first] + static_cast<std::uint32_t>(grid_cell(fc[0] / S, g) * g + grid_cell(fc[1] / S, g));
-    for (std::uint32_t j = D.cell_begin[c]; j < D.cell_begin[c + 1] && !on; ++j) on = test(D.cell_pos[j]);
+    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+    const IndexData::Cell& cell = D.cells[c];
+    if (qq > cell.r2[1]) {  // as above, over the sources whose shadow may hold P's direction
+      ++n_.outward;
+      return Side::outside;
+    }
+    if (qq < cell.r2[0] && apex_side_ != Side::on_surface) {
+      ++n_.inward;
+      return apex_side_;
+    }
+    for (std::uint32_t j = cell.begin; j < cell.end && !on; ++j) on = test(D.cell_pos[j]);
   } else if (nleaves == 1) {
     for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
   } else if (nleaves > 1) {
     gather(L, leaves, pos);
     for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
   }
-  exact_ += exact_tests;
+  n_.exact_tests += exact_tests;
   if (on) return Side::on_surface;
   if (!out_bad) {
-    ++outward_;
+    ++n_.outward;
     return out_odd ? Side::inside : Side::outside;
   }
   if (!in_bad && apex_side_ != Side::on_surface) {
-    ++inward_;
+    ++n_.inward;
     return flip(apex_side_, in_odd);
   }
-  ++fallback_;
+  ++n_.fallback;
   if (!pe) pe = to_rational(p);
   std::size_t n = 0;
   const Side s = general_side(D, *pe, pbox, n);
-  exact_ += n;
+  n_.exact_tests += n;
   return s;
 }
 

@@ -49,7 +49,8 @@ class SolidQuery {
   const QueryIndex* index_;
   Side apex_side_ = Side::outside;
   mutable std::atomic<std::size_t> queries_{0}, outward_{0}, inward_{0}, fallback_{0}, exact_{0};
-  Side side_protected(const Vec3& p) const;
+  Side side_protected(const Vec3& p, SolidCounters& n) const;
+  void add(const SolidCounters& n) const;
 };
 
 }  // namespace tetratree
