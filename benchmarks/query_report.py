@@ -50,7 +50,10 @@ def main():
            "tetratree build = remesh (filtered, exact) + query index; settings `dD` uniform depth D, `aN` adaptive "
            "(N triangles per leaf, max depth 8). One thread everywhere. Rays: random origins in the box and "
            "Gaussian directions, plus rays from the apex along tree rays and through vertices; tetratree rays run on "
-           "the fastest point-in-solid setting.", "", "```", open(machine).read().strip(), "```", ""]
+           "the fastest point-in-solid setting; random/s and apex/s split tetratree's all-hits rate between the "
+           "random rays and the rays from the apex. `× Epick`: rate over CGAL Side_of_triangle_mesh (Epick)'s "
+           "in the same run. Every timing is the best of 3 repetitions (`--reps`).", "", "```",
+           open(machine).read().strip(), "```", ""]
     for name in sorted(os.listdir(raw)):
         if not name.endswith(".txt"):
             continue
@@ -64,17 +67,26 @@ def main():
                  (t["tool"].startswith("tetratree_") and "rays" not in t["tool"])]
         best = max((t for t in solid if t["tool"].startswith("tetratree")),
                    key=lambda t: float(t.get("random_per_second", t.get("queries_per_second", 0))), default=None)
+        epick = next((t for t in tools if t["tool"] == "cgal_side_epick"), {})
+
+        def ratio(t, k):
+            try:
+                return f"{float(t[k]) / float(epick[k]):.2f}"
+            except (KeyError, ValueError, ZeroDivisionError):
+                return "—"
         out += ["| point in solid | model triangles | leaves | build s | queries/s (all) | random/s | limit/s | "
-                "agrees with brute force | differs from Epick | fallback rays |", "|---|---|---|---|---|---|---|---|---|---|"]
+                "× Epick random / limit | agrees with brute force | differs from Epick | fallback rays |",
+                "|---|---|---|---|---|---|---|---|---|---|---|"]
         for t in solid:
             tag = t["tool"] + (" (fastest)" if t is best else "")
+            rr = f"{ratio(t, 'random_per_second')} / {ratio(t, 'limit_per_second')}" if t.get("tool", "").startswith("tetratree") else "—"
             out.append(f"| {tag} | {t.get('model_triangles', '—')} | {t.get('leaves', '—')} | {f(t.get('build_seconds'))} | "
                        f"{f(t.get('queries_per_second'), 0)} | {f(t.get('random_per_second'), 0)} | "
-                       f"{f(t.get('limit_per_second'), 0)} | {t.get('agreement', '—')} | "
+                       f"{f(t.get('limit_per_second'), 0)} | {rr} | {t.get('agreement', '—')} | "
                        f"{t.get('differ_from_cgal_side_epick', '—')} | {t.get('fallback_rays', '—')} |")
         rays = [t for t in tools if "rays" in t["tool"]]
         if rays:
-            out += ["", "| rays | build s | rays/s | hits | agreement |", "|---|---|---|---|---|"]
+            out += ["", "| rays | build s | rays/s | random/s | apex/s | hits | agreement |", "|---|---|---|---|---|---|---|"]
             for t in rays:
                 agr = t.get("agreement") or t.get("same_hit_triangles_as_tetratree") or t.get("same_first_hit_as_tetratree") or "—"
                 if "same_hit_triangles_as_tetratree" in t:
@@ -84,6 +96,7 @@ def main():
                 elif "agreement" in t:
                     agr = f"first hit = brute force: {t['agreement']}"
                 out.append(f"| {t['tool']} | {f(t.get('build_seconds'))} | {f(t.get('queries_per_second'), 0)} | "
+                           f"{f(t.get('random_per_second'), 0)} | {f(t.get('apex_per_second'), 0)} | "
                            f"{t.get('hits', '—')} | {agr} |")
         out.append("")
     print("\n".join(out))

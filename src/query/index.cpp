@@ -303,6 +303,21 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   }
   if (!frames) {
     build_nodes(D);
+    // Node boxes, children after parents in `nodes`: fill from the back.
+    D.node_box.assign(D.nodes.size(), {Vec3{HUGE_VAL, HUGE_VAL, HUGE_VAL}, Vec3{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}});
+    for (std::size_t i = D.nodes.size(); i-- > 0;) {
+      const std::uint32_t x = D.nodes[i];
+      auto& b = D.node_box[i];
+      if (x & 1) {
+        if ((x >> 1) != IndexData::kNoLeaf) b = D.leaf_box[x >> 1];
+        continue;
+      }
+      for (std::uint32_t c = 0; c < 4; ++c)
+        for (int k = 0; k < 3; ++k) {
+          b[0][k] = std::min(b[0][k], D.node_box[(x >> 1) + c][0][k]);
+          b[1][k] = std::max(b[1][k], D.node_box[(x >> 1) + c][1][k]);
+        }
+    }
     if (!model.approximate) build_sources(D);
   }
   // Triangles holding O, exactly (their plane holds O: k = 0).

@@ -120,8 +120,9 @@ struct IndexData {
   // an upper one (the farthest piece vertex), both already widened by the
   // relative tolerance point in solid needs for its double |q|².
   std::vector<std::array<double, 2>> leaf_r2;
-  // Per leaf, the box of its triangles' vertices (outward: interval bounds).
-  std::vector<std::array<Vec3, 2>> leaf_box;
+  // Per leaf, the box of its triangles' vertices (outward: interval bounds);
+  // per node of `nodes`, the union of its leaves' (undeformed models).
+  std::vector<std::array<Vec3, 2>> leaf_box, node_box;
   std::vector<std::uint8_t> grid_g;       // per leaf
   std::vector<std::uint32_t> grid_first;  // per leaf: its cells' entries in cell_begin
   // Cell f + c of the leaf: cell_pos[begin, end), and the bounds of leaf_r2
@@ -253,15 +254,19 @@ inline bool may_meet_cone(const Coords<I>& u, const Coords<I>& v, bool positive)
   return !(lo > hi || (positive && hi <= 0));
 }
 
+// With `ray` (the ray's origin and direction in double), subtrees whose
+// box (IndexData::node_box) the ray misses are skipped too: then only the
+// leaves where it may meet a triangle are visited.
 template <class Visit>
 bool walk_ray_leaves(const IndexData& D, std::uint32_t node, const Coords<I>& u, const Coords<I>& v, bool positive,
-                     Visit& visit) {
+                     Visit& visit, const std::array<Vec3, 2>* ray) {
+  if (ray && !ray_may_meet_box(D.node_box[node], (*ray)[0], (*ray)[1])) return false;
   if (!may_meet_cone(u, v, positive)) return false;
   const std::uint32_t x = D.nodes[node];
   if (x & 1) return (x >> 1) != IndexData::kNoLeaf && visit(x >> 1);
   for (std::uint32_t c = 0; c < 4; ++c)
     if (walk_ray_leaves(D, (x >> 1) + c, child_coords(u, static_cast<int>(c)), child_coords(v, static_cast<int>(c)),
-                        positive, visit))
+                        positive, visit, ray))
       return true;
   return false;
 }
@@ -360,12 +365,13 @@ bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const 
 inline int fast_sign(double v, double bound) { return v > bound ? 1 : v < -bound ? -1 : kUnknown; }
 
 template <class Visit>
-bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false) {
+bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false,
+                    const std::array<Vec3, 2>* ray = nullptr) {
   if (D.deformed) return for_deformed_leaves(D, o_rel, d, positive, visit);
   const auto& roots = root_cones(D.model->tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r)
     if (walk_ray_leaves(D, static_cast<std::uint32_t>(r), cone_coords<I>(roots[r], o_rel),
-                        cone_coords<I>(roots[r], d), positive, visit))
+                        cone_coords<I>(roots[r], d), positive, visit, ray))
       return true;
   return false;
 }

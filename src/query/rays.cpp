@@ -97,6 +97,7 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
       h.t_double = rational_to_double(h.t);
       hits.push_back(std::move(h));
   };
+  const std::array<Vec3, 2> ray{origin, direction};
   for_ray_leaves(
       D, vec::sub(ob, D.apex_box), db,
       [&](std::uint32_t leaf) {
@@ -105,7 +106,7 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
           if (!D.apex_double || !misses(i)) test(D.leaf_tris[i]);
         return false;
       },
-      from_apex);
+      from_apex, D.deformed ? nullptr : &ray);
   if (from_apex)
     for (std::uint32_t tri : D.apex_triangles) test(tri);
   std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) {
