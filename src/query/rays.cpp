@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include <CGAL/Mpzf.h>
 
@@ -33,6 +34,50 @@ Rational source_plane_t(const IndexData& D, const Tri& t, const Vec3& o, const V
   const Z k = vec::dot(n, rel(a, o)), nd = vec::dot(n, Z3{Z(d[0]), Z(d[1]), Z(d[2])});
   return Rational(k) / Rational(nd);
 }
+
+// CGAL 5.5's Mpzf(Gmpz) drops the sign and mishandles 0: from |g|, signed.
+CGAL::Mpzf to_mpzf(const CGAL::Gmpz& g) {
+  if (g == 0) return CGAL::Mpzf(0);
+  const CGAL::Mpzf a(CGAL::abs(g));
+  return g < 0 ? -a : a;
+}
+
+// A rational point as integers X over one positive L (the lcm of its
+// denominators), in Mpzf; relative to the ray origin o: X − o·L.
+std::array<CGAL::Mpzf, 4> homogeneous(const RVec3& v, const Vec3& o) {
+  using Z = CGAL::Mpzf;
+  CGAL::Gmpz L(1);
+  for (int i = 0; i < 3; ++i) mpz_lcm(L.mpz(), L.mpz(), v[i].denominator().mpz());
+  std::array<Z, 4> out;
+  out[3] = to_mpzf(L);
+  for (int i = 0; i < 3; ++i) {
+    CGAL::Gmpz x;
+    mpz_divexact(x.mpz(), L.mpz(), v[i].denominator().mpz());
+    out[static_cast<std::size_t>(i)] = to_mpzf(x * v[i].numerator()) - Z(o[i]) * out[3];
+  }
+  return out;
+}
+
+// The exact meet of the ray (o, d doubles) with a triangle of rational
+// corners, in ring operations on their homogeneous coordinates (Ã_i = L_i·A_i,
+// L_i > 0): e_i' = d·(Ã_i × Ã_i+1), k' = det(Ã_0, Ã_1, Ã_2) and
+// nd' = L_2 e_0' + L_0 e_1' + L_1 e_2' have the signs of e_i, k, nd, and
+// t* = k'/nd'. nullopt when the ray lies in the triangle's plane.
+std::optional<std::pair<Meet, Rational>> homogeneous_meet(const std::array<std::array<CGAL::Mpzf, 4>, 3>& h, const Vec3& d) {
+  using Z = CGAL::Mpzf;
+  using Z3 = std::array<Z, 3>;
+  const Z3 dz{Z(d[0]), Z(d[1]), Z(d[2])};
+  Z3 A[3];
+  for (int i = 0; i < 3; ++i) A[i] = {h[i][0], h[i][1], h[i][2]};
+  const Z3 c01 = vec::cross(A[0], A[1]), c12 = vec::cross(A[1], A[2]), c20 = vec::cross(A[2], A[0]);
+  const Z e0 = vec::dot(dz, c01), e1 = vec::dot(dz, c12), e2 = vec::dot(dz, c20);
+  const Z k = vec::dot(A[0], c12), nd = h[2][3] * e0 + h[0][3] * e1 + h[1][3] * e2;
+  auto sg = [](const Z& z) { return static_cast<int>(z.sign()); };
+  const Meet m = classify(sg(k), sg(nd), kUnknown, {sg(e0), sg(e1), sg(e2)});
+  if (m.kind == Cross::coplanar) return std::nullopt;
+  if (m.kind == Cross::none || m.t0 < 0) return std::make_pair(m, Rational(0));
+  return std::make_pair(m, m.t0 == 0 ? Rational(0) : Rational(k) / Rational(nd));
+}
 }  // namespace
 
 std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const Vec3& direction) {
@@ -42,6 +87,7 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
   const IndexData& D = index.data();
   const Model& M = *D.model;
   std::optional<RVec3> oe, de;  // made on first need
+  std::unordered_map<std::uint32_t, std::array<CGAL::Mpzf, 4>> homog;
   std::vector<RayHit> hits;
   CGAL::Protect_FPU_rounding<true> guard;
   const IV3 ob = to_box(origin), db = to_box(direction);
@@ -88,6 +134,22 @@ std::vector<RayHit> ray_hits(const QueryIndex& index, const Vec3& origin, const 
         h.t_double = rational_to_double(h.t);
         hits.push_back(std::move(h));
         return;
+      }
+      if (D.by_source) {  // not in the plane: exact signs and t in Mpzf (corners cached per ray)
+        std::array<std::array<CGAL::Mpzf, 4>, 3> hv;
+        for (int k = 0; k < 3; ++k) {
+          auto it = homog.find(t[k]);
+          if (it == homog.end()) it = homog.emplace(t[k], homogeneous(M.exact_points[t[k]], origin)).first;
+          hv[static_cast<std::size_t>(k)] = it->second;
+        }
+        if (const auto x = homogeneous_meet(hv, direction)) {
+          if (x->first.kind == Cross::none || x->first.t0 < 0) return;
+          h.kind = x->first.kind == Cross::proper ? HitKind::interior : HitKind::boundary;
+          h.t = x->second;
+          h.t_double = rational_to_double(h.t);
+          hits.push_back(std::move(h));
+          return;
+        }
       }
       if (!oe) oe = to_rational(origin), de = to_rational(direction);
       const ExactMeet e = exact_meet(rel_exact(D, t[0], *oe), rel_exact(D, t[1], *oe), rel_exact(D, t[2], *oe), *de);
