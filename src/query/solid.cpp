@@ -287,8 +287,8 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
     }
   }
   const int g = has_fc && D.by_source ? D.grid_g[first] : 0;
-  if (nleaves == 1 && g > 0) {  // the sources whose shadow box may hold P's direction
-    const double S = fc[0] + fc[1] + fc[2];
+  const double S = fc[0] + fc[1] + fc[2];  // > 0 for q ≠ 0 (the grid needs it)
+  if (nleaves == 1 && g > 0 && S > 0) {  // the sources whose shadow box may hold P's direction
     const std::uint32_t c = D.grid_first[first] + static_cast<std::uint32_t>(grid_cell(fc[0] / S, g) * g + grid_cell(fc[1] / S, g));
     const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
     const IndexData::Cell& cell = D.cells[c];
