@@ -61,6 +61,14 @@ struct FastTerms {
   int sk;  // exact sign of k
 };
 
+// Per triangle, its edges E_i = V_{i+1} − V_i as doubles with an error radius
+// (R as in FastTerms) and the largest |component| of E_i and of m_i: with
+// m_i (FastTerms) the Plücker form of a general ray's edge signs,
+// e_i = d·((V_i − o) × (V_{i+1} − o)) = d·m_i + (o × d)·E_i (o, V relative to O).
+struct EdgeTerms {
+  double E[3][3], RE[3], ME[3], Mm[3];
+};
+
 struct IndexData {
   const Model* model = nullptr;
   // The apex: O, or O' in a deformed model (a rational, rounded in `apex`).
@@ -76,12 +84,95 @@ struct IndexData {
   std::vector<IV3> box;          // enclosure of each exact point
   std::vector<ApexTerms> terms;  // per triangle
   std::vector<FastTerms> fast;   // per position in leaf_tris (leaf order)
+  std::vector<EdgeTerms> edges;  // per position in leaf_tris
   std::unordered_map<NodeKey, std::uint32_t> leaf_id;
   std::vector<NodeKey> leaf_key;
   std::vector<std::uint32_t> leaf_begin;  // triangles of leaf i: leaf_tris[leaf_begin[i], leaf_begin[i+1])
   std::vector<std::uint32_t> leaf_tris;
   std::vector<std::uint32_t> apex_triangles;  // closed triangles holding O (decided exactly)
+  // The input triangles the model's triangles come from (undeformed exact
+  // models only: `by_source`), each listed in every leaf holding one of its
+  // pieces: the same surface (the pieces tile it, DESIGN §2), but lines
+  // along tree rays and faces meet its interior where they meet the pieces'
+  // edges. Corners in model numbering (input points), terms as for `terms`.
+  bool by_source = false;
+  std::vector<Tri> src_corners;            // per source id (compact)
+  std::vector<Vec3> src_points;            // the input points (doubles, exactly)
+  std::vector<std::uint32_t> src_of;       // per model triangle: its source id
+  std::vector<ApexTerms> src_terms;        // per source id
+  std::vector<FastTerms> src_fast;         // per position in src_ids (leaf order)
+  std::vector<std::uint32_t> src_begin;    // sources of leaf i: src_ids[src_begin[i], src_begin[i+1])
+  std::vector<std::uint32_t> src_ids;
+  // The tree as a flat array (undeformed models): node i is a leaf iff
+  // nodes[i] & 1, then nodes[i] >> 1 is its leaf index (kNoLeaf: no
+  // triangles); else its four children are nodes[nodes[i] >> 1 ...]. Roots
+  // are nodes 0 .. roots − 1.
+  static constexpr std::uint32_t kNoLeaf = 0x7fffffff;
+  std::vector<std::uint32_t> nodes;
+  // Per leaf, a g × g grid on the sources' shadows seen from O, in the
+  // leaf's normalised cone coordinates (a, b) = (α, β) / (α + β + γ) ∈ [0, 1]²:
+  // cell (i, j) lists (positions in src_ids) the sources of the leaf whose
+  // pieces there have a shadow box, grown by kGridMargin, meeting the cell.
+  // g = 0: no grid (scan the leaf).
+  static constexpr double kGridMargin = 1e-9;
+  // Per leaf (with sources) bounds on |X − O|² over its sources' pieces: a
+  // lower bound (the least squared distance from O to a source's plane) and
+  // an upper one (the farthest piece vertex), both already widened by the
+  // relative tolerance point in solid needs for its double |q|².
+  std::vector<std::array<double, 2>> leaf_r2;
+  // Per leaf, the box of its triangles' vertices (outward: interval bounds);
+  // per node of `nodes`, the union of its leaves' (undeformed models).
+  std::vector<std::array<Vec3, 2>> leaf_box, node_box;
+  std::vector<std::uint8_t> grid_g;       // per leaf
+  std::vector<std::uint32_t> grid_first;  // per leaf: its cells' entries in cell_begin
+  // Cell f + c of the leaf: cell_pos[begin, end), and the bounds of leaf_r2
+  // over its sources (one cache line per lookup).
+  struct Cell {
+    double r2[2];
+    std::uint32_t begin, end;
+  };
+  std::vector<Cell> cells;
+  std::vector<std::uint32_t> cell_pos;
 };
+
+// Whether the ray {o + t d, t >= 0} may meet the box (decided on intervals;
+// callers hold the upward rounding).
+inline bool ray_may_meet_box(const std::array<Vec3, 2>& box, const Vec3& o, const Vec3& d) {
+  double lo = 0, hi = HUGE_VAL;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0) {
+      if (o[k] < box[0][k] || o[k] > box[1][k]) return false;
+      continue;
+    }
+    const I a = (I(box[0][k]) - I(o[k])) / I(d[k]), b = (I(box[1][k]) - I(o[k])) / I(d[k]);
+    lo = std::max(lo, d[k] > 0 ? a.inf() : b.inf());
+    hi = std::min(hi, d[k] > 0 ? b.sup() : a.sup());
+  }
+  return lo <= hi;
+}
+
+// The grid cell index along one axis of a normalised coordinate x.
+inline int grid_cell(double x, int g) {
+  const int i = static_cast<int>(x * g);
+  return i < 0 ? 0 : i >= g ? g - 1 : i;
+}
+
+// One per-leaf triangle list with its terms: the model's triangles or the sources.
+struct TriList {
+  const std::uint32_t* begin;  // per leaf
+  const std::uint32_t* ids;    // per position
+  const FastTerms* fast;       // per position
+  const ApexTerms* terms;      // per id
+  const Tri* corners;          // per id
+};
+inline TriList pieces_list(const IndexData& D) {
+  return {D.leaf_begin.data(), D.leaf_tris.data(), D.fast.data(), D.terms.data(), D.model->triangles.data()};
+}
+// What point in solid scans: the sources when the model has them.
+inline TriList solid_list(const IndexData& D) {
+  if (!D.by_source) return pieces_list(D);
+  return {D.src_begin.data(), D.src_ids.data(), D.src_fast.data(), D.src_terms.data(), D.src_corners.data()};
+}
 
 template <class NT>
 struct LineValues {
@@ -163,17 +254,20 @@ inline bool may_meet_cone(const Coords<I>& u, const Coords<I>& v, bool positive)
   return !(lo > hi || (positive && hi <= 0));
 }
 
+// With `ray` (the ray's origin and direction in double), subtrees whose
+// box (IndexData::node_box) the ray misses are skipped too: then only the
+// leaves where it may meet a triangle are visited.
 template <class Visit>
-bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Coords<I>& u, const Coords<I>& v,
-                     bool positive, Visit& visit) {
+bool walk_ray_leaves(const IndexData& D, std::uint32_t node, const Coords<I>& u, const Coords<I>& v, bool positive,
+                     Visit& visit, const std::array<Vec3, 2>* ray) {
+  if (ray && !ray_may_meet_box(D.node_box[node], (*ray)[0], (*ray)[1])) return false;
   if (!may_meet_cone(u, v, positive)) return false;
-  const Tree& tree = D.model->tree;
-  if (tree.is_leaf(key)) {
-    const auto it = D.leaf_id.find(key);
-    return it != D.leaf_id.end() && visit(it->second);
-  }
-  for (int c = 0; c < 4; ++c)
-    if (walk_ray_leaves(D, root, child_key(key, c), child_coords(u, c), child_coords(v, c), positive, visit)) return true;
+  const std::uint32_t x = D.nodes[node];
+  if (x & 1) return (x >> 1) != IndexData::kNoLeaf && visit(x >> 1);
+  for (std::uint32_t c = 0; c < 4; ++c)
+    if (walk_ray_leaves(D, (x >> 1) + c, child_coords(u, static_cast<int>(c)), child_coords(v, static_cast<int>(c)),
+                        positive, visit, ray))
+      return true;
   return false;
 }
 
@@ -181,17 +275,32 @@ bool walk_ray_leaves(const IndexData& D, const Cone& root, NodeKey key, const Co
 // descent the sum S of a point's cone coordinates is preserved (each child map
 // keeps α+β+γ for points of the child) and each level adds at most 3u·S of
 // rounding, so a coordinate below −1e-12·S is certainly negative. A superset.
+// Walks the flat tree (IndexData::nodes): where the three split values
+// (cone_coords.h) say clearly which child holds the point, only that one.
 template <class Visit>
-bool walk_point_leaves(const IndexData& D, NodeKey key, const Coords<double>& c, Visit& visit) {
-  const double tol = 1e-12 * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
-  if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
-  if (D.model->tree.is_leaf(key)) {
-    const auto it = D.leaf_id.find(key);
-    return it != D.leaf_id.end() && visit(it->second);
+bool walk_point_leaves(const IndexData& D, std::uint32_t node, Coords<double> c, double tol, Visit& visit) {
+  for (;;) {
+    if (c[0] < -tol || c[1] < -tol || c[2] < -tol) return false;
+    const std::uint32_t v = D.nodes[node];
+    if (v & 1) return (v >> 1) != IndexData::kNoLeaf && visit(v >> 1, &c);
+    const std::uint32_t first = v >> 1;
+    const double a = c[0], b = c[1], g = c[2];
+    const double s0 = a - b - g, s1 = b - g - a, s2 = g - a - b;
+    // Child i holds the point iff s_i >= 0 (at most one s_i > 0), the centre
+    // iff all are <= 0; with every s_i away from 0 only one child may.
+    const double t = 4 * tol;
+    int child;
+    if (s0 > t) child = 0, c = {s0, b + b, g + g};
+    else if (s1 > t) child = 1, c = {a + a, s1, g + g};
+    else if (s2 > t) child = 2, c = {a + a, b + b, s2};
+    else if (s0 < -t && s1 < -t && s2 < -t) child = 3, c = {-s0, -s1, -s2};
+    else {
+      for (std::uint32_t i = 0; i < 4; ++i)
+        if (walk_point_leaves(D, first + i, child_coords(c, static_cast<int>(i)), tol, visit)) return true;
+      return false;
+    }
+    node = first + static_cast<std::uint32_t>(child);
   }
-  for (int i = 0; i < 4; ++i)
-    if (walk_point_leaves(D, child_key(key, i), child_coords(c, i), visit)) return true;
-  return false;
 }
 
 // A deformed model's leaves that may meet the ray (or hold the point, d = 0):
@@ -207,26 +316,62 @@ bool for_deformed_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, boo
   return false;
 }
 
-// q: O + q in double (undeformed models), q_box its enclosure (deformed ones).
+// The roots whose closed cone may hold direction q (q ≠ 0): cube roots lie
+// around the axis of the largest |q_i| (face-major order, four per face),
+// octant roots by the signs of q; a relative tolerance admits ties. Calls
+// f(root index).
+template <class F>
+void for_candidate_roots(RootKind kind, const std::array<double, 3>& q, F f) {
+  const double m = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])}), tol = 1e-12 * m;
+  if (kind == RootKind::cube) {
+    for (int ax = 0; ax < 3; ++ax) {
+      if (std::fabs(q[ax]) < m - tol) continue;
+      for (int side = 0; side < 2; ++side) {
+        if (side == 0 ? q[ax] < -tol : q[ax] > tol) continue;
+        for (int r = 0; r < 4; ++r) f(8 * ax + 4 * side + r);
+      }
+    }
+    return;
+  }
+  for (int r = 0; r < 8; ++r) {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) ok = ok && ((r >> k) & 1 ? q[k] <= tol : q[k] >= -tol);
+    if (ok) f(r);
+  }
+}
+
+// q: O + q in double (undeformed models), q_box its enclosure (deformed
+// ones). visit(leaf, c): c = the point's leaf coordinates in double (as
+// walk_point_leaves computes them; nullptr in a deformed model).
 template <class Visit>
 bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, Visit visit) {
-  if (D.deformed) return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, visit);
-  const auto& roots = root_cones(D.model->tree.roots());
-  for (std::size_t r = 0; r < roots.size(); ++r)
-    if (walk_point_leaves(D, root_key(static_cast<int>(r)), cone_coords<double>(roots[r], q), visit)) return true;
-  return false;
+  if (D.deformed) {
+    auto v = [&](std::uint32_t leaf) { return visit(leaf, static_cast<const Coords<double>*>(nullptr)); };
+    return for_deformed_leaves(D, q_box, IV3{I(0), I(0), I(0)}, false, v);
+  }
+  const RootKind kind = D.model->tree.roots();
+  const auto& roots = root_cones(kind);
+  bool stop = false;
+  for_candidate_roots(kind, q, [&](int r) {
+    if (stop) return;
+    const Coords<double> c = cone_coords<double>(roots[static_cast<std::size_t>(r)], q);
+    const double tol = 1e-12 * (std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]));
+    stop = walk_point_leaves(D, static_cast<std::uint32_t>(r), c, tol, visit);
+  });
+  return stop;
 }
 
 // Sign of a fast dot product with its bound: kUnknown when |v| <= bound.
 inline int fast_sign(double v, double bound) { return v > bound ? 1 : v < -bound ? -1 : kUnknown; }
 
 template <class Visit>
-bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false) {
+bool for_ray_leaves(const IndexData& D, const IV3& o_rel, const IV3& d, Visit visit, bool positive = false,
+                    const std::array<Vec3, 2>* ray = nullptr) {
   if (D.deformed) return for_deformed_leaves(D, o_rel, d, positive, visit);
   const auto& roots = root_cones(D.model->tree.roots());
   for (std::size_t r = 0; r < roots.size(); ++r)
-    if (walk_ray_leaves(D, roots[r], root_key(static_cast<int>(r)), cone_coords<I>(roots[r], o_rel),
-                        cone_coords<I>(roots[r], d), positive, visit))
+    if (walk_ray_leaves(D, static_cast<std::uint32_t>(r), cone_coords<I>(roots[r], o_rel),
+                        cone_coords<I>(roots[r], d), positive, visit, ray))
       return true;
   return false;
 }

@@ -1,8 +1,11 @@
 #include "tetratree/query/solid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <thread>
+
+#include <CGAL/Mpzf.h>
 
 #include "line_triangle.h"
 #include "tetratree/error.h"
@@ -43,6 +46,44 @@ IVec3 fallback_direction(int i) {
   return d;
 }
 
+// The exact signs of the line O→P against a triangle whose corners are
+// doubles (a source), O and P doubles: ring operations only, exact in Mpzf,
+// for the signs the intervals left unknown (sk: k's sign, known; snd, sp
+// (of nd − k = n·(P − a)), se: the interval signs).
+Meet double_corner_meet(const IndexData& D, const Tri& t, const Vec3& p, int sk, int snd, int sp, std::array<int, 3> se) {
+  using Z = CGAL::Mpzf;
+  using Z3 = std::array<Z, 3>;
+  auto rel = [&](const Vec3& x, const Vec3& o) { return Z3{Z(x[0]) - Z(o[0]), Z(x[1]) - Z(o[1]), Z(x[2]) - Z(o[2])}; };
+  auto sg = [](const Z& z) { return static_cast<int>(z.sign()); };
+  const Vec3* xyz = D.src_points.data();
+  const Vec3 &a = xyz[t[0]], &b = xyz[t[1]], &c = xyz[t[2]];
+  if (snd == kUnknown || sp == kUnknown) {
+    const Z3 n = vec::cross(rel(b, a), rel(c, a));
+    if (snd == kUnknown) snd = sg(vec::dot(n, rel(p, D.apex)));
+    if (sp == kUnknown) sp = sg(vec::dot(n, rel(p, a)));
+  }
+  std::optional<Z3> q;
+  const Vec3* v[3] = {&a, &b, &c};
+  for (int i = 0; i < 3; ++i) {
+    if (se[i] != kUnknown) continue;
+    if (!q) q = rel(p, D.apex);
+    se[i] = sg(vec::dot(*q, vec::cross(rel(*v[i], D.apex), rel(*v[(i + 1) % 3], D.apex))));
+  }
+  return classify(sk, snd, sp, se);
+}
+
+// The positions (in list L) of the triangles of `leaves`, each triangle once
+// (a source may be listed in several of them).
+void gather(const TriList& L, const std::vector<std::uint32_t>& leaves, std::vector<std::uint32_t>& pos) {
+  pos.clear();
+  for (std::uint32_t leaf : leaves)
+    for (std::uint32_t i = L.begin[leaf]; i < L.begin[leaf + 1]; ++i) pos.push_back(i);
+  if (leaves.size() < 2) return;
+  std::sort(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] < L.ids[b]; });
+  pos.erase(std::unique(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] == L.ids[b]; }),
+            pos.end());
+}
+
 // Parity of the crossings of {p + t d, t > 0} with the surface, or nothing
 // when the ray meets an edge, a vertex or a triangle's plane. Precondition: p
 // is not on the surface.
@@ -52,30 +93,30 @@ std::optional<bool> ray_parity(const IndexData& D, const RVec3& p, const IV3& pb
                 Rational(static_cast<double>(dir[2]))};
   const IV3 di{I(static_cast<double>(dir[0])), I(static_cast<double>(dir[1])), I(static_cast<double>(dir[2]))};
   const IV3& o = D.apex_box;
-  bool odd = false, bad = false;
+  const TriList L = solid_list(D);
   const bool from_apex = p == D.apex_exact;  // then only t > 0 matters (O is on no triangle)
+  std::vector<std::uint32_t> leaves, pos;
   for_ray_leaves(D, vec::sub(pbox, o), di, [&](std::uint32_t leaf) {
-    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
-      const Tri& t = D.model->triangles[D.leaf_tris[i]];
-      const auto v = line_values(vec::sub(D.box[t[0]], pbox), vec::sub(D.box[t[1]], pbox), vec::sub(D.box[t[2]], pbox), di);
-      const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) continue;
-      if (m.kind == Cross::proper && m.t0 == 1) {
-        odd = !odd;
-        continue;
-      }
-      ++exact_tests;
-      const ExactMeet e = exact_meet(rel_exact(D, t[0], p), rel_exact(D, t[1], p), rel_exact(D, t[2], p), d);
-      if (e.kind == Cross::none || e.t1 <= 0) continue;
-      if (e.kind != Cross::proper) {
-        bad = true;
-        return true;
-      }
-      odd = !odd;
-    }
+    leaves.push_back(leaf);
     return false;
   }, from_apex);
-  if (bad) return std::nullopt;
+  gather(L, leaves, pos);
+  bool odd = false;
+  for (std::uint32_t i : pos) {
+    const Tri& t = L.corners[L.ids[i]];
+    const auto v = line_values(vec::sub(D.box[t[0]], pbox), vec::sub(D.box[t[1]], pbox), vec::sub(D.box[t[2]], pbox), di);
+    const Meet m = classify(sign_of(v.k), sign_of(v.nd), kUnknown, {sign_of(v.e[0]), sign_of(v.e[1]), sign_of(v.e[2])});
+    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 < 0)) continue;
+    if (m.kind == Cross::proper && m.t0 == 1) {
+      odd = !odd;
+      continue;
+    }
+    ++exact_tests;
+    const ExactMeet e = exact_meet(rel_exact(D, t[0], p), rel_exact(D, t[1], p), rel_exact(D, t[2], p), d);
+    if (e.kind == Cross::none || e.t1 <= 0) continue;
+    if (e.kind != Cross::proper) return std::nullopt;
+    odd = !odd;
+  }
   return odd;
 }
 
@@ -106,7 +147,18 @@ SolidQuery::SolidQuery(const QueryIndex& index) : index_(&index) {
 
 Side SolidQuery::side(const Vec3& p) const {
   CGAL::Protect_FPU_rounding<true> guard;
-  return side_protected(p);
+  SolidCounters n;
+  const Side s = side_protected(p, n);
+  add(n);
+  return s;
+}
+
+void SolidQuery::add(const SolidCounters& n) const {
+  queries_ += n.queries;
+  outward_ += n.outward;
+  inward_ += n.inward;
+  fallback_ += n.fallback;
+  exact_ += n.exact_tests;
 }
 
 std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
@@ -116,7 +168,9 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
   for (std::size_t w = 0; w < nt; ++w)
     pool.emplace_back([&, w]() {
       CGAL::Protect_FPU_rounding<true> guard;
-      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i]);
+      SolidCounters n;  // counted per thread, added once
+      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i], n);
+      add(n);
     });
   for (auto& t : pool) t.join();
   return out;
@@ -124,9 +178,9 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
 
 SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_}; }
 
-Side SolidQuery::side_protected(const Vec3& p) const {
+Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
   const IndexData& D = index_->data();
-  ++queries_;
+  ++n_.queries;
   if (D.apex_double && p == D.apex) return apex_side_;
   for (double x : p)
     if (!std::isfinite(x)) throw UsageError("query point is not finite");
@@ -140,69 +194,134 @@ Side SolidQuery::side_protected(const Vec3& p) const {
   const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
   const double u16 = 16 * std::ldexp(1.0, -53);
   auto dot = [&](const double* c) { return c[0] * qd[0] + c[1] * qd[1] + c[2] * qd[2]; };
-  for_point_leaves(D, qd, q, [&](std::uint32_t leaf) {
-    for (std::uint32_t i = D.leaf_begin[leaf]; i < D.leaf_begin[leaf + 1]; ++i) {
-      const std::uint32_t tri = D.leaf_tris[i];
-      if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
-        const FastTerms& F = D.fast[i];
-        const double nd = dot(F.n), bnd = F.Rn * qs;
-        const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
-        const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp),
-                                {fast_sign(dot(F.m[0]), F.Rm[0] * qs), fast_sign(dot(F.m[1]), F.Rm[1] * qs),
-                                 fast_sign(dot(F.m[2]), F.Rm[2] * qs)});
-        if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
-        if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
-          (m.t1 < 0 ? in_odd : out_odd) ^= true;
-          continue;
-        }
-      }
-      // Stage 2: intervals.
-      const ApexTerms& T = D.terms[tri];
-      const I nd = vec::dot(T.n, q);
-      const Meet m = classify(sign_of(T.k), sign_of(nd), sign_of(nd - T.k),
-                              {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))});
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) continue;
+  const TriList L = solid_list(D);
+  // Tests the triangle at position i; true when P is on it.
+  auto test = [&](std::uint32_t i) {
+    const std::uint32_t tri = L.ids[i];
+    if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
+      const FastTerms& F = L.fast[i];
+      // The edge signs first: two opposite ones mean no meet (most candidates).
+      const int e0 = fast_sign(dot(F.m[0]), F.Rm[0] * qs), e1 = fast_sign(dot(F.m[1]), F.Rm[1] * qs);
+      if (e0 * e1 == -1) return false;
+      const int e2 = fast_sign(dot(F.m[2]), F.Rm[2] * qs);
+      if (e2 * e0 == -1 || e2 * e1 == -1) return false;
+      const double nd = dot(F.n), bnd = F.Rn * qs;
+      const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
+      const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp), {e0, e1, e2});
+      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
       if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
         (m.t1 < 0 ? in_odd : out_odd) ^= true;
-        continue;
-      }
-      ++exact_tests;
-      if (!pe) {
-        pe = to_rational(p);
-        qe = vec::sub(*pe, D.apex_exact);
-      }
-      const Tri& t = D.model->triangles[tri];
-      const ExactMeet e = exact_meet(rel_exact(D, t[0], D.apex_exact), rel_exact(D, t[1], D.apex_exact),
-                                     rel_exact(D, t[2], D.apex_exact), *qe);
-      if (e.kind == Cross::none || e.t1 <= 0) continue;
-      if (e.t0 <= 1 && e.t1 >= 1) {
-        on = true;
-        return true;
-      }
-      if (e.kind == Cross::proper) {
-        (e.t0 < 1 ? in_odd : out_odd) ^= true;
-      } else {
-        if (e.t0 < 1) in_bad = true;
-        if (e.t1 > 1) out_bad = true;
+        return false;
       }
     }
+    // Stage 2: intervals.
+    const ApexTerms& T = L.terms[tri];
+    const I nd = vec::dot(T.n, q);
+    const int sk = sign_of(T.k), snd = sign_of(nd), sp = sign_of(nd - T.k);
+    const std::array<int, 3> se{sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))};
+    const Meet m = classify(sk, snd, sp, se);
+    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
+    if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
+      (m.t1 < 0 ? in_odd : out_odd) ^= true;
+      return false;
+    }
+    ++exact_tests;
+    if (D.by_source && D.apex_double) {  // Stage 3: exact signs on the doubles (corners, O and P are doubles).
+      for (std::uint32_t v : L.corners[tri])
+        if (D.src_points[v] == p) return true;  // P is a corner
+      const Meet x = double_corner_meet(D, L.corners[tri], p, L.fast[i].sk, snd, sp, se);
+      if (x.kind != Cross::coplanar) {
+        if (x.kind == Cross::none || x.t0 <= 0) return false;
+        if (x.t1 == 0) return true;
+        if (x.kind == Cross::proper) (x.t1 < 0 ? in_odd : out_odd) ^= true;
+        else (x.t1 < 0 ? in_bad : out_bad) = true;
+        return false;
+      }
+    }
+    if (!pe) {
+      pe = to_rational(p);
+      qe = vec::sub(*pe, D.apex_exact);
+    }
+    const Tri& t = L.corners[tri];
+    const ExactMeet e = exact_meet(rel_exact(D, t[0], D.apex_exact), rel_exact(D, t[1], D.apex_exact),
+                                   rel_exact(D, t[2], D.apex_exact), *qe);
+    if (e.kind == Cross::none || e.t1 <= 0) return false;
+    if (e.t0 <= 1 && e.t1 >= 1) return true;
+    if (e.kind == Cross::proper) {
+      (e.t0 < 1 ? in_odd : out_odd) ^= true;
+    } else {
+      if (e.t0 < 1) in_bad = true;
+      if (e.t1 > 1) out_bad = true;
+    }
+    return false;
+  };
+  // The leaves holding P: usually one; on a tree ray or face several, which
+  // may list the same source.
+  std::uint32_t first = 0, nleaves = 0;
+  Coords<double> fc{0, 0, 0};
+  bool has_fc = false;
+  thread_local std::vector<std::uint32_t> leaves, pos;
+  for_point_leaves(D, qd, q, [&](std::uint32_t leaf, const Coords<double>* c) {
+    if (nleaves++ == 0) {
+      first = leaf;
+      leaves.clear();
+      if (c) fc = *c, has_fc = true;
+    }
+    leaves.push_back(leaf);
     return false;
   });
-  exact_ += exact_tests;
+  if (nleaves > 0 && D.by_source && D.apex_double) {
+    // P beyond every piece of its leaves: nothing beyond P, outside; P nearer
+    // than every source plane: nothing on O→P, the status of O. |q|² in
+    // double is within a relative 1e-15 of the true one (the bounds allow 1e-10).
+    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+    double lo = HUGE_VAL, hi = 0;
+    for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
+    if (qq > hi) {
+      ++n_.outward;
+      return Side::outside;
+    }
+    if (qq < lo && apex_side_ != Side::on_surface) {
+      ++n_.inward;
+      return apex_side_;
+    }
+  }
+  const int g = has_fc && D.by_source ? D.grid_g[first] : 0;
+  const double S = fc[0] + fc[1] + fc[2];  // > 0 for q ≠ 0 (the grid needs it)
+  if (nleaves == 1 && g > 0 && S > 0) {  // the sources whose shadow box may hold P's direction
+    const std::uint32_t c = D.grid_first[first] + static_cast<std::uint32_t>(grid_cell(fc[0] / S, g) * g + grid_cell(fc[1] / S, g));
+    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+    const IndexData::Cell& cell = D.cells[c];
+    if (qq > cell.r2[1]) {  // as above, over the sources whose shadow may hold P's direction
+      ++n_.outward;
+      return Side::outside;
+    }
+    if (qq < cell.r2[0] && apex_side_ != Side::on_surface) {
+      ++n_.inward;
+      return apex_side_;
+    }
+    for (std::uint32_t j = cell.begin; j < cell.end && !on; ++j) on = test(D.cell_pos[j]);
+  } else if (nleaves == 1) {
+    for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
+  } else if (nleaves > 1) {
+    gather(L, leaves, pos);
+    for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
+  }
+  n_.exact_tests += exact_tests;
   if (on) return Side::on_surface;
   if (!out_bad) {
-    ++outward_;
+    ++n_.outward;
     return out_odd ? Side::inside : Side::outside;
   }
   if (!in_bad && apex_side_ != Side::on_surface) {
-    ++inward_;
+    ++n_.inward;
     return flip(apex_side_, in_odd);
   }
-  ++fallback_;
+  ++n_.fallback;
   if (!pe) pe = to_rational(p);
   std::size_t n = 0;
   const Side s = general_side(D, *pe, pbox, n);
-  exact_ += n;
+  n_.exact_tests += n;
   return s;
 }
 
