@@ -152,6 +152,9 @@ class Driver {
       for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
         const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
         for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), w.chunks[c]);
+        // The chunk's vertex index is done with: freed by the thread that made
+        // it (a node map freed later by another thread serialises on its arena).
+        w.chunks[c].index = {};
         const std::size_t d = ++done;
         if (o_.progress) {
           std::lock_guard<std::mutex> lock(progress_mutex);
@@ -241,7 +244,6 @@ class Driver {
       ch.pieces = {};
       ch.refs = {};
       ch.fresh = {};
-      ch.index = {};
     });
   }
 
