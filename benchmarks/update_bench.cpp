@@ -9,10 +9,12 @@
 // vertices nearest to a random vertex) every chosen vertex moves by a random
 // offset of 0.1% of the bounding box, and the same edit is applied both ways:
 // update(model, mesh, edits) and remesh(edited mesh) in the model's tree
-// (interleaved, best of --reps). Then the interactive loop: one vertex dragged
-// --drags times, each step an update of the previous model. --check compares
-// each update with its rebuild (same_model). Prints a markdown table; --csv
-// writes the rows.
+// (interleaved, best of --reps). The update is timed in place
+// (update_in_place on a copy of the model made before the clock starts; the
+// copying form update() adds that copy, shown as "copy s"). Then the
+// interactive loop: one vertex dragged --drags times, each step an in-place
+// update of the previous model. --check compares each update with its
+// rebuild (same_model). Prints a markdown table; --csv writes the rows.
 //
 // Times are the process's CPU time (single-threaded runs), so that a loaded
 // machine slows both sides alike; the phases of an update (UpdateStats, wall
@@ -134,9 +136,9 @@ int main(int argc, char** argv) {
     const double step = 1e-3 * extent;
     std::ostringstream rows;
     rows << "mesh,triangles,depth,pattern,fraction,moved,resplit,rebuild_cpu_s,update_cpu_s,speedup,engine_share,"
-            "splice_share,fingerprint_share,updates_per_s,same\n";
+            "splice_share,renumber_share,fingerprint_share,copy_s,updates_per_s,same\n";
     std::cout << "| triangles | depth | edit | moved | re-split | rebuild cpu s | update cpu s | speed-up | engine | splice "
-                 "| fingerprints | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                 "| renumber | fingerprints | copy s | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::mt19937_64 rng(42);
     for (const std::string& ds : split_list(depths)) {
       TreeOptions to;
@@ -144,32 +146,36 @@ int main(int argc, char** argv) {
       const Tree tree = build_tree(mesh, to);
       const Model model = rebuild(mesh, tree);
       auto row = [&](const std::string& pattern, double f, std::size_t moved, const UpdateStats& st, double rb,
-                     double up, double ups, const std::string& same) {
+                     double up, double ups, double copy, const std::string& same) {
         const double wall = st.seconds_total > 0 ? st.seconds_total : 1;
-        const double e = st.seconds_engine / wall, sp = st.seconds_splice / wall, fp = st.seconds_fingerprint / wall;
+        const double e = st.seconds_engine / wall, sp = st.seconds_splice / wall, rn = st.seconds_renumber / wall,
+                     fp = st.seconds_fingerprint / wall;
         std::cout << std::fixed << "| " << mesh.triangles.size() << " | " << to.depth << " | " << pattern;
         if (f > 0) std::cout << " " << std::setprecision(1) << 100 * f << "%";
         std::cout << " | " << moved << " | " << st.resplit_triangles << " | " << std::setprecision(3) << rb << " | "
                   << std::setprecision(4) << up << " | " << std::setprecision(1) << (rb > 0 ? rb / up : 0) << "x | "
-                  << std::setprecision(0) << 100 * e << "% | " << 100 * sp << "% | " << 100 * fp << "% | " << same
-                  << " |" << std::endl;
+                  << std::setprecision(0) << 100 * e << "% | " << 100 * sp << "% | " << 100 * rn << "% | " << 100 * fp
+                  << "% | " << std::setprecision(4) << copy << " | " << same << " |" << std::endl;
         rows << mesh_path << "," << mesh.triangles.size() << "," << to.depth << "," << pattern << "," << f << ","
              << moved << "," << st.resplit_triangles << "," << rb << "," << up << "," << (rb > 0 ? rb / up : 0) << ","
-             << e << "," << sp << "," << fp << "," << ups << "," << same << "\n";
+             << e << "," << sp << "," << rn << "," << fp << "," << copy << "," << ups << "," << same << "\n";
       };
       for (const std::string& fs : split_list(fractions)) {
         const double f = std::atof(fs.c_str());
         for (bool clustered : {false, true}) {
           const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(f * static_cast<double>(mesh.points.size())));
           const Edits e = moves(mesh, choose(mesh, k, clustered, rng), step, rng);
-          double best_up = 1e30, best_rb = 1e30;
+          double best_up = 1e30, best_rb = 1e30, best_copy = 1e30;
           UpdateStats best_st;
           std::string same = "-";
           for (int r = 0; r < reps; ++r) {  // interleaved: the machine's load hits both alike
             UpdateStats st;
             Mesh edited;
             auto t = cpu_now();
-            Model u = update(model, mesh, e, &st, &edited);
+            Model u = model;
+            best_copy = std::min(best_copy, since(t));
+            t = cpu_now();
+            update_in_place(u, mesh, e, &st, &edited);
             const double up = since(t);
             t = cpu_now();
             Model full = rebuild(edited, tree);
@@ -177,7 +183,7 @@ int main(int argc, char** argv) {
             if (up < best_up) best_up = up, best_st = st;
             if (check && r == 0) same = same_model(u, full).empty() ? "yes" : "NO";
           }
-          row(clustered ? "clustered" : "random", f, k, best_st, best_rb, best_up, 0, same);
+          row(clustered ? "clustered" : "random", f, k, best_st, best_rb, best_up, 0, best_copy, same);
         }
       }
       // Interactive: drag one vertex, each step updating the last model.
@@ -197,10 +203,11 @@ int main(int argc, char** argv) {
           ed.point[i % 3] += (i % 2 ? -0.5 : 1.0) * step;
           e.list.push_back(ed);
           Mesh next;
-          m = update(m, cur, e, &st, &next);
+          update_in_place(m, cur, e, &st, &next);
           cur = std::move(next);
           sum.seconds_engine += st.seconds_engine;
           sum.seconds_splice += st.seconds_splice;
+          sum.seconds_renumber += st.seconds_renumber;
           sum.seconds_fingerprint += st.seconds_fingerprint;
           sum.seconds_total += st.seconds_total;
           sum.resplit_triangles = std::max(sum.resplit_triangles, st.resplit_triangles);
@@ -209,13 +216,14 @@ int main(int argc, char** argv) {
         const double per = total / drags;
         sum.seconds_engine /= drags;
         sum.seconds_splice /= drags;
+        sum.seconds_renumber /= drags;
         sum.seconds_fingerprint /= drags;
         sum.seconds_total /= drags;
         const double t2 = cpu_now();
         const Model full = rebuild(cur, tree);
         const double rb = since(t2);
         const std::string same = check ? (same_model(m, full).empty() ? "yes" : "NO") : "-";
-        row("drag x" + std::to_string(drags), 0, 1, sum, rb, per, 1.0 / per, same);
+        row("drag x" + std::to_string(drags), 0, 1, sum, rb, per, 1.0 / per, 0, same);
         std::cout << "  drag: " << mesh.triangles.size() << " triangles, depth " << to.depth << ": "
                   << std::setprecision(1) << 1.0 / per << " updates/s (" << std::setprecision(5) << per
                   << " CPU s each)" << std::endl;

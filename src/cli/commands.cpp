@@ -334,13 +334,12 @@ int run_update(const UpdateArgs& a) {
   for (const std::string* in : {&a.model, &a.input, &a.edits, &a.new_input}) outputs.add_input(*in);
   for (const std::string* out : {&a.output, &a.exact_out, &a.stats}) outputs.add_output(*out);
   const Mesh old_mesh = read_mesh(a.input);
-  const Model model = read_model(a.model);
-  check_model_input(model, a.model, old_mesh, a.input);
+  Model r = read_model(a.model);
+  check_model_input(r, a.model, old_mesh, a.input);
   const Edits edits = a.edits.empty() ? diff_meshes(old_mesh, read_mesh(a.new_input), a.new_input) : read_edits(a.edits);
   UpdateStats st;
-  Model r;
   try {
-    r = update(model, old_mesh, edits, &st);
+    update_in_place(r, old_mesh, edits, &st);
   } catch (const UsageError& e) {
     throw InputError(a.model, e.what());  // a model that cannot be updated is a bad input
   }

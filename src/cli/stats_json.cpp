@@ -138,7 +138,8 @@ nlohmann::json update_stats_to_json(const UpdateStats& s) {
   j["dropped_new_vertices"] = s.dropped_new_vertices;
   j["seconds"] = {{"apply", s.seconds_apply},   {"select", s.seconds_select},
                   {"engine", s.seconds_engine}, {"splice", s.seconds_splice},
-                  {"fingerprint", s.seconds_fingerprint}, {"total", s.seconds_total}};
+                  {"renumber", s.seconds_renumber}, {"fingerprint", s.seconds_fingerprint},
+                  {"copy", s.seconds_copy},     {"total", s.seconds_total}};
   return j;
 }
 

@@ -1,6 +1,9 @@
 #include "tetratree/model/model.h"
 
+#include <algorithm>
+#include <array>
 #include <cstring>
+#include <utility>
 #include <thread>
 
 #include "tetratree/error.h"
@@ -10,33 +13,62 @@ namespace tetratree {
 
 namespace {
 
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 0x100000001b3ull;
-  }
-  void u64(std::uint64_t x) { bytes(&x, sizeof x); }
-};
+constexpr std::uint64_t kFnvBasis = 0xcbf29ce484222325ull, kFnvPrime = 0x100000001b3ull;
 
-RVec3 rational_dir(const IVec3& d) {
-  return {Rational(static_cast<double>(d[0])), Rational(static_cast<double>(d[1])), Rational(static_cast<double>(d[2]))};
+// The bytes a fingerprint hashes, in order: the two counts, the points'
+// doubles, the triangles' indices (as they lie in memory, little-endian).
+struct MeshBytes {
+  std::uint64_t counts[2];
+  std::array<std::pair<const unsigned char*, std::size_t>, 3> part;
+  std::size_t at = 0;  // current part
+  explicit MeshBytes(const Mesh& m) : counts{m.points.size(), m.triangles.size()} {
+    part[0] = {reinterpret_cast<const unsigned char*>(counts), sizeof counts};
+    part[1] = {reinterpret_cast<const unsigned char*>(m.points.data()), m.points.size() * sizeof(Vec3)};
+    part[2] = {reinterpret_cast<const unsigned char*>(m.triangles.data()), m.triangles.size() * sizeof(Tri)};
+    skip_empty();
+  }
+  bool done() const { return at == part.size(); }
+  void advance(std::size_t n) {
+    part[at].first += n;
+    part[at].second -= n;
+    skip_empty();
+  }
+  void skip_empty() {
+    while (at < part.size() && part[at].second == 0) ++at;
+  }
+};
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Tri) == 3 * sizeof(std::uint32_t), "packed mesh arrays");
+
+void fnv(std::uint64_t& h, const unsigned char* c, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * kFnvPrime;
 }
 
 }  // namespace
 
 Fingerprint fingerprint(const Mesh& mesh) {
-  Fnv f;
-  f.u64(mesh.points.size());
-  f.u64(mesh.triangles.size());
-  for (const Vec3& p : mesh.points)
-    for (double x : p) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &x, sizeof bits);
-      f.u64(bits);
+  std::uint64_t h = kFnvBasis;
+  for (MeshBytes b(mesh); !b.done(); b.advance(b.part[b.at].second)) fnv(h, b.part[b.at].first, b.part[b.at].second);
+  return {mesh.points.size(), mesh.triangles.size(), h};
+}
+
+std::pair<Fingerprint, Fingerprint> fingerprints(const Mesh& a, const Mesh& b) {
+  // FNV-1a is one chain of multiplications per byte: two chains side by side
+  // take about the time of one.
+  std::uint64_t ha = kFnvBasis, hb = kFnvBasis;
+  MeshBytes x(a), y(b);
+  while (!x.done() && !y.done()) {
+    const std::size_t n = std::min(x.part[x.at].second, y.part[y.at].second);
+    const unsigned char *p = x.part[x.at].first, *q = y.part[y.at].first;
+    for (std::size_t i = 0; i < n; ++i) {
+      ha = (ha ^ p[i]) * kFnvPrime;
+      hb = (hb ^ q[i]) * kFnvPrime;
     }
-  for (const Tri& t : mesh.triangles) f.bytes(t.data(), sizeof t);
-  return {mesh.points.size(), mesh.triangles.size(), f.h};
+    x.advance(n);
+    y.advance(n);
+  }
+  for (; !x.done(); x.advance(x.part[x.at].second)) fnv(ha, x.part[x.at].first, x.part[x.at].second);
+  for (; !y.done(); y.advance(y.part[y.at].second)) fnv(hb, y.part[y.at].first, y.part[y.at].second);
+  return {{a.points.size(), a.triangles.size(), ha}, {b.points.size(), b.triangles.size(), hb}};
 }
 
 std::string fingerprint_hex(std::uint64_t hash) {
@@ -49,31 +81,20 @@ std::string fingerprint_hex(std::uint64_t hash) {
 RVec3 exact_new_vertex(const Model& model, const Mesh& input, std::size_t i) {
   TETRATREE_CHECK(i < model.new_vertices.size(), "new vertex index out of range");
   const NewVertex& v = model.new_vertices[i];
-  const RVec3 o = to_rational(model.tree.apex());
-  const RVec3 d = rational_dir(v.dir);
-  auto rel = [&](std::uint32_t k) { return vec::sub(to_rational(input.points.at(k)), o); };
-  RVec3 off;
+  RVec3 p;
   if (v.support.kind == VertexSupport::edge) {
-    // Edge (a, b) ∩ {n·(P − O) = 0}: P − O = (fb·qa − fa·qb) / (fb − fa).
-    const RVec3 qa = rel(v.support.a), qb = rel(v.support.b);
-    const Rational fa = vec::dot(qa, d), fb = vec::dot(qb, d), den = fb - fa;
-    if (den == 0) throw InputError("model", "new vertex " + std::to_string(i) + ": its edge is parallel to its plane");
-    for (int k = 0; k < 3; ++k) off[k] = (qa[k] * fb - qb[k] * fa) / den;
+    // Edge (a, b) ∩ {n·(P − O) = 0}.
+    if (!edge_plane_point(input.points.at(v.support.a), input.points.at(v.support.b), model.tree.apex(), v.dir,
+                          false, p))
+      throw InputError("model", "new vertex " + std::to_string(i) + ": its edge is parallel to its plane");
   } else {
+    // {O + s·d} ∩ plane(T), or O when that plane holds O.
     const Tri& t = input.triangles.at(v.support.a);
-    const RVec3 a = rel(t[0]);
-    const RVec3 n = vec::cross(vec::sub(rel(t[1]), a), vec::sub(rel(t[2]), a));
-    const Rational na = vec::dot(n, a);
-    if (na == 0) {
-      off = {Rational(0), Rational(0), Rational(0)};  // T's plane holds O: the vertex is O
-    } else {
-      const Rational nd = vec::dot(n, d);
-      if (nd == 0) throw InputError("model", "new vertex " + std::to_string(i) + ": its line is parallel to its triangle");
-      const Rational s = na / nd;
-      for (int k = 0; k < 3; ++k) off[k] = s * d[k];
-    }
+    if (!line_plane_point(input.points.at(t[0]), input.points.at(t[1]), input.points.at(t[2]), model.tree.apex(),
+                          v.dir, false, p))
+      throw InputError("model", "new vertex " + std::to_string(i) + ": its line is parallel to its triangle");
   }
-  return vec::add(off, o);
+  return p;
 }
 
 void build_exact_points(Model& model, const Mesh& input, int threads) {

@@ -136,7 +136,7 @@ class Driver {
   // Split, in parallel over triangle ranges (chunks, taken in any order by
   // the threads; each chunk's output depends only on its triangles).
   void split(const Tree& tree, Work& w) {
-    ConeCache cache(tree.roots(), std::min(tree.max_depth(), 6));
+    const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
     const std::size_t nt = mesh_.triangles.size();
     const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(w.threads) * 16) + 1);
     const std::size_t n_chunks = (nt + chunk_size - 1) / chunk_size;

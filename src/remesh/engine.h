@@ -31,6 +31,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <unordered_map>
 #include <vector>
 
@@ -162,6 +165,19 @@ class ConeCache {
     for (std::size_t r = 0; r < root_cones(roots).size(); ++r) fill(root_key(static_cast<int>(r)), root_cones(roots)[r], 1);
   }
   const Entry* find(NodeKey k) const { return k < entries_.size() ? &entries_[k] : nullptr; }
+
+  // One cache per root family and depth, built on first use and shared by
+  // every later run in the process (read-only, so by any number of threads):
+  // building the depth-6 one costs as much as splitting a few thousand
+  // triangles, which is all an update's engine run does.
+  static const ConeCache& shared(RootKind roots, int depth) {
+    static std::mutex mutex;
+    static std::map<std::pair<RootKind, int>, std::unique_ptr<const ConeCache>> caches;
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& c = caches[{roots, depth}];
+    if (!c) c = std::make_unique<const ConeCache>(roots, depth);
+    return *c;
+  }
 
  private:
   void fill(NodeKey k, const Cone& c, int d) {
@@ -402,11 +418,66 @@ class Engine {
     } else {
       sup = {Support::face, tri_, 0};
     }
-    // Definition: the cut plane for an edge point; for a point inside T the
+    // Definition: the cut plane for an edge point (one canonical plane when
+    // the point lies on several, edge_definition); for a point inside T the
     // line through O common to the polygon edge's plane and the cut plane.
     const IVec3 dir = sup.kind == Support::edge ? test.g : canonical_direction(tetratree::cross(along.plane, test.g));
     V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
+    if (sup.kind == Support::edge) out.dir = edge_definition(out.p, test.g, ctx, sup);
     return out;
+  }
+
+  static int128 dot128(const IVec3& a, const IVec3& b) {
+    return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] + static_cast<int128>(a[2]) * b[2];
+  }
+
+  // An edge point on a tree line through O (or at O itself) lies on several
+  // tree planes, and which of them clips the edge first depends on the
+  // triangle (so on the triangle order, and a rebuild and an update would
+  // record different ones). Its definition is one of them, the same whatever
+  // the triangle: the least lexicographically normalised normal among the
+  // tree planes through that ray (the face planes through it of the leaves
+  // holding it; at O the root planes) that do not contain the edge.
+  IVec3 edge_definition(const typename Path::Point& p, const IVec3& g, const CutCtx& ctx, const Support& sup) {
+    IVec3 ray;
+    const int on = path_.line_of(p, g, ctx, ray);
+    if (on == 0) return g;
+    const std::vector<IVec3>& candidates = on == 2 ? planes_ : planes_through(ray);
+    const typename Path::Point a = path_.input(sup.a);
+    bool found = false;
+    IVec3 best{0, 0, 0};
+    for (const IVec3& f : candidates) {
+      Test t;
+      t.g = f;
+      if (path_.sign(a, t) == 0) continue;  // holds a (and P): contains the edge
+      const IVec3 n = lex_normalized(f);
+      if (!found || n < best) best = n, found = true;
+    }
+    return found ? best : g;  // (none only with inconsistent signs: the fast path)
+  }
+
+  // The face planes (lexicographically normalised, sorted) through ray d of
+  // every leaf whose closed cone holds d, found by integer signs from the
+  // roots down; cached per ray.
+  const std::vector<IVec3>& planes_through(const IVec3& d) {
+    auto it = through_.find(d);
+    if (it != through_.end()) return it->second;
+    std::vector<IVec3> out;
+    for (std::size_t r = 0; r < roots_.size(); ++r) collect_planes(root_key(static_cast<int>(r)), roots_[r], d, out);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return through_.emplace(d, std::move(out)).first->second;
+  }
+
+  void collect_planes(NodeKey key, const Cone& K, const IVec3& d, std::vector<IVec3>& out) const {
+    for (int i = 0; i < 3; ++i)
+      if (dot128(K.plane[i], d) < 0) return;
+    if (tree_.is_leaf(key)) {
+      for (int i = 0; i < 3; ++i)
+        if (dot128(K.plane[i], d) == 0) out.push_back(lex_normalized(K.plane[i]));
+      return;
+    }
+    for (int c = 0; c < 4; ++c) collect_planes(child_key(key, c), child_cone_of(key, K, c), d, out);
   }
 
   const ConeCache::Entry& entry(NodeKey key, const Cone& cone, ConeCache::Entry& scratch) {
@@ -535,6 +606,34 @@ class Engine {
   std::uint32_t tri_ = 0;
   Poly<Path> base_;
   std::vector<std::array<int, 3>> plane_signs_;
+  std::map<IVec3, std::vector<IVec3>> through_;  // planes_through cache
 };
+
+// Path::line_of for paths whose points do not know it: whether point p, cut
+// on plane g, lies on a second plane of the context (then on the tree line
+// through O common to both: 1, `ray` set to the direction from O towards p)
+// or on three independent ones (O itself: 2); 0 otherwise. The filtered
+// path's points carry it (their identity keys).
+template <class Path>
+int line_by_signs(Path& path, const typename Path::Point& p, const IVec3& g, const CutCtx& ctx, IVec3& ray) {
+  auto sign = [&](const IVec3& h) {
+    Test t;
+    t.g = h;
+    return path.sign(p, t);
+  };
+  for (int i = 0; i < ctx.n_active; ++i) {
+    const IVec3& h = ctx.active[i];
+    if (same_line(h, g) || sign(h) != 0) continue;
+    const IVec3 d = canonical_direction(tetratree::cross(g, h));
+    for (int j = 0; j < ctx.n_active; ++j) {
+      const IVec3& k = ctx.active[j];
+      const int128 kd = static_cast<int128>(k[0]) * d[0] + static_cast<int128>(k[1]) * d[1] + static_cast<int128>(k[2]) * d[2];
+      if (kd != 0 && sign(k) == 0) return 2;
+    }
+    ray = sign(d) >= 0 ? d : neg(d);
+    return 1;
+  }
+  return 0;
+}
 
 }  // namespace tetratree::detail

@@ -64,6 +64,7 @@ class ExactPath {
   }
 
   static Key key(const V<ExactPath>& x) { return {x.sup, x.p.q}; }
+  int line_of(const Point& p, const IVec3& g, const CutCtx& ctx, IVec3& ray) { return line_by_signs(*this, p, g, ctx, ray); }
 
   RVec3 exact_offset(const Point& x) const { return x.q; }
   Vec3 double_point(const Point& x, std::uint64_t&) const {

@@ -93,6 +93,7 @@ class FastPath {
   }
 
   static Key key(const V<FastPath>& x) { return {x.sup, x.p.q}; }
+  int line_of(const Point& p, const IVec3& g, const CutCtx& ctx, IVec3& ray) { return line_by_signs(*this, p, g, ctx, ray); }
 
   RVec3 exact_offset(const Point& x) const {
     const Vec3 p = position(x);

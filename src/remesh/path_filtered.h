@@ -227,26 +227,31 @@ class FilteredPath {
 
   static Key key(const V<FilteredPath>& x) { return {x.sup, x.p.kk, x.p.kdir}; }
 
+  // Engine::edge_definition: the tree line (or O) an edge point lies on, as
+  // cut() found it.
+  int line_of(const Point& p, const IVec3&, const CutCtx&, IVec3& ray) const {
+    if (p.kk == KeyKind::apex) return 2;
+    if (p.kk != KeyKind::line) return 0;
+    ray = p.ssign >= 0 ? p.kdir : neg(p.kdir);
+    return 1;
+  }
+
   // P − O exactly, from the definition.
   RVec3 exact_offset(const Point& x) const {
     switch (x.def) {
       case Def::input: return exact_input(x.u);
       case Def::apex: return {Rational(0), Rational(0), Rational(0)};
       case Def::edge_plane: {
-        const RVec3 qu = exact_input(x.u), qv = exact_input(x.v);
-        const Rational fu = vec::dot(qu, x.f), fv = vec::dot(qv, x.f);
-        const Rational den = fv - fu;
         RVec3 r;
-        for (int i = 0; i < 3; ++i) r[i] = (qu[i] * fv - qv[i] * fu) / den;
+        TETRATREE_CHECK(edge_plane_point(mesh_.points[x.u], mesh_.points[x.v], apex_, x.f, true, r),
+                        "edge parallel to its cut plane");
         return r;
       }
       case Def::line: {
         const Tri& T = mesh_.triangles[x.u];
-        const RVec3 a = exact_input(T[0]);
-        const RVec3 n = vec::cross(vec::sub(exact_input(T[1]), a), vec::sub(exact_input(T[2]), a));
-        const Rational s = vec::dot(n, a) / vec::dot(n, x.f);
         RVec3 r;
-        for (int i = 0; i < 3; ++i) r[i] = s * Rational(static_cast<double>(x.f[i]));
+        TETRATREE_CHECK(line_plane_point(mesh_.points[T[0]], mesh_.points[T[1]], mesh_.points[T[2]], apex_, x.f, true, r),
+                        "cut line parallel to the triangle");
         return r;
       }
     }

@@ -1,6 +1,7 @@
 #include "tetratree/remesh/remesh.h"
 
 #include <chrono>
+#include <optional>
 
 #include "paths.h"
 #include "tetratree/error.h"
@@ -34,7 +35,9 @@ Model remesh(const Mesh& mesh, const RemeshOptions& options) {
   if (mesh.points.empty() || mesh.triangles.empty()) throw UsageError("the mesh has no triangles");
   if (options.epsilon < 0) throw UsageError("epsilon must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
-  const Tree tree = options.given_tree ? *options.given_tree : build_tree(mesh, options.tree, options.threads);
+  std::optional<Tree> built;
+  if (!options.given_tree) built = build_tree(mesh, options.tree, options.threads);
+  const Tree& tree = options.given_tree ? *options.given_tree : *built;
   const double seconds_tree = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Model m;
   switch (options.arithmetic) {

@@ -17,14 +17,10 @@ Model canonicalize(const Model& m) {
   const std::size_t n_in = m.input_points, n_new = m.new_vertices.size();
   std::vector<std::uint32_t> by_def(n_new);
   std::iota(by_def.begin(), by_def.end(), 0u);
-  // By support, then by the exact point when the model has it (a vertex on a
-  // tree ray lies on several tree planes, and each of them defines it), else
-  // by the definition vector.
-  const bool exact = m.exact_points.size() == n_in + n_new;
+  // By support, then by definition (which fixes the point).
   std::sort(by_def.begin(), by_def.end(), [&](std::uint32_t x, std::uint32_t y) {
     const NewVertex &a = m.new_vertices[x], &b = m.new_vertices[y];
     if (support_key(a) != support_key(b)) return support_key(a) < support_key(b);
-    if (exact) return m.exact_points[n_in + x] < m.exact_points[n_in + y];
     return a.dir < b.dir;
   });
   std::vector<std::uint32_t> rank(n_new);
@@ -81,12 +77,8 @@ std::string same_model(const Model& a0, const Model& b0) {
   if (a0.triangles.size() != b0.triangles.size())
     return "triangles " + std::to_string(a0.triangles.size()) + " / " + std::to_string(b0.triangles.size());
   const Model a = canonicalize(a0), b = canonicalize(b0);
-  // Definitions are compared as the points they define when both models have
-  // exact points (compared below): two tree planes through one ray define the
-  // same vertex.
-  const bool exact = a.exact_points.size() == a.vertex_count() && b.exact_points.size() == b.vertex_count();
   for (std::size_t j = 0; j < a.new_vertices.size(); ++j)
-    if (!(a.new_vertices[j].support == b.new_vertices[j].support) || (!exact && a.new_vertices[j].dir != b.new_vertices[j].dir)) {
+    if (!(a.new_vertices[j] == b.new_vertices[j])) {
       const NewVertex &x = a.new_vertices[j], &y = b.new_vertices[j];
       s << "new vertex " << j << " (canonical order): support " << int(x.support.kind) << ":" << x.support.a << ","
         << x.support.b << " dir " << x.dir[0] << "," << x.dir[1] << "," << x.dir[2] << " / support "

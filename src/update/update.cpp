@@ -133,6 +133,7 @@ Selection select(const Mesh& old_mesh, const Mesh& mesh, const Edits& edits, con
 // the triangles in increasing order (so pieces come in the rebuild's order).
 struct SubRun {
   std::vector<std::uint32_t> vertex;  // sub vertex -> vertex of the edited mesh
+  Mesh mesh;
   Model model;
 };
 
@@ -142,7 +143,7 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   for (std::uint32_t f : faces) r.vertex.insert(r.vertex.end(), mesh.triangles[f].begin(), mesh.triangles[f].end());
   std::sort(r.vertex.begin(), r.vertex.end());
   r.vertex.erase(std::unique(r.vertex.begin(), r.vertex.end()), r.vertex.end());
-  Mesh sub;
+  Mesh& sub = r.mesh;
   sub.points.reserve(r.vertex.size());
   for (std::uint32_t v : r.vertex) sub.points.push_back(mesh.points[v]);
   sub.triangles.reserve(faces.size());
@@ -160,229 +161,347 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   o.given_tree = model.tree;
   o.arithmetic = Arithmetic::filtered;
   o.coordinates = true;
-  o.exact_coordinates = true;  // shared vertices are matched by exact position
+  // Exact coordinates only where needed (exact_of): most of the engine's
+  // vertices on kept edges are the kept ones, matched by definition. Adaptive
+  // trees compute them anyway (T-junction pass).
+  o.exact_coordinates = !model.tree.is_uniform();
   r.model = remesh(sub, o);
   return r;
 }
 
-// Old triangles in source order: the identity when they already are (as
-// remesh and update make them).
-std::vector<std::uint32_t> by_source(const Model& m) {
-  if (std::is_sorted(m.source.begin(), m.source.end())) return {};
+// Old triangles in source order (models from remesh and update already are).
+void sort_by_source(Model& m) {
+  if (std::is_sorted(m.source.begin(), m.source.end())) return;
   std::vector<std::uint32_t> order(m.source.size());
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return m.source[x] < m.source[y]; });
-  return order;
+  auto permute = [&](auto& v) {
+    if (v.size() != order.size()) return;
+    auto w = v;
+    for (std::size_t k = 0; k < order.size(); ++k) w[k] = v[order[k]];
+    v = std::move(w);
+  };
+  permute(m.triangles);
+  permute(m.node);
+  permute(m.source);
+  permute(m.kase);
 }
 
-}  // namespace
-
-Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats_out, Mesh* edited) {
-  const auto t0 = Clock::now();
-  UpdateStats st;
+void check_updatable(const Model& model, const Mesh& old_mesh) {
   if (model.deformed) throw UsageError("cannot update a deformed model (update the undeformed one, then deform)");
   if (model.approximate) throw UsageError("cannot update an approximate model (read from a PLY): use the exact model");
   if (model.input_points != old_mesh.points.size() ||
       (!model.points.empty() && model.points.size() != model.vertex_count()) ||
-      (!model.exact_points.empty() && model.exact_points.size() != model.vertex_count()))
+      (!model.exact_points.empty() && model.exact_points.size() != model.vertex_count()) ||
+      model.node.size() != model.triangles.size() || model.source.size() != model.triangles.size() ||
+      (!model.kase.empty() && model.kase.size() != model.triangles.size()))
     throw UsageError("the model has no definitions of its new vertices, or they do not match its points");
   for (const NewVertex& v : model.new_vertices)
     if (v.support.kind == VertexSupport::unknown)
       throw UsageError("the model does not record the supports of its new vertices (a version-1 .ttx or a PLY): remesh again");
-  if (fingerprint(old_mesh) != model.input)
-    throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
-  const auto t1 = Clock::now();
+}
+
+}  // namespace
+
+void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats_out, Mesh* edited) {
+  const auto t0 = Clock::now();
+  UpdateStats st;
+  check_updatable(m, old_mesh);
   Mesh mesh = apply(old_mesh, edits);
+  const auto t1 = Clock::now();
+  // The old mesh checked, the edited one recorded (both hashed in one pass).
+  const auto [old_print, new_print] = fingerprints(old_mesh, mesh);
+  if (old_print != m.input)
+    throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
   const auto t2 = Clock::now();
 
-  const Selection sel = select(old_mesh, mesh, edits, model.tree, st);
+  sort_by_source(m);
+  if (m.kase.size() != m.triangles.size()) m.kase.assign(m.triangles.size(), 0);
+  const Selection sel = select(old_mesh, mesh, edits, m.tree, st);
   const auto t3 = Clock::now();
-  const SubRun sub = run_engine(mesh, sel.engine, model);
+  const SubRun sub = run_engine(mesh, sel.engine, m);
   const auto t4 = Clock::now();
 
-  // --- splice: kept vertices (old order), then the engine's new ones --------
+  // --- splice: O(edit) work on the model, in place -------------------------
   const std::uint32_t nv_old = static_cast<std::uint32_t>(old_mesh.points.size());
   const std::uint32_t nv = static_cast<std::uint32_t>(mesh.points.size());
-  const std::vector<std::uint32_t> order = by_source(model);
-  const std::size_t n_tri_old = model.triangles.size();
-  auto old_at = [&](std::size_t k) { return order.empty() ? k : order[k]; };
-  // Old new vertices still used by a kept triangle, numbered in their order.
-  std::vector<std::uint32_t> old_map(model.new_vertices.size(), kNone);
-  for (std::size_t k = 0; k < n_tri_old; ++k) {
-    if (sel.in_resplit[model.source[k]]) continue;
-    for (std::uint32_t v : model.triangles[k])
-      if (v >= nv_old) old_map[v - nv_old] = 0;
+  const std::size_t nf_old = old_mesh.triangles.size();
+  const std::size_t n_tri_old = m.triangles.size();
+  const std::uint32_t n_new_old = static_cast<std::uint32_t>(m.new_vertices.size());
+  // The output triangles of an old input triangle (triangles are by
+  // source): first_of[f] .. first_of[f + 1], from one sequential pass (binary
+  // searches per triangle cost a cache miss per step on large models).
+  std::vector<std::uint32_t> first_of(nf_old + 1, 0);
+  for (std::uint32_t src : m.source) ++first_of[src + 1];
+  for (std::size_t f = 0; f < nf_old; ++f) first_of[f + 1] += first_of[f];
+  auto range_of = [&](std::size_t f) -> std::pair<std::size_t, std::size_t> {
+    if (f >= nf_old) return {n_tri_old, n_tri_old};
+    return {first_of[f], first_of[f + 1]};
+  };
+  // Old new vertices used by the dropped triangles (those of re-split sources).
+  std::vector<std::pair<std::size_t, std::size_t>> dropped_at;  // per re-split source, its old range
+  std::vector<std::uint32_t> cand;
+  dropped_at.reserve(sel.resplit.size());
+  for (std::uint32_t f : sel.resplit) {
+    dropped_at.push_back(range_of(f));
+    for (std::size_t k = dropped_at.back().first; k < dropped_at.back().second; ++k)
+      for (std::uint32_t v : m.triangles[k])
+        if (v >= nv_old) cand.push_back(v - nv_old);
+    st.dropped_output_triangles += dropped_at.back().second - dropped_at.back().first;
   }
-  Model res;
-  std::vector<std::uint32_t> kept_old;  // old new-vertex indices kept, in order
-  for (std::size_t j = 0; j < old_map.size(); ++j)
-    if (old_map[j] == 0) {
-      old_map[j] = nv + static_cast<std::uint32_t>(kept_old.size());
-      kept_old.push_back(static_cast<std::uint32_t>(j));
-    }
-  st.kept_new_vertices = kept_old.size();
+  std::sort(cand.begin(), cand.end());
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  // Kept triangles that may use such a vertex or one the engine makes again:
+  // a vertex on input edge (a, b) is used only by triangles with both corners,
+  // and a kept triangle keeps its corners. The old new vertices they use.
+  std::vector<char> near = sel.corner;
+  for (std::uint32_t j : cand) {
+    const NewVertex& v = m.new_vertices[j];
+    if (v.support.kind == VertexSupport::edge) near[v.support.a] = near[v.support.b] = 1;
+  }
+  std::vector<char> is_kept_near(n_new_old, 0);
+  std::vector<std::uint32_t> kept_near;  // old new-vertex indices
+  for (std::size_t f = 0; f < nf_old; ++f) {
+    if (sel.in_resplit[f]) continue;
+    const Tri& t = old_mesh.triangles[f];
+    if (near[t[0]] + near[t[1]] + near[t[2]] < 2) continue;
+    const auto r = range_of(f);
+    for (std::size_t k = r.first; k < r.second; ++k)
+      for (std::uint32_t v : m.triangles[k])
+        if (v >= nv_old && !is_kept_near[v - nv_old]) {
+          is_kept_near[v - nv_old] = 1;
+          kept_near.push_back(v - nv_old);
+        }
+  }
+  std::vector<std::uint32_t> holes;  // dropped old new vertices, ascending
+  for (std::uint32_t j : cand)
+    if (!is_kept_near[j]) holes.push_back(j);
+  st.dropped_new_vertices = holes.size();
+  st.kept_new_vertices = n_new_old - holes.size();
+  // The kept vertices the engine may make again: on an edge between two
+  // corners of re-split triangles, matched by definition (the engine gives
+  // a point one definition whatever the triangle making it).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> shared;  // (edge, kept old new-vertex index), sorted
+  for (std::uint32_t j : kept_near) {
+    const NewVertex& v = m.new_vertices[j];
+    if (v.support.kind == VertexSupport::edge && sel.corner[v.support.a] && sel.corner[v.support.b])
+      shared.push_back({edge_key(v.support.a, v.support.b), j});
+  }
+  std::sort(shared.begin(), shared.end());
   const Model& sm = sub.model;
   const std::uint32_t sub_in = static_cast<std::uint32_t>(sub.vertex.size());
-  st.dropped_new_vertices = model.new_vertices.size() - kept_old.size();
-  // The kept vertices the engine may make again: on an edge between two
-  // corners of re-split triangles. A point where its edge crosses a tree
-  // line through O lies on several tree planes, so it may be made with
-  // another definition: it is matched by its edge and exact position.
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> shared;  // edge -> kept old new-vertex indices
-  for (std::uint32_t j : kept_old) {
-    const NewVertex& v = model.new_vertices[j];
-    if (v.support.kind == VertexSupport::edge && sel.corner[v.support.a] && sel.corner[v.support.b])
-      shared[edge_key(v.support.a, v.support.b)].push_back(j);
-  }
-  auto old_exact = [&](std::uint32_t j) {
-    return model.exact_points.empty() ? exact_new_vertex(model, old_mesh, j) : model.exact_points[nv_old + j];
+  auto sub_exact = [&](std::uint32_t j) {  // the engine's new vertex j, exactly
+    return sm.exact_points.empty() ? exact_new_vertex(sm, sub.mesh, j) : sm.exact_points[sub_in + j];
   };
-  // First kept source using each old new vertex (triangles are in source
-  // order), to keep the definition the rebuild would record: the first
-  // triangle's.
-  std::vector<std::uint32_t> first_kept(shared.empty() ? 0 : old_map.size(), kNone);
-  if (!shared.empty())
-    for (std::size_t k = 0; k < n_tri_old; ++k) {
-      const std::size_t i = old_at(k);
-      if (sel.in_resplit[model.source[i]]) continue;
-      for (std::uint32_t v : model.triangles[i])
-        if (v >= nv_old && first_kept[v - nv_old] == kNone) first_kept[v - nv_old] = model.source[i];
-    }
-  std::vector<std::uint32_t> first_sub(sm.new_vertices.size(), kNone);  // first re-split source using it
-  for (std::size_t k = 0; k < sm.triangles.size(); ++k) {
-    const std::uint32_t src = sel.engine[sm.source[k]];
-    if (!sel.in_resplit[src]) continue;
-    for (std::uint32_t v : sm.triangles[k])
-      if (v >= sub_in && first_sub[v - sub_in] == kNone) first_sub[v - sub_in] = src;
-  }
-  std::vector<std::uint32_t> redefine;  // kept old vertices whose definition the engine's replaces
-  std::vector<NewVertex> redefined;
-  // The engine's new vertices used by re-split triangles, in its order.
-  std::vector<std::uint32_t> sub_map(sm.new_vertices.size(), kNone);
+  std::vector<char> used_sub(sm.new_vertices.size(), 0);  // used by a re-split triangle
   for (std::size_t k = 0; k < sm.triangles.size(); ++k) {
     if (!sel.in_resplit[sel.engine[sm.source[k]]]) continue;
     for (std::uint32_t v : sm.triangles[k])
-      if (v >= sub_in) sub_map[v - sub_in] = 0;
+      if (v >= sub_in) used_sub[v - sub_in] = 1;
   }
-  std::vector<std::uint32_t> made;  // engine new-vertex indices appended, in order
+  // The engine's new vertices used by re-split triangles: an old kept vertex
+  // (the same support and definition) or a made one.
+  constexpr std::uint32_t kMadeBit = 0x80000000u;
+  std::vector<std::uint32_t> sub_old(sm.new_vertices.size(), kNone);  // old index, or kMadeBit | made index
+  std::vector<std::uint32_t> made;  // engine new-vertex indices, in order
   std::vector<NewVertex> made_def;
-  for (std::size_t j = 0; j < sub_map.size(); ++j) {
-    if (sub_map[j] == kNone) continue;
+  for (std::size_t j = 0; j < sm.new_vertices.size(); ++j) {
+    if (!used_sub[j]) continue;
     NewVertex v = sm.new_vertices[j];
     if (v.support.kind == VertexSupport::edge) {
       v.support.a = sub.vertex[v.support.a];
       v.support.b = sub.vertex[v.support.b];
-      auto it = shared.find(edge_key(v.support.a, v.support.b));
-      if (it != shared.end()) {
-        const RVec3& p = sm.exact_points[sub_in + j];
-        bool found = false;
-        for (std::uint32_t k : it->second)
-          if (old_exact(k) == p) {
-            sub_map[j] = old_map[k];
-            if (!(model.new_vertices[k] == v) && first_sub[j] < first_kept[k]) {
-              redefine.push_back(k);
-              redefined.push_back(v);
-            }
-            found = true;
-            break;
-          }
-        if (found) continue;
-      }
+      const std::uint64_t e = edge_key(v.support.a, v.support.b);
+      for (auto it = std::lower_bound(shared.begin(), shared.end(), std::make_pair(e, 0u));
+           it != shared.end() && it->first == e; ++it)
+        if (m.new_vertices[it->second] == v) {
+          sub_old[j] = it->second;
+          break;
+        }
+      if (sub_old[j] != kNone) continue;
     } else {
       v.support.a = sel.engine[v.support.a];
     }
-    sub_map[j] = nv + static_cast<std::uint32_t>(kept_old.size() + made.size());
+    sub_old[j] = kMadeBit | static_cast<std::uint32_t>(made.size());
     made.push_back(static_cast<std::uint32_t>(j));
     made_def.push_back(v);
   }
   st.made_new_vertices = made.size();
 
-  res.tree = model.tree;
-  res.input_points = nv;
-  res.new_vertices.reserve(kept_old.size() + made.size());
-  for (std::uint32_t j : kept_old) res.new_vertices.push_back(model.new_vertices[j]);
-  for (std::size_t k = 0; k < redefine.size(); ++k) res.new_vertices[old_map[redefine[k]] - nv] = redefined[k];
-  res.new_vertices.insert(res.new_vertices.end(), made_def.begin(), made_def.end());
-  if (!model.points.empty()) {
-    res.points.reserve(res.vertex_count());
-    res.points.insert(res.points.end(), mesh.points.begin(), mesh.points.end());
-    for (std::uint32_t j : kept_old) res.points.push_back(model.points[nv_old + j]);
-    for (std::uint32_t j : made) res.points.push_back(sm.points[sub_in + j]);
-  }
-  if (!model.exact_points.empty()) {
-    res.exact_points.reserve(res.vertex_count());
-    res.exact_points.insert(res.exact_points.end(), model.exact_points.begin(), model.exact_points.begin() + nv_old);
-    for (std::uint32_t i = 0; i < nv; ++i) {
-      if (i >= nv_old) res.exact_points.push_back(to_rational(mesh.points[i]));
-      else if (mesh.points[i] != old_mesh.points[i]) res.exact_points[i] = to_rational(mesh.points[i]);
+  // Slots of the new vertices (index − nv): made ones fill the dropped ones'
+  // holes, then are appended; when fewer are made than dropped, the last
+  // vertices move into the remaining holes (and the triangles using them are
+  // renumbered).
+  const std::size_t n_new = n_new_old - holes.size() + made.size();
+  std::vector<std::uint32_t> slot(made.size());
+  std::unordered_map<std::uint32_t, std::uint32_t> moved;  // old index -> new, for the moved last vertices
+  for (std::size_t i = 0; i < made.size(); ++i)
+    slot[i] = i < holes.size() ? holes[i] : static_cast<std::uint32_t>(n_new_old + (i - holes.size()));
+  if (made.size() < holes.size()) {
+    std::size_t lo = made.size(), hi = holes.size();  // holes[lo..hi) still open
+    std::uint32_t from = n_new_old;
+    while (lo < hi && holes[lo] < n_new) {
+      --from;
+      if (hi > lo && holes[hi - 1] == from) {
+        --hi;  // the last vertex is itself dropped
+        continue;
+      }
+      moved[from] = holes[lo++];
     }
-    for (std::uint32_t j : kept_old) res.exact_points.push_back(model.exact_points[nv_old + j]);
-    for (std::uint32_t j : made) res.exact_points.push_back(sm.exact_points[sub_in + j]);
   }
-
-  // Triangles in source order: the kept ones renumbered, the re-split ones
-  // from the engine spliced in where their source falls.
-  const std::size_t reserve = n_tri_old + sm.triangles.size();
-  res.triangles.reserve(reserve);
-  res.node.reserve(reserve);
-  res.source.reserve(reserve);
-  res.kase.reserve(reserve);
-  std::size_t next_sub = 0;
-  auto emit_sub_before = [&](std::size_t limit) {  // engine triangles with source < limit
-    for (; next_sub < sm.triangles.size(); ++next_sub) {
-      const std::uint32_t src = sel.engine[sm.source[next_sub]];
-      if (src >= limit) break;
-      if (!sel.in_resplit[src]) continue;
-      Tri t = sm.triangles[next_sub];
-      for (auto& v : t) v = v < sub_in ? sub.vertex[v] : sub_map[v - sub_in];
-      res.triangles.push_back(t);
-      res.node.push_back(sm.node[next_sub]);
-      res.source.push_back(src);
-      res.kase.push_back(sm.kase[next_sub]);
-      ++st.new_output_triangles;
-    }
+  auto final_old = [&](std::uint32_t j) {  // final vertex number of old new vertex j
+    if (j >= n_new && !moved.empty()) j = moved.at(j);
+    return nv + j;
   };
-  for (std::size_t k = 0; k < n_tri_old; ++k) {
-    const std::size_t i = old_at(k);
-    const std::uint32_t src = model.source[i];
-    if (sel.in_resplit[src]) {
-      ++st.dropped_output_triangles;
-      continue;
-    }
-    emit_sub_before(src);
-    Tri t = model.triangles[i];
-    for (auto& v : t)
-      if (v >= nv_old) v = old_map[v - nv_old];
-    res.triangles.push_back(t);
-    res.node.push_back(model.node[i]);
-    res.source.push_back(src);
-    res.kase.push_back(model.kase.empty() ? 0 : model.kase[i]);
-    ++st.kept_output_triangles;
+  const bool have_points = !m.points.empty(), have_exact = !m.exact_points.empty();
+  if (n_new > n_new_old) {
+    m.new_vertices.resize(n_new);
+    if (have_points) m.points.resize(nv_old + n_new);
+    if (have_exact) m.exact_points.resize(nv_old + n_new);
   }
-  emit_sub_before(mesh.triangles.size());
+  for (const auto& [from, to] : moved) {
+    m.new_vertices[to] = m.new_vertices[from];
+    if (have_points) m.points[nv_old + to] = m.points[nv_old + from];
+    if (have_exact) m.exact_points[nv_old + to] = std::move(m.exact_points[nv_old + from]);
+  }
+  for (std::size_t i = 0; i < made.size(); ++i) {
+    m.new_vertices[slot[i]] = made_def[i];
+    if (have_points) m.points[nv_old + slot[i]] = sm.points[sub_in + made[i]];
+    if (have_exact) m.exact_points[nv_old + slot[i]] = sub_exact(made[i]);
+  }
+  if (n_new < n_new_old) {
+    m.new_vertices.resize(n_new);
+    if (have_points) m.points.resize(nv_old + n_new);
+    if (have_exact) m.exact_points.resize(nv_old + n_new);
+  }
+  for (const Edit& e : edits.list)
+    if (e.kind == Edit::Kind::move_vertex && e.index < nv_old) {
+      if (have_points) m.points[e.index] = mesh.points[e.index];
+      if (have_exact) m.exact_points[e.index] = to_rational(mesh.points[e.index]);
+    }
+  auto sub_final = [&](std::uint32_t v) {  // final number of an engine vertex
+    if (v < sub_in) return sub.vertex[v];
+    const std::uint32_t o = sub_old[v - sub_in];
+    return o & kMadeBit ? nv + slot[o & ~kMadeBit] : final_old(o);
+  };
   const auto t5 = Clock::now();
 
-  res.input = fingerprint(mesh);
+  // --- renumbering: O(model) passes, only when numbers or places change ----
+  // Added input vertices shift every new vertex number; moved last vertices
+  // change theirs; a re-split triangle with another count of pieces shifts
+  // the triangles after it.
+  if (nv > nv_old) {
+    if (have_points) m.points.insert(m.points.begin() + nv_old, mesh.points.begin() + nv_old, mesh.points.end());
+    if (have_exact) {
+      std::vector<RVec3> added;
+      for (std::uint32_t i = nv_old; i < nv; ++i) added.push_back(to_rational(mesh.points[i]));
+      m.exact_points.insert(m.exact_points.begin() + nv_old, added.begin(), added.end());
+    }
+  }
+  const bool renumber = nv > nv_old || !moved.empty();
+  auto kept_tri = [&](Tri t) {
+    if (renumber)
+      for (auto& v : t)
+        if (v >= nv_old) v = final_old(v - nv_old);
+    return t;
+  };
+  // The engine's triangles of each re-split source, in order (ring sources skipped).
+  std::vector<std::pair<std::size_t, std::size_t>> made_at(sel.resplit.size());
+  {
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < sel.resplit.size(); ++r) {
+      while (k < sm.triangles.size() && sel.engine[sm.source[k]] < sel.resplit[r]) ++k;
+      const std::size_t lo = k;
+      while (k < sm.triangles.size() && sel.engine[sm.source[k]] == sel.resplit[r]) ++k;
+      made_at[r] = {lo, k};
+      st.new_output_triangles += k - lo;
+    }
+  }
+  auto put_made = [&](std::size_t k, std::size_t at, std::uint32_t src, std::vector<Tri>& tris,
+                      std::vector<NodeKey>& node, std::vector<std::uint32_t>& source, std::vector<std::int32_t>& kase) {
+    Tri t = sm.triangles[k];
+    for (auto& v : t) v = sub_final(v);
+    tris[at] = t;
+    node[at] = sm.node[k];
+    source[at] = src;
+    kase[at] = sm.kase[k];
+  };
+  bool same_places = true;
+  for (std::size_t r = 0; r < sel.resplit.size() && same_places; ++r)
+    same_places = made_at[r].second - made_at[r].first == dropped_at[r].second - dropped_at[r].first;
+  if (same_places) {
+    // Every re-split source has as many triangles as before: overwrite them.
+    if (renumber)
+      for (std::size_t k = 0; k < n_tri_old; ++k)
+        if (!sel.in_resplit[m.source[k]]) m.triangles[k] = kept_tri(m.triangles[k]);
+    for (std::size_t r = 0; r < sel.resplit.size(); ++r)
+      for (std::size_t k = made_at[r].first, at = dropped_at[r].first; k < made_at[r].second; ++k, ++at)
+        put_made(k, at, sel.resplit[r], m.triangles, m.node, m.source, m.kase);
+  } else {
+    // The kept runs copied, the re-split sources' new triangles between them.
+    const std::size_t n_tri = n_tri_old - st.dropped_output_triangles + st.new_output_triangles;
+    std::vector<Tri> tris(n_tri);
+    std::vector<NodeKey> node(n_tri);
+    std::vector<std::uint32_t> source(n_tri);
+    std::vector<std::int32_t> kase(n_tri);
+    std::size_t at = 0, pos = 0;
+    auto copy_kept = [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t k = lo; k < hi; ++k) tris[at + k - lo] = kept_tri(m.triangles[k]);
+      std::copy(m.node.begin() + lo, m.node.begin() + hi, node.begin() + at);
+      std::copy(m.source.begin() + lo, m.source.begin() + hi, source.begin() + at);
+      std::copy(m.kase.begin() + lo, m.kase.begin() + hi, kase.begin() + at);
+      at += hi - lo;
+    };
+    for (std::size_t r = 0; r < sel.resplit.size(); ++r) {
+      copy_kept(pos, dropped_at[r].first);
+      pos = dropped_at[r].second;
+      for (std::size_t k = made_at[r].first; k < made_at[r].second; ++k)
+        put_made(k, at++, sel.resplit[r], tris, node, source, kase);
+    }
+    copy_kept(pos, n_tri_old);
+    m.triangles = std::move(tris);
+    m.node = std::move(node);
+    m.source = std::move(source);
+    m.kase = std::move(kase);
+  }
+  st.kept_output_triangles = m.triangles.size() - st.new_output_triangles;
   const auto t6 = Clock::now();
-  RemeshStats& rs = res.stats;
+
+  m.input = new_print;
+  m.input_points = nv;
+  RemeshStats& rs = m.stats;
+  rs = RemeshStats{};
   rs.arithmetic = Arithmetic::filtered;
   rs.input_triangles = mesh.triangles.size();
   rs.input_points = nv;
-  rs.final_triangles = res.triangles.size();
-  rs.final_points = res.vertex_count();
-  rs.nodes = model.tree.node_count();
-  rs.leaves = model.tree.leaf_count();
-  rs.depth = model.tree.max_depth();
+  rs.final_triangles = m.triangles.size();
+  rs.final_points = m.vertex_count();
+  rs.nodes = m.tree.node_count();
+  rs.leaves = m.tree.leaf_count();
+  rs.depth = m.tree.max_depth();
 
-  st.seconds_fingerprint = seconds(t0, t1) + seconds(t5, t6);
-  st.seconds_apply = seconds(t1, t2);
+  st.seconds_apply = seconds(t0, t1);
+  st.seconds_fingerprint = seconds(t1, t2);
   st.seconds_select = seconds(t2, t3);
   st.seconds_engine = seconds(t3, t4);
   st.seconds_splice = seconds(t4, t5);
+  st.seconds_renumber = seconds(t5, t6);
   st.seconds_total = seconds(t0, t6);
   if (stats_out) *stats_out = st;
   if (edited) *edited = std::move(mesh);
-  return res;
+}
+
+Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats, Mesh* edited) {
+  const auto t0 = Clock::now();
+  check_updatable(model, old_mesh);  // before copying
+  Model m = model;
+  const double copy = seconds(t0, Clock::now());
+  UpdateStats st;
+  update_in_place(m, old_mesh, edits, &st, edited);
+  st.seconds_copy = copy;
+  st.seconds_total += copy;
+  if (stats) *stats = st;
+  return m;
 }
 
 }  // namespace tetratree

@@ -5,11 +5,15 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "test_support.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/mesh/topology.h"
+#include "tetratree/study/limit_cases.h"
+#include "tetratree/tree/locate.h"
 
 using namespace tetratree;
 using namespace tetratree::test;
@@ -215,6 +219,50 @@ TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
       const VerifyReport rep = verify_result(r, mesh);
       EXPECT_TRUE(rep.ok()) << "depth " << d << "\n" << rep.text();
       EXPECT_EQ(compare_models(r, run(mesh, Arithmetic::exact, d, t)), "");
+    }
+  }
+}
+
+// A new vertex where an input edge crosses a tree ray (or passes through O)
+// lies on several tree planes; its definition is one canonical plane, not the
+// one that happened to clip the edge first, so it does not depend on the
+// triangle order (issue 11: an update re-splits triangles in another order
+// than a rebuild).
+TEST(Remesh, VertexOnATreeRayHasOneDefinitionWhateverTheTriangleOrder) {
+  LimitCaseOptions lo;
+  lo.triangles = 120;
+  for (const char* name : {"closed_octahedron_on_rays", "vertices_on_rays", "triangles_through_apex"}) {
+    SCOPED_TRACE(name);
+    const LimitCase lc = limit_case(name, lo);
+    TreeOptions to = lc.tree;
+    to.depth = 3;
+    const Tree tree = build_tree(lc.mesh, to);
+    Mesh reversed = lc.mesh;
+    std::reverse(reversed.triangles.begin(), reversed.triangles.end());
+    const std::uint32_t nf = static_cast<std::uint32_t>(lc.mesh.triangles.size());
+    for (Arithmetic a : {Arithmetic::filtered, Arithmetic::exact}) {
+      RemeshOptions o;
+      o.given_tree = tree;
+      o.arithmetic = a;
+      const Model m = remesh(lc.mesh, o), r = remesh(reversed, o);
+      // Definitions as sets, the reversed mesh's triangle supports mapped back.
+      using Def = std::tuple<int, std::uint32_t, std::uint32_t, IVec3>;
+      std::set<Def> dm, dr;
+      for (const NewVertex& v : m.new_vertices) dm.insert({v.support.kind, v.support.a, v.support.b, v.dir});
+      for (const NewVertex& v : r.new_vertices) {
+        const std::uint32_t s = v.support.kind == VertexSupport::face ? nf - 1 - v.support.a : v.support.a;
+        dr.insert({v.support.kind, s, v.support.b, v.dir});
+      }
+      EXPECT_EQ(dm, dr) << arithmetic_name(a);
+      // The case is there: edge vertices on a ray (held by 3 or more leaves).
+      std::size_t on_rays = 0;
+      const RVec3 o_q = to_rational(tree.apex());
+      for (std::size_t j = 0; j < m.new_vertices.size(); ++j) {
+        if (m.new_vertices[j].support.kind != VertexSupport::edge) continue;
+        const RVec3& p = m.exact_points[m.input_points + j];
+        on_rays += leaves_holding(tree, {p[0] - o_q[0], p[1] - o_q[1], p[2] - o_q[2]}).size() >= 3;
+      }
+      EXPECT_GT(on_rays, 0u) << arithmetic_name(a);
     }
   }
 }

@@ -132,7 +132,13 @@ std::size_t run_sequence(Mesh mesh, const Tree& tree, std::size_t min_edits, std
     edits += e.list.size();
     UpdateStats st;
     Mesh edited;
-    Model updated = update(model, mesh, e, &st, &edited);
+    Model updated;
+    if (step % 2 == 0) {
+      updated = update(model, mesh, e, &st, &edited);
+    } else {  // in place, what the CLI and an interactive loop use
+      update_in_place(model, mesh, e, &st, &edited);
+      updated = std::move(model);
+    }
     const Model full = rebuild(edited, tree);
     const std::string diff = same_model(updated, full);
     EXPECT_EQ(diff, "") << "step " << step;
@@ -284,6 +290,19 @@ TEST(Update, RandomSequencesOnASharedMeshEqualRebuild) {
     const Mesh m = read_mesh(test::shared_mesh_dir() + "/" + c.mesh);
     EXPECT_GE(run_sequence(m, shared_tree(m, c), 100, 7, 10), 100u);
   }
+}
+
+TEST(Update, BothFingerprintsInOnePassEqualEachAlone) {
+  Mesh a = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 1, 2}, {0, 3, 1}}), b = a;
+  b.points.push_back({0.25, 0.5, 0.75});
+  b.triangles.push_back({0, 1, 4});
+  b.triangles.push_back({1, 2, 4});
+  for (const auto& [x, y] : {std::pair<const Mesh*, const Mesh*>{&a, &b}, {&b, &a}, {&a, &a}}) {
+    const auto [fx, fy] = fingerprints(*x, *y);
+    EXPECT_EQ(fx, fingerprint(*x));
+    EXPECT_EQ(fy, fingerprint(*y));
+  }
+  EXPECT_NE(fingerprint(a), fingerprint(b));
 }
 
 TEST(Update, RandomSequencesOnLimitCasesEqualRebuild) {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tetratree/mesh/mesh.h"
@@ -56,6 +57,8 @@ struct Fingerprint {
   bool operator!=(const Fingerprint& o) const { return !(*this == o); }
 };
 Fingerprint fingerprint(const Mesh& mesh);
+// fingerprint(a), fingerprint(b) in about the time of one.
+std::pair<Fingerprint, Fingerprint> fingerprints(const Mesh& a, const Mesh& b);
 std::string fingerprint_hex(std::uint64_t hash);  // 16 lower-case hex digits
 
 // A deformed tree (DESIGN §7): the new apex and a new exact vector for every

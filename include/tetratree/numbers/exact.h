@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tetratree/mesh/mesh.h"
+#include "tetratree/numbers/ivec.h"
 
 namespace tetratree {
 
@@ -26,6 +27,17 @@ bool exact_from_string(const std::string& s, Rational& out);
 double rational_to_double(const Rational& r);
 // Whether triangle abc has zero area, decided exactly.
 bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c);
+// The exact points that define new vertices (model.h NewVertex), computed on
+// integers (the doubles over their least common power of two) with one
+// reduction per coordinate, several times faster than step by step in
+// Rational. `offset`: P − O instead of P.
+//   edge_plane_point: segment ab ∩ {n·(P − o) = 0}; false if ab is parallel
+//                     to the plane (n·(b − a) = 0).
+//   line_plane_point: the line {o + s·d} ∩ plane(abc); o itself when that
+//                     plane holds o; false if d is parallel to the plane.
+bool edge_plane_point(const Vec3& a, const Vec3& b, const Vec3& o, const IVec3& n, bool offset, RVec3& out);
+bool line_plane_point(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& o, const IVec3& d, bool offset,
+                      RVec3& out);
 inline Vec3 to_double(const RVec3& v) {
   return {rational_to_double(v[0]), rational_to_double(v[1]), rational_to_double(v[2])};
 }

@@ -1,10 +1,10 @@
 // A canonical form of a model, to compare an updated model with a rebuild.
 //
-// Canonical order: new vertices sorted by their support (kind, a, b), then by
-// their exact point (or, without exact points, their definition vector),
-// input vertices as given; triangles sorted
-// by (source, leaf, corners after that renumbering), each triangle's corners
-// left in their order (orientation and first corner are part of the model).
+// Canonical order: new vertices sorted by their support (kind, a, b), then
+// by their definition vector (support and definition fix the point), input
+// vertices as given; triangles sorted by (source, leaf, corners after that
+// renumbering), each triangle's corners left in their order (orientation and
+// first corner are part of the model).
 #pragma once
 #include <string>
 
@@ -18,12 +18,10 @@ Model canonicalize(const Model& model);
 
 // "" when a and b are the same model up to canonical order: same tree (roots,
 // apex, leaves), input fingerprint, input points count, new vertices (same
-// supports; definitions compared as the points they define when both models
-// have exact points: a vertex on a tree ray lies on several tree planes, and
-// a rebuild and an update may record different ones), coordinates (double and
-// exact, where both have them),
-// triangles with leaf, source and case. Otherwise a description of the first
-// difference. Stats are not compared.
+// supports and definitions: the engine gives a vertex on several tree planes
+// one canonical plane), coordinates (double and exact, where both have
+// them), triangles with leaf, source and case. Otherwise a description of the
+// first difference. Stats are not compared.
 std::string same_model(const Model& a, const Model& b);
 
 }  // namespace tetratree

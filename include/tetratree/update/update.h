@@ -15,7 +15,7 @@
 // own (plus, in adaptive trees, their edge neighbours, so that the T-junction
 // pass sees every vertex on their edges). Every other triangle of the model,
 // and every new vertex a kept triangle uses (support and definition), is kept
-// as it is: only renumbered.
+// as it is: only renumbered where numbers or places change.
 //
 // Result = rebuild: the model equals `remesh(apply(old_mesh, edits))` with
 // `RemeshOptions::given_tree = model.tree` (CLI: `remesh --tree MODEL`):
@@ -23,8 +23,10 @@
 // and triangles (corners, leaf, source, case), up to the order of the new
 // vertices. Output triangles are in the rebuild's order (by source triangle,
 // then as the engine makes them); new vertices are the kept ones in their old
-// order, then the new ones. canonical.h states the canonical order and
-// compares models.
+// places, the dropped ones' places taken by new ones (in the engine's order),
+// the rest appended; when fewer are made than dropped, the last ones fill the
+// remaining places. canonical.h states the canonical order and compares
+// models.
 //
 // Preconditions: `model` is an exact model (filtered or exact arithmetic, not
 // deformed) of `old_mesh`. Its `stats` describe the counts of the result; the
@@ -49,11 +51,15 @@ struct UpdateStats {
   std::size_t kept_output_triangles = 0, new_output_triangles = 0, dropped_output_triangles = 0;
   std::size_t kept_new_vertices = 0, made_new_vertices = 0, dropped_new_vertices = 0;
   // Seconds: applying the edits; finding the touched triangles; the engine on
-  // them; splicing (merging the vertices, renumbering and copying the kept
-  // part: the only O(model) phase apart from the fingerprints); the input
-  // fingerprints (old mesh check and edited mesh); all.
-  double seconds_apply = 0, seconds_select = 0, seconds_engine = 0, seconds_splice = 0, seconds_fingerprint = 0,
-         seconds_total = 0;
+  // them; splicing (matching the engine's vertices with the kept ones, filling
+  // the dropped ones' places: O(edit)); renumbering (O(model) passes of plain
+  // copies, only when numbers or places change: added input vertices shift
+  // every new vertex, fewer vertices made than dropped move the last ones,
+  // another count of pieces shifts the triangles after it); the input
+  // fingerprints (old mesh check and edited mesh, O(mesh)); copying the model
+  // (the copying form of update() only); all.
+  double seconds_apply = 0, seconds_select = 0, seconds_engine = 0, seconds_splice = 0, seconds_renumber = 0,
+         seconds_fingerprint = 0, seconds_copy = 0, seconds_total = 0;
 };
 
 // The model of the edited mesh. `old_mesh` must be the model's input: its
@@ -64,5 +70,12 @@ struct UpdateStats {
 // model or one without its new vertex definitions.
 Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats = nullptr,
              Mesh* edited = nullptr);
+
+// The same in place: `model` becomes the model of the edited mesh, without a
+// copy of its kept part (what an interactive loop wants). On an exception
+// the model is left as it was when the edits or the model are refused (the
+// checks come first), unspecified otherwise.
+void update_in_place(Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats = nullptr,
+                     Mesh* edited = nullptr);
 
 }  // namespace tetratree
