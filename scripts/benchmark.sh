@@ -392,8 +392,8 @@ if has update; then
     tail -n +2 "$WORK/update_$name.csv" >> "$OUT/update.csv"
   done
   {
-    echo "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine s | splice s | fingerprints s | same |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    echo "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine | splice | renumber | fingerprints | copy s | same |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     grep "^|" "$WORK/update_rows.md"
     echo
     grep "drag:" "$WORK/update_rows.md" | sed 's/^ */- /'

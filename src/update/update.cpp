@@ -354,11 +354,20 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     return nv + j;
   };
   const bool have_points = !m.points.empty(), have_exact = !m.exact_points.empty();
+  // Growing past the capacity reallocates (O(model): Rational copies),
+  // counted as renumbering; with half as much again reserved, later updates
+  // of the same model rarely do.
+  const auto tg = Clock::now();
+  auto grow = [](auto& v, std::size_t n) {
+    if (n > v.capacity()) v.reserve(n + n / 2);
+    v.resize(n);
+  };
   if (n_new > n_new_old) {
-    m.new_vertices.resize(n_new);
-    if (have_points) m.points.resize(nv_old + n_new);
-    if (have_exact) m.exact_points.resize(nv_old + n_new);
+    grow(m.new_vertices, n_new);
+    if (have_points) grow(m.points, nv_old + n_new);
+    if (have_exact) grow(m.exact_points, nv_old + n_new);
   }
+  const double seconds_grow = seconds(tg, Clock::now());
   for (const auto& [from, to] : moved) {
     m.new_vertices[to] = m.new_vertices[from];
     if (have_points) m.points[nv_old + to] = m.points[nv_old + from];
@@ -484,8 +493,8 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   st.seconds_fingerprint = seconds(t1, t2);
   st.seconds_select = seconds(t2, t3);
   st.seconds_engine = seconds(t3, t4);
-  st.seconds_splice = seconds(t4, t5);
-  st.seconds_renumber = seconds(t5, t6);
+  st.seconds_splice = seconds(t4, t5) - seconds_grow;
+  st.seconds_renumber = seconds(t5, t6) + seconds_grow;
   st.seconds_total = seconds(t0, t6);
   if (stats_out) *stats_out = st;
   if (edited) *edited = std::move(mesh);

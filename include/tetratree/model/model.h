@@ -37,7 +37,10 @@ struct VertexSupport {
 // A new vertex: its support and its definition, the tree primitive through O
 // that cuts the support there (all in the *original* tree's frame):
 //   edge support: `dir` is the normal n of a tree plane through O; the vertex
-//                 is edge (a, b) ∩ {P : n·(P − O) = 0};
+//                 is edge (a, b) ∩ {P : n·(P − O) = 0}; where several tree
+//                 planes meet there (a tree ray, or O), the least
+//                 lexicographically normalised normal among those not
+//                 containing the edge (one definition per vertex);
 //   face support: `dir` is the direction d of a tree line through O; the
 //                 vertex is {O + s·d} ∩ plane(triangle a), or O itself when
 //                 that plane holds O (the triangle passes through the apex).
