@@ -63,7 +63,9 @@ TEST(Outputs, StatsJsonMatchesTheModel) {
   std::uint64_t pieces = 0;
   for (const auto& [name, count] : j.at("cases").items()) {
     const std::uint64_t n = count.get<std::uint64_t>();
-    if (pairs_of_triangles.count(name)) EXPECT_EQ(n, pairs_of_triangles[name]) << name;
+    if (pairs_of_triangles.count(name)) {
+      EXPECT_EQ(n, pairs_of_triangles[name]) << name;
+    }
     if (name.rfind("rejected", 0) != 0) pieces += n;
   }
   EXPECT_EQ(pieces, pair_code.size());

@@ -97,7 +97,7 @@ std::vector<Vec3> tricky_points() {
 std::vector<Tri> tricky_triangles() { return {{0, 1, 2}, {0, 2, 3}, {1, 3, 4}, {4, 2, 1}}; }
 
 FaceProperties sample_properties() {
-  return {{7, 0, 4294967295u, 12}, {3, 2, 1, 0}, {0, -1, 11, -2147483647 - 1}, {}};
+  return {{7, 0, 4294967295u, 12}, {3, 2, 1, 0}, {0, -1, 11, -2147483647 - 1}, {}, {}};
 }
 
 void expect_mesh_is_sample(const Mesh& m) {
@@ -205,7 +205,7 @@ TEST(RoundTrip, PlyWithoutTrianglesReadsAsModel) {
 
 TEST(RoundTrip, PlyWrittenHeaderIsExactlyTheDocumentedOne) {
   const std::string path = test::scratch_dir("rt_ply_header") + "/m.ply";
-  write_ply(path, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}, {{5}, {6}, {-7}, {}}, {"c"}, false);
+  write_ply(path, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}, {{5}, {6}, {-7}, {}, {}}, {"c"}, false);
   EXPECT_EQ(slurp(path),
             "ply\nformat ascii 1.0\ncomment c\nelement vertex 3\nproperty double x\nproperty double y\n"
             "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nproperty uint node\n"

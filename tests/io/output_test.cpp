@@ -42,7 +42,7 @@ TEST(OutputSet, RefusesAnInputHoweverSpelled) {
   std::ofstream(in) << "OFF\n";
   fs::create_symlink(in, dir + "/link.off");
   fs::create_hard_link(in, dir + "/hard.off");
-  for (const std::string out : {in, dir + "/./in.off", dir + "/../" + fs::path(dir).filename().string() + "/in.off",
+  for (const std::string& out : {in, dir + "/./in.off", dir + "/../" + fs::path(dir).filename().string() + "/in.off",
                                 dir + "/link.off", dir + "/hard.off"}) {
     SCOPED_TRACE(out);
     OutputSet set;

@@ -75,8 +75,9 @@ void check_reference(const ReferenceCase& c) {
   EXPECT_EQ(r.stats.final_triangles, fig[c.depth].triangles);
   EXPECT_EQ(r.stats.final_points, fig[c.depth].points);
   // On a closed manifold: V_out − V_in = (F_out − F_in) / 2 (DESIGN §2).
-  if (topo.closed() && topo.manifold())
+  if (topo.closed() && topo.manifold()) {
     EXPECT_EQ(2 * (r.stats.final_points - mesh.points.size()), r.stats.final_triangles - mesh.triangles.size());
+  }
   const VerifyReport rep = verify_result(r, mesh);
   EXPECT_TRUE(rep.ok()) << rep.text();
 }
