@@ -231,7 +231,7 @@ TEST(Update, RefusesAModelOfAnotherMesh) {
 }
 
 TEST(Update, KeepsWhatIsNotTouched) {
-  const Mesh m = read_mesh(test::shared_mesh_dir() + "/sphere966.off");
+  const Mesh m = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
   const Tree tree = build_tree(m, dyadic_apex(m, [] { TreeOptions t; t.depth = 3; return t; }()));
   const Model model = rebuild(m, tree);
   Edits e = parse_edits("v 5 0.1 0.2 0.3\n", "e");
@@ -253,7 +253,7 @@ TEST(Update, KeepsWhatIsNotTouched) {
 }
 
 TEST(Update, RemovedFaceTombstoneMatchesRebuildOfWrittenMesh) {
-  const Mesh m = read_mesh(test::shared_mesh_dir() + "/mesh_with_border.off");
+  const Mesh m = read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off");
   const Tree tree = build_tree(m, dyadic_apex(m, [] { TreeOptions t; t.depth = 2; return t; }()));
   const Model model = rebuild(m, tree);
   Mesh edited;
