@@ -454,6 +454,10 @@ std::vector<std::uint32_t> vertex_leaves(const Model& m, const TreeRays& rays,
   return out;
 }
 
+// locate_deformed on a state already gathered (rays, their state, its frames).
+std::vector<std::vector<DeformedLocation>> locate_in(const Model& model, const TreeRays& rays, const RayState& s,
+                                                     const InverseFrames& f, const std::vector<RVec3>& points);
+
 }  // namespace
 
 std::vector<RVec3> pull_back(const Model& model, const TreeRays& rays) {
@@ -468,7 +472,7 @@ std::vector<RVec3> pull_back(const Model& model, const TreeRays& rays) {
   const RVec3 o = to_rational(model.tree.apex());
   std::vector<RVec3> pts(model.exact_points.size());
   auto unused = [&](std::size_t v) -> std::uint32_t {
-    const auto loc = locate_deformed(model, {model.exact_points[v]});
+    const auto loc = locate_in(model, rays, s, f, {model.exact_points[v]});
     if (loc[0].empty()) throw InputError("model", "vertex " + std::to_string(v) + " lies in no deformed leaf");
     return static_cast<std::uint32_t>(rays.leaf_index(loc[0][0].leaf));
   };
@@ -626,10 +630,10 @@ Model deform(const Model& model, const Mesh& input, const Deformation& d, const 
 
 // --- location in a deformed tree -----------------------------------------------
 
-std::vector<std::vector<DeformedLocation>> locate_deformed(const Model& model, const std::vector<RVec3>& points) {
-  const TreeRays rays = tree_rays(model.tree);
-  const RayState s = current_state(model, rays);
-  const InverseFrames f(rays, s);
+namespace {
+
+std::vector<std::vector<DeformedLocation>> locate_in(const Model& model, const TreeRays& rays, const RayState& s,
+                                                     const InverseFrames& f, const std::vector<RVec3>& points) {
   auto leaf_location = [&](std::size_t i, const RVec3& x) {
     const RVec3 c = f.coords(i, x);
     std::array<int, 3> sg;
@@ -698,6 +702,14 @@ std::vector<std::vector<DeformedLocation>> locate_deformed(const Model& model, c
   return out;
 }
 
+}  // namespace
+
+std::vector<std::vector<DeformedLocation>> locate_deformed(const Model& model, const std::vector<RVec3>& points) {
+  const TreeRays rays = tree_rays(model.tree);
+  const RayState s = current_state(model, rays);
+  return locate_in(model, rays, s, InverseFrames(rays, s), points);
+}
+
 LeafFrames leaf_frames(const Model& model) {
   const TreeRays rays = tree_rays(model.tree);
   const RayState s = current_state(model, rays);
@@ -711,7 +723,7 @@ std::vector<RVec3> pull_back_points(const Model& model, const std::vector<RVec3>
   const RayState s = current_state(model, rays);
   const InverseFrames f(rays, s);
   const RVec3 o = to_rational(model.tree.apex());
-  const auto found = locate_deformed(model, points);
+  const auto found = locate_in(model, rays, s, f, points);
   std::vector<RVec3> out;
   out.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
