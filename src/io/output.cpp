@@ -112,16 +112,12 @@ std::string output_format(const std::string& path, const std::string& fallback) 
 }
 
 AtomicFile::AtomicFile(std::string path, const std::string& format) : path_(std::move(path)) {
-  struct stat st;
   // A special file is written through the name given, which the kernel
   // resolves (/dev/stdout may link to a pipe that has no path).
-  target_ = is_special_file(path_) ? path_ : resolve(path_);
-  if (stream_fd(path_) >= 0) {
-    special_ = true;
-  } else if (::stat(target_.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw OutputError(path_, "is a directory");
-    special_ = !S_ISREG(st.st_mode);
-  }
+  special_ = is_special_file(path_);
+  target_ = special_ ? path_ : resolve(path_);
+  struct stat st;
+  if (!special_ && ::stat(target_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw OutputError(path_, "is a directory");
   std::error_code ec;
   const fs::path dir = special_ ? fs::temp_directory_path(ec) : fs::path(target_).parent_path();
   temp_ = create_temporary(dir.empty() ? fs::path(".") : dir, path_, special_ ? format : std::string());
