@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -88,9 +87,7 @@ Rational number(const std::string& w, const std::string& where) {
 void for_each_number_line(
     const std::string& path, std::size_t count, const std::string& expected,
     const std::function<void(std::size_t, const std::vector<std::string>&, const std::vector<Rational>&)>& f) {
-  if (std::filesystem::is_directory(path)) throw InputError(path, "is a directory");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open file");
+  std::ifstream in = open_text_file(path);
   for_each_data_line(in, path, [&](const std::string& line, std::size_t no) {
     const auto w = tokens(line);
     if (w.size() != count) throw UsageError(std::to_string(w.size()) + " numbers (expected " + expected + ")");

@@ -24,11 +24,16 @@ void for_each_data_line(std::istream& in, const std::string& name, const DataLin
   }
 }
 
-void for_each_data_line(const std::string& path, const DataLineFn& f) {
-  if (path.empty()) return for_each_data_line(std::cin, "<stdin>", f);
+std::ifstream open_text_file(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw InputError(path, "is a directory");
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open file");
+  return in;
+}
+
+void for_each_data_line(const std::string& path, const DataLineFn& f) {
+  if (path.empty()) return for_each_data_line(std::cin, "<stdin>", f);
+  std::ifstream in = open_text_file(path);
   for_each_data_line(in, path, f);
 }
 
