@@ -42,11 +42,18 @@ Mesh box_mesh(const Vec3& lo, const Vec3& hi) {
 
 // Query points: random in the (slightly grown) box, the model's vertices and
 // edge midpoints (rounded), points on the rays and faces of every leaf, the apex.
-std::vector<Vec3> query_points(const Model& m, std::size_t random, std::size_t per_kind, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// The bounding box of a model's double points.
+std::array<Vec3, 2> bounding_box(const Model& m) {
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (const Vec3& p : m.points)
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  return {lo, hi};
+}
+
+std::vector<Vec3> query_points(const Model& m, std::size_t random, std::size_t per_kind, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::array<Vec3, 2> box = bounding_box(m);
+  const Vec3 &lo = box[0], &hi = box[1];
   std::vector<Vec3> out;
   std::uniform_real_distribution<double> u(-0.1, 1.1);
   for (std::size_t i = 0; i < random; ++i) out.push_back({lo[0] + u(rng) * (hi[0] - lo[0]), lo[1] + u(rng) * (hi[1] - lo[1]), lo[2] + u(rng) * (hi[2] - lo[2])});
@@ -584,9 +591,8 @@ void expect_deformed_queries(const Model& m, const Model& def, std::size_t rando
     const QueryIndex index(def);
     const BruteForce bf(def);
     std::mt19937_64 rng(5);
-    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-    for (const Vec3& p : def.points)
-      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    const std::array<Vec3, 2> box = bounding_box(def);
+    const Vec3 &lo = box[0], &hi = box[1];
     std::uniform_real_distribution<double> u(-0.2, 1.2), d(-1, 1);
     auto inside_box = [&]() { return Vec3{lo[0] + u(rng) * (hi[0] - lo[0]), lo[1] + u(rng) * (hi[1] - lo[1]), lo[2] + u(rng) * (hi[2] - lo[2])}; };
     std::vector<std::pair<Vec3, Vec3>> rays;
