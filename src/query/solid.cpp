@@ -1,7 +1,9 @@
 #include "tetratree/query/solid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <thread>
 
@@ -128,6 +130,71 @@ Side general_side(const IndexData& D, const RVec3& p, const IV3& pbox, std::size
 
 }  // namespace
 
+namespace query_detail {
+
+// Where P is (stage one of a query): see locate().
+struct Located {
+  static constexpr std::uint32_t kNoCell = 0xffffffffu;
+  bool valid = false;  // computed (else side_protected locates P itself)
+  std::uint32_t first = 0, nleaves = 0, cell = kNoCell;
+  Coords<double> fc{0, 0, 0};
+  bool has_fc = false;
+};
+
+// P's leaves, found on the flat tree from q = P − O (q_box its enclosure):
+// the first and their count, the first's cone coordinates, and its grid cell
+// when P has one leaf with a grid. `leaves` (if given) gets every leaf.
+Located locate(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, std::vector<std::uint32_t>* leaves) {
+  Located l;
+  l.valid = true;
+  if (leaves) leaves->clear();
+  for_point_leaves(D, q, q_box, [&](std::uint32_t leaf, const Coords<double>* c) {
+    if (l.nleaves++ == 0) {
+      l.first = leaf;
+      if (c) l.fc = *c, l.has_fc = true;
+    }
+    if (leaves) leaves->push_back(leaf);
+    return false;
+  });
+  const int g = l.nleaves == 1 && l.has_fc && D.by_source ? D.grid_g[l.first] : 0;
+  const double S = l.fc[0] + l.fc[1] + l.fc[2];  // > 0 for q ≠ 0 (the grid needs it)
+  if (g > 0 && S > 0)
+    l.cell = D.grid_first[l.first] + static_cast<std::uint32_t>(grid_cell(l.fc[0] / S, g) * g + grid_cell(l.fc[1] / S, g));
+  return l;
+}
+
+}  // namespace query_detail
+
+namespace {
+
+// The steps of the prefetching in sides(): P's leaf and cell, a few points
+// ahead (only where side_protected would use them: an undeformed model, P a
+// finite point other than O), then the cell's list, then its first terms.
+Located locate_ahead(const IndexData& D, const Vec3& p) {
+  if (D.deformed || !D.apex_double || p == D.apex || !std::isfinite(p[0]) || !std::isfinite(p[1]) ||
+      !std::isfinite(p[2]))
+    return {};
+  const Located l = locate(D, {p[0] - D.apex[0], p[1] - D.apex[1], p[2] - D.apex[2]}, D.apex_box, nullptr);
+  if (l.nleaves == 1 && D.by_source) __builtin_prefetch(&D.leaf_r2[l.first]);
+  if (l.cell != Located::kNoCell) __builtin_prefetch(&D.cells[l.cell]);
+  return l;
+}
+
+void prefetch_cell_list(const IndexData& D, const Located& l) {
+  if (l.cell != Located::kNoCell) __builtin_prefetch(&D.cell_pos[D.cells[l.cell].begin]);
+}
+
+void prefetch_terms(const IndexData& D, const Located& l) {
+  if (l.cell == Located::kNoCell) return;
+  const IndexData::Cell& c = D.cells[l.cell];
+  for (std::uint32_t j = c.begin; j < c.end && j < c.begin + 4; ++j) {
+    const char* f = reinterpret_cast<const char*>(&D.src_fast[D.cell_pos[j]]);
+    for (std::size_t b = 0; b < sizeof(FastTerms); b += 64) __builtin_prefetch(f + b);
+  }
+}
+
+}  // namespace
+
 SolidQuery::SolidQuery(const QueryIndex& index) : index_(&index) {
   const IndexData& D = index.data();
   const Model& M = *D.model;
@@ -164,21 +231,48 @@ void SolidQuery::add(const SolidCounters& n) const {
 std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
   std::vector<Side> out(points.size());
   const std::size_t nt = static_cast<std::size_t>(std::max(1, threads));
+  const IndexData& D = index_->data();
+  // A query's error (a non-finite point) is thrown here, after the join.
+  std::vector<std::exception_ptr> error(nt);
   std::vector<std::thread> pool;
   for (std::size_t w = 0; w < nt; ++w)
     pool.emplace_back([&, w]() {
       CGAL::Protect_FPU_rounding<true> guard;
       SolidCounters n;  // counted per thread, added once
-      for (std::size_t i = w * points.size() / nt; i < (w + 1) * points.size() / nt; ++i) out[i] = side_protected(points[i], n);
+      const std::size_t lo = w * points.size() / nt, hi = (w + 1) * points.size() / nt;
+      // A query is a chain of dependent loads (leaf bounds, grid cell, its
+      // list, the triangles' terms) that miss the cache on scattered points:
+      // the leaf of a point kAhead ahead is found (on the small flat tree)
+      // and what its query reads is prefetched in steps, so that the loads of
+      // several queries overlap. Answers are those of side().
+      constexpr std::size_t kAhead = 8;
+      std::array<Located, kAhead> ring;
+      auto stage = [&](std::size_t i) {
+        if (i < hi) ring[i % kAhead] = locate_ahead(D, points[i]);
+      };
+      try {
+        for (std::size_t i = lo; i < std::min(hi, lo + kAhead); ++i) stage(i);
+        for (std::size_t i = lo; i < hi; ++i) {
+          if (i + kAhead / 2 < hi) prefetch_cell_list(D, ring[(i + kAhead / 2) % kAhead]);
+          if (i + 2 < hi) prefetch_terms(D, ring[(i + 2) % kAhead]);
+          const Located l = ring[i % kAhead];
+          stage(i + kAhead);
+          out[i] = side_protected(points[i], n, &l);
+        }
+      } catch (...) {
+        error[w] = std::current_exception();
+      }
       add(n);
     });
   for (auto& t : pool) t.join();
+  for (const auto& e : error)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 
 SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_}; }
 
-Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
+Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located* pre) const {
   const IndexData& D = index_->data();
   ++n_.queries;
   if (D.apex_double && p == D.apex) return apex_side_;
@@ -256,27 +350,18 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
     return false;
   };
   // The leaves holding P: usually one; on a tree ray or face several, which
-  // may list the same source.
-  std::uint32_t first = 0, nleaves = 0;
-  Coords<double> fc{0, 0, 0};
-  bool has_fc = false;
+  // may list the same source (then listed in `leaves`).
   thread_local std::vector<std::uint32_t> leaves, pos;
-  for_point_leaves(D, qd, q, [&](std::uint32_t leaf, const Coords<double>* c) {
-    if (nleaves++ == 0) {
-      first = leaf;
-      leaves.clear();
-      if (c) fc = *c, has_fc = true;
-    }
-    leaves.push_back(leaf);
-    return false;
-  });
+  const Located loc = pre && pre->valid && pre->nleaves == 1 ? *pre : locate(D, qd, q, &leaves);
+  const std::uint32_t first = loc.first, nleaves = loc.nleaves;
   if (nleaves > 0 && D.by_source && D.apex_double) {
     // P beyond every piece of its leaves: nothing beyond P, outside; P nearer
     // than every source plane: nothing on O→P, the status of O. |q|² in
     // double is within a relative 1e-15 of the true one (the bounds allow 1e-10).
     const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
-    double lo = HUGE_VAL, hi = 0;
-    for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
+    double lo = D.leaf_r2[first][0], hi = D.leaf_r2[first][1];
+    if (nleaves > 1)
+      for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
     if (qq > hi) {
       ++n_.outward;
       return Side::outside;
@@ -286,12 +371,9 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_) const {
       return apex_side_;
     }
   }
-  const int g = has_fc && D.by_source ? D.grid_g[first] : 0;
-  const double S = fc[0] + fc[1] + fc[2];  // > 0 for q ≠ 0 (the grid needs it)
-  if (nleaves == 1 && g > 0 && S > 0) {  // the sources whose shadow box may hold P's direction
-    const std::uint32_t c = D.grid_first[first] + static_cast<std::uint32_t>(grid_cell(fc[0] / S, g) * g + grid_cell(fc[1] / S, g));
+  if (loc.cell != Located::kNoCell) {  // the sources whose shadow box may hold P's direction
     const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
-    const IndexData::Cell& cell = D.cells[c];
+    const IndexData::Cell& cell = D.cells[loc.cell];
     if (qq > cell.r2[1]) {  // as above, over the sources whose shadow may hold P's direction
       ++n_.outward;
       return Side::outside;

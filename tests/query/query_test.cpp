@@ -92,6 +92,13 @@ std::size_t expect_agreement(const Model& m, const std::vector<Vec3>& pts, const
                     << side_name(ref);
   }
   EXPECT_EQ(bad, 0u) << what;
+  // The batch form (which locates points ahead and prefetches) answers the same.
+  for (int threads : {1, 2}) {
+    const std::vector<Side> batch = solid.sides(pts, threads);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) differ += batch[i] != solid.side(pts[i]);
+    EXPECT_EQ(differ, 0u) << what << ", sides() on " << threads << " threads";
+  }
   return pts.size();
 }
 
@@ -176,6 +183,20 @@ TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
 // Lines from O through an input vertex and in the plane of input edges: the
 // input triangles (not only their pieces) meet the line at their boundary on
 // one side of P, so the other side decides.
+// A non-finite point is a UsageError from side() and from sides(), whatever
+// thread meets it (not a crash).
+TEST(QuerySolid, NonFinitePointIsAnError) {
+  const Model m = model_of(read_mesh(test::repo_mesh_dir() + "/sphere966.off"), 2);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  std::vector<Vec3> pts(50, Vec3{0.1, 0.2, 0.3});
+  pts[37] = {0.1, std::nan(""), 0.3};
+  EXPECT_THROW(solid.side(pts[37]), UsageError);
+  for (int threads : {1, 2}) EXPECT_THROW(solid.sides(pts, threads), UsageError);
+  pts[37] = {HUGE_VAL, 0, 0};
+  EXPECT_THROW(solid.sides(pts, 2), UsageError);
+}
+
 TEST(QuerySolid, LineAlongAnInputEdge) {
   // An octahedron around O = (0.1, 0.2, 0.3) whose vertex (0.1, 0.2, 1.3) lies
   // straight above O: the line from O up runs through that vertex.

@@ -25,6 +25,10 @@
 
 namespace tetratree {
 
+namespace query_detail {
+struct Located;
+}
+
 enum class Side { inside, outside, on_surface };
 const char* side_name(Side s);
 
@@ -49,7 +53,8 @@ class SolidQuery {
   const QueryIndex* index_;
   Side apex_side_ = Side::outside;
   mutable std::atomic<std::size_t> queries_{0}, outward_{0}, inward_{0}, fallback_{0}, exact_{0};
-  Side side_protected(const Vec3& p, SolidCounters& n) const;
+  // pre: P's location, found ahead by sides() (or nothing).
+  Side side_protected(const Vec3& p, SolidCounters& n, const query_detail::Located* pre = nullptr) const;
   void add(const SolidCounters& n) const;
 };
 
