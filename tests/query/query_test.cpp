@@ -234,6 +234,34 @@ TEST(QuerySolid, SegmentThroughSurfaceVertex) {
   EXPECT_GT(solid.counters().inward, 0u);
 }
 
+// The line O→P meets the surface at a vertex on both sides of P (a shell
+// between two cubes, O at their centre, P on a diagonal): neither parity from
+// O nor the ray beyond P decides, the general exact ray does.
+TEST(QuerySolid, DegenerateOnBothSidesFallsBackToAGeneralRay) {
+  const Mesh outer = box_mesh({-2, -2, -2}, {2, 2, 2}), inner = box_mesh({-1, -1, -1}, {1, 1, 1});
+  std::vector<Vec3> p = outer.points;
+  std::vector<Tri> t = outer.triangles;
+  p.insert(p.end(), inner.points.begin(), inner.points.end());
+  for (const Tri& x : inner.triangles) t.push_back({x[0] + 8, x[2] + 8, x[1] + 8});  // facing the hole
+  TreeOptions to;
+  to.apex_mode = ApexMode::point;
+  to.apex_point = {0, 0, 0};
+  const Model m = model_of(test::make_mesh(p, t), 2, to);
+  const QueryIndex index(m);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.apex_side(), Side::outside);
+  EXPECT_EQ(solid.side({1.5, 1.5, 1.5}), Side::inside);
+  EXPECT_EQ(solid.side({-1.25, 1.25, -1.25}), Side::inside);
+  EXPECT_EQ(solid.counters().fallback, 2u);
+  EXPECT_EQ(solid.side({0.5, 0.5, 0.5}), Side::outside);  // in the hole: only beyond P degenerate
+  EXPECT_EQ(solid.side({3, 3, 3}), Side::outside);        // only O→P degenerate
+  EXPECT_EQ(solid.counters().fallback, 2u);
+  std::vector<Vec3> diag;
+  for (double s : {0.5, 1.0, 1.25, 1.5, 2.0, 3.0})
+    for (const Vec3& d : {Vec3{1, 1, 1}, Vec3{-1, 1, 1}, Vec3{1, -1, -1}, Vec3{1, 0, 1}, Vec3{0, -1, 1}}) diag.push_back({s * d[0], s * d[1], s * d[2]});
+  expect_agreement(m, diag, "shell between two cubes");
+}
+
 TEST(QuerySolid, SegmentThroughSurfaceEdge) {
   const Model m = model_of(box_mesh({-1, -1, -1}, {1, 1, 1}), 3);
   const QueryIndex index(m);
