@@ -430,8 +430,8 @@ fi
 # report marks the fastest per mesh.
 if has queries; then
   QMESHES=(sphere966 elephant knot1 fandisk camel)
-  QPOINTS=1000000; QRAYS=10000; QSAMPLE=60; QSETS="d3,d4,d5,d6,a16,a32"
-  [ $QUICK = 1 ] && { QMESHES=(sphere966 elephant); QPOINTS=100000; QRAYS=2000; QSAMPLE=20; QSETS="d4,a16"; }
+  QPOINTS=1000000; QRAYS=10000; QSAMPLE=60; QSETS="d2,d3,d4,d5,d6,a16,a64"
+  [ $QUICK = 1 ] && { QMESHES=(sphere966 elephant); QPOINTS=100000; QRAYS=2000; QSAMPLE=20; QSETS="d2,d5,a64"; }
   mkdir -p "$OUT/raw/queries"
   for name in "${QMESHES[@]}"; do
     f="$MESHDIR/$name.off"
