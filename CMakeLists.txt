@@ -167,8 +167,8 @@ if(TETRATREE_BUILD_BENCHMARKS)
     endif()
   endif()
   # tetratree_baseline_epeck, tetratree_baseline_pmp, tetratree_subdivide,
-  # tetratree_deform_compare.
-  foreach(tool baseline_epeck baseline_pmp subdivide deform_compare)
+  # tetratree_deform_compare, tetratree_floor (the bare double kernel).
+  foreach(tool baseline_epeck baseline_pmp subdivide deform_compare floor)
     if(EXISTS ${TT_DIR}/benchmarks/${tool}.cpp)
       add_executable(tetratree_${tool} ${TT_DIR}/benchmarks/${tool}.cpp)
       target_compile_options(tetratree_${tool} PRIVATE ${TETRATREE_WARNINGS})

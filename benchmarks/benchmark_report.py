@@ -156,9 +156,10 @@ def endtoend(runs, out, machine):
               "filtered_over_fast_wall", "baseline_a_over_filtered_wall", "baseline_b_over_filtered_wall",
               "verify_s", "verify_mem_mb", "verify_over_filtered",
               "fast_ply_s", "fast_ply_wall_s", "filtered_ply_s", "filtered_ply_wall_s",
-              "filtered_over_fast_ply", "filtered_over_fast_ply_wall", "filtered_coordinate_fallbacks"]
+              "filtered_over_fast_ply", "filtered_over_fast_ply_wall", "filtered_coordinate_fallbacks",
+              "floor_s", "fast_over_floor", "filtered_over_floor"]
     rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "ffo": [], "ffow": [],
-                             "mismatch": [], "target75k": []}
+                             "mismatch": [], "target75k": [], "fast_floor": [], "filt_floor": []}
     for mesh, setting in keys:
         group = [r for r in rs if r["mesh"] == mesh and r["setting"] == setting]
         pick = lambda tool, arith: best([r for r in group if r["tool"] == tool and r["arith"] == arith])
@@ -166,6 +167,7 @@ def endtoend(runs, out, machine):
         fast, filt, exact = pick("tetratree", "fast"), pick("tetratree", "filtered"), pick("tetratree", "exact")
         fast_o, filt_o = pick("tetratree_out", "fast"), pick("tetratree_out", "filtered")
         ba, bb = pick("baseline_a", "exact"), pick("baseline_b", "exact")
+        floor = pick("floor", "fast")
         ver = anyrun("verify", "filtered")
         ba = ba or anyrun("baseline_a", "exact")
         bb = bb or anyrun("baseline_b", "exact")
@@ -187,10 +189,11 @@ def endtoend(runs, out, machine):
         r_ffw, r_afw = ratio(wall(filt), wall(fast)), ratio(wall(ba), wall(filt))
         r_bfw = ratio(wall(bb), wall(filt)) if bb and bb["ok"] else None
         r_ffo, r_ffow = ratio(sec(filt_o), sec(fast_o)), ratio(wall(filt_o), wall(fast_o))
+        r_fl, r_ffl = ratio(sec(fast), sec(floor)), ratio(sec(filt), sec(floor))
         if mesh == "camel_x1" and filt_o and filt_o["ok"]:
             agg["target75k"].append((filt_o["wall_s"], filt_o["seconds"], n_in.get(mesh)))
         for k, v in (("ff", r_ff), ("af", r_af), ("bf", r_bf), ("ffw", r_ffw), ("afw", r_afw), ("bfw", r_bfw),
-                     ("ffo", r_ffo), ("ffow", r_ffow)):
+                     ("ffo", r_ffo), ("ffow", r_ffow), ("fast_floor", r_fl), ("filt_floor", r_ffl)):
             if v:
                 agg[k].append((v, mesh, setting))
         memmb = lambda r: round(r["maxrss_kb"] / 1024, 1) if r and r["maxrss_kb"] else None
@@ -207,7 +210,8 @@ def endtoend(runs, out, machine):
                      fnum(r_ff, 3), fnum(r_af, 2), fnum(r_bf, 2), fnum(r_ffw, 3), fnum(r_afw, 2), fnum(r_bfw, 2),
                      sec(ver), memmb(ver), fnum(ratio(sec(ver), sec(filt)), 2),
                      sec(fast_o), wall(fast_o), sec(filt_o), wall(filt_o), fnum(r_ffo, 3), fnum(r_ffow, 3),
-                     filt_o["filter"].get("coordinate_fallbacks") if filt_o else None])
+                     filt_o["filter"].get("coordinate_fallbacks") if filt_o else None,
+                     sec(floor), fnum(r_fl, 2), fnum(r_ffl, 2)])
         a_counts = "—"
         if ba and ba["ok"]:
             a_counts = f"{ba['final_triangles']} / {ba['final_points']} " + ("✓" if a_same else "✗")
@@ -217,7 +221,8 @@ def endtoend(runs, out, machine):
                   f"{cell(ex_run) if ex_run else 'not run'} | {cell(ba)} | {a_counts} | "
                   f"{cell(bb) if bb else 'skipped'} | {b_tris} | {fnum(r_ff)} | {fnum(r_af, 1)} | {fnum(r_bf, 1)} | "
                   f"{cell(ver) if ver else 'not run'} | {fnum(ratio(sec(ver), sec(filt)), 1)} | "
-                  f"{ply_cell(fast_o)} | {ply_cell(filt_o)} | {fnum(r_ffow)} |")
+                  f"{ply_cell(fast_o)} | {ply_cell(filt_o)} | {fnum(r_ffow)} | "
+                  f"{ms(sec(floor)) if floor else '—'} | {fnum(r_fl, 1)} | {fnum(r_ffl, 1)} |")
     write_csv(os.path.join(out, "endtoend.csv"), header, rows)
     with open(os.path.join(out, "endtoend.md"), "w") as f:
         f.write("# End to end: tetratree remesh vs. two CGAL baselines\n\n")
@@ -233,12 +238,16 @@ def endtoend(runs, out, machine):
                 "whole command (reading the model and the mesh included), one run.\n\n")
         f.write("The last three columns are runs as a user sees them: `-o OUT.ply` (output coordinates built "
                 "and a binary PLY written), in-process ms / wall ms of the whole process (reading the OFF and "
-                "writing the PLY included), and filtered/fast of those wall times.\n\n")
+                "writing the PLY included), and filtered/fast of those wall times. floor: the bare double kernel "
+                "(tetratree_floor: Sutherland–Hodgman through the same tree in double, bounding-sign early exit, "
+                "no exactness, vertex identity or output; best of the repetitions), and fast and filtered "
+                "(in-process, no output) over it; uniform trees only.\n\n")
         f.write("| mesh | setting | input tris | final tris / pts | fast | fast tris | filtered | exact | "
                 "baseline (a) | (a) tris / pts | baseline (b) | (b) tris | filtered/fast | (a)/filtered | "
                 "(b)/filtered | verify | verify/filtered | fast -o PLY (in-process / wall) | "
-                "filtered -o PLY (in-process / wall) | filtered/fast with PLY (wall) |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "filtered -o PLY (in-process / wall) | filtered/fast with PLY (wall) | floor | fast/floor | "
+                "filtered/floor |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(md) + "\n")
     return agg
 
@@ -246,13 +255,15 @@ def endtoend(runs, out, machine):
 # ---------------------------------------------------------------------------
 def scaling(runs, out, machine):
     rs = [r for r in runs if r["section"] == "scaling" and r["ok"]]
+    floor = {(r["mesh"], r["setting"]): r["seconds"] for r in rs if r["tool"] == "floor"}
+    rs = [r for r in rs if r["tool"] != "floor"]
     if not rs:
         return None
     rs.sort(key=lambda r: (r["input_triangles"] or 0, SETTING_ORDER.get(r["setting"], 99), r["tool"], r["arith"]))
     header = ["mesh", "input_triangles", "depth", "arith", "output", "final_triangles", "final_points", "seconds",
               "wall_s", "peak_mb", "us_per_input_triangle", "bytes_per_input_triangle", "us_per_output_triangle",
               "split_s", "assemble_s",
-              "coordinates_s", "fallback_rate"]
+              "coordinates_s", "fallback_rate", "floor_s", "over_floor"]
     rows, md = [], []
     for r in rs:
         n = r["input_triangles"]
@@ -264,10 +275,11 @@ def scaling(runs, out, machine):
                      r["final_points"], fnum(r["seconds"], 3), fnum(r["wall_s"], 2), round(r["maxrss_kb"] / 1024, 1),
                      fnum(us, 3), fnum(bpt, 1), fnum(r["seconds"] * 1e6 / r["final_triangles"], 3),
                      fnum(t.get("split"), 3), fnum(t.get("assemble"), 3),
-                     fnum(t.get("coordinates"), 3), r["filter"].get("fallback_rate")])
+                     fnum(t.get("coordinates"), 3), r["filter"].get("fallback_rate"),
+                     fnum(floor.get((r["mesh"], r["setting"])), 3), fnum(ratio(r["seconds"], floor.get((r["mesh"], r["setting"]))), 2)])
         md.append(f"| {n} | {r['setting'][1:]} | {r['arith']}{' + -o' if out_ply else ''} | {r['final_triangles']} | "
                   f"{r['seconds']:.3f} | {r['wall_s']:.2f} | {r['maxrss_kb'] / 1024:.0f} | {us:.2f} | {bpt:.0f} | "
-                  f"{r['seconds'] * 1e6 / r['final_triangles']:.2f} |")
+                  f"{r['seconds'] * 1e6 / r['final_triangles']:.2f} | {fnum(ratio(r['seconds'], floor.get((r['mesh'], r['setting']))), 1)} |")
     write_csv(os.path.join(out, "scaling.csv"), header, rows)
     meshname = rs[0]["mesh"]
     with open(os.path.join(out, "scaling.md"), "w") as f:
@@ -277,9 +289,11 @@ def scaling(runs, out, machine):
                 "(double coordinates built and a binary PLY written). Seconds: in-process (timings.total); "
                 "wall includes reading the OFF file (and writing the PLY). µs/tri and bytes/tri are per input "
                 "triangle (peak resident memory of the process / input triangles); the finer the mesh, the fewer of "
-                "its triangles are cut, so the cost per input triangle falls with size. Plot: scaling.png.\n\n")
+                "its triangles are cut, so the cost per input triangle falls with size. × floor: seconds over the "
+                "bare double kernel's on the same mesh and depth (tetratree_floor, see endtoend.md). "
+                "Plot: scaling.png.\n\n")
         f.write("| input tris | depth | arith | final tris | seconds | wall s | peak MB | µs / input tri | "
-                "bytes / input tri | µs / output tri |\n|---|---|---|---|---|---|---|---|---|---|\n")
+                "bytes / input tri | µs / output tri | × floor |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(md) + "\n")
     # gnuplot data: one block per (arith, depth), in index order.
     with open(os.path.join(out, "scaling.dat"), "w") as f:
@@ -435,6 +449,9 @@ def summary(out, machine, e2e, scal, par):
             L.append(f"- **filtered >= {target}x faster than {name}: {ok} of {len(items)} rows met; "
                      f"({key[0]})/filtered {spread(items, '{:.1f}')}. Uniform depths only: "
                      f"{spread(uni, '{:.1f}') if uni else 'none'}. Wall: {spread(e2e[keyw], '{:.1f}')}.")
+        if e2e["fast_floor"]:
+            L.append(f"- Against the bare double kernel (tetratree_floor, uniform rows, in-process, no output): "
+                     f"fast/floor {spread(e2e['fast_floor'])}; filtered/floor {spread(e2e['filt_floor'])}.")
         if e2e["mismatch"]:
             L.append("- **count mismatches** (should be none): " + "; ".join(e2e["mismatch"]))
         else:

@@ -11,8 +11,10 @@
 #             also with -o OUT.ply: coordinates built and a PLY written; and
 #             camel subdivided once at depth 4), baseline (a)
 #             tetratree_baseline_epeck and baseline (b) tetratree_baseline_pmp
-#             (small meshes only), wall time and peak memory by /usr/bin/time
+#             (small meshes only), the bare double kernel tetratree_floor
+#             (uniform depths), wall time and peak memory by /usr/bin/time
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
+#             (and tetratree_floor on each)
 #   parallel  --threads 1 vs 2 on the largest meshes
 #   deform    deforming the exact model vs rebuilding it (tetratree_deform_compare,
 #             in process): every mesh of MESH_DIR and subdivided meshes from
@@ -116,7 +118,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 BUILD="$(cd "$BUILD" && pwd)"
-TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide tetratree_deform_compare"
+TARGETS="tetratree tetratree_baseline_epeck tetratree_baseline_pmp tetratree_subdivide tetratree_deform_compare tetratree_floor"
 has kernels && TARGETS="$TARGETS tetratree_bench"
 has update && TARGETS="$TARGETS tetratree_update_bench"
 has queries && TARGETS="$TARGETS tetratree_query_bench"
@@ -221,6 +223,8 @@ if has endtoend; then
         --exact-out "$WORK/out.ttx" >/dev/null
       measure endtoend "$name" "$s" verify filtered 1 1 900 -- "$TT" verify "$WORK/out.ttx" --input "$m" >/dev/null
       [ $NO_EXACT = 1 ] || measure endtoend "$name" "$s" tetratree exact 1 1 900 -- "$TT" remesh "$m" $args --arith exact >/dev/null
+      # The bare double kernel (issue 14's floor), uniform trees only.
+      [ "$s" = adaptive ] || measure endtoend "$name" "$s" floor fast 1 1 600 -- "$BIN/tetratree_floor" "$m" $args --reps "$REPS" >/dev/null
       measure endtoend "$name" "$s" baseline_a exact 1 1 900 -- "$BIN/tetratree_baseline_epeck" "$m" $args >/dev/null
       if [ "${ntri:-0}" -le "$PMP_MAX" ] && [ $pmp_skip = 0 ]; then
         w=$(measure endtoend "$name" "$s" baseline_b exact 1 1 $((PMP_BUDGET + 120)) -- \
@@ -246,6 +250,7 @@ if has endtoend && [ -f "$MESHDIR/camel.off" ]; then
       rm -f "$WORK/out.ply"
     done
   done
+  measure endtoend camel_x1 d4 floor fast 1 1 600 -- "$BIN/tetratree_floor" "$f" --depth 4 --reps "$REPS" >/dev/null
 fi
 
 # --- scaling -----------------------------------------------------------------
@@ -268,6 +273,7 @@ if has scaling; then
       for a in fast filtered; do
         measure scaling "$name" "d$d" tetratree "$a" 1 1 900 -- "$TT" remesh "$f" --depth "$d" --arith "$a" >/dev/null
       done
+      measure scaling "$name" "d$d" floor fast 1 1 900 -- "$BIN/tetratree_floor" "$f" --depth "$d" --reps 1 >/dev/null
     done
   done
   # The largest once with output coordinates and a PLY written (-o).
