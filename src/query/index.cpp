@@ -1,6 +1,7 @@
 #include "tetratree/query/index.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <optional>
 
@@ -222,11 +223,20 @@ void build_sources(IndexData& D) {
     for (std::uint32_t i = D.src_begin[leaf]; i < D.src_begin[leaf + 1]; ++i)
       D.leaf_r2[leaf] = {std::min(D.leaf_r2[leaf][0], pos_r2[i][0]), std::max(D.leaf_r2[leaf][1], pos_r2[i][1])};
   build_grids(D, id);
-  for (IndexData::Cell& c : D.cells)
+  D.cell_r2hi.resize(D.cell_pos.size());
+  for (IndexData::Cell& c : D.cells) {
+    const auto far = [&](std::uint32_t p) { return pos_r2[p][1]; };
+    std::sort(D.cell_pos.begin() + c.begin, D.cell_pos.begin() + c.end,
+              [&](std::uint32_t a, std::uint32_t b) { return far(a) > far(b) || (far(a) == far(b) && a < b); });
     for (std::uint32_t j = c.begin; j < c.end; ++j) {
       c.r2[0] = std::min(c.r2[0], pos_r2[D.cell_pos[j]][0]);
-      c.r2[1] = std::max(c.r2[1], pos_r2[D.cell_pos[j]][1]);
+      c.r2[1] = std::max(c.r2[1], far(D.cell_pos[j]));
+      const double x = far(D.cell_pos[j]);
+      float f = x < static_cast<double>(FLT_MAX) ? static_cast<float>(x) : HUGE_VALF;
+      if (static_cast<double>(f) < x) f = std::nextafter(f, HUGE_VALF);
+      D.cell_r2hi[j] = f;
     }
+  }
   D.by_source = true;
 }
 

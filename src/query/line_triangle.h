@@ -133,6 +133,11 @@ struct IndexData {
   };
   std::vector<Cell> cells;
   std::vector<std::uint32_t> cell_pos;
+  // Per entry of cell_pos: its source's farthest piece vertex |X − O|² in the
+  // leaf (as in leaf_r2, rounded up to a float); a cell's entries come by
+  // decreasing value, so point in solid stops at the first one nearer than P
+  // (it meets neither P nor the ray beyond P, which lies in the leaf).
+  std::vector<float> cell_r2hi;
 };
 
 // Whether the ray {o + t d, t >= 0} may meet the box (decided on intervals;

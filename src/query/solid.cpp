@@ -382,7 +382,11 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
       ++n_.inward;
       return apex_side_;
     }
-    for (std::uint32_t j = cell.begin; j < cell.end && !on; ++j) on = test(D.cell_pos[j]);
+    // By decreasing distance: once the entries are nearer than P, the ray
+    // beyond P is complete; unless it met the surface degenerately (then O→P
+    // decides, and needs every entry).
+    for (std::uint32_t j = cell.begin; j < cell.end && !on && (out_bad || D.cell_r2hi[j] >= qq); ++j)
+      on = test(D.cell_pos[j]);
   } else if (nleaves == 1) {
     for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
   } else if (nleaves > 1) {
