@@ -280,6 +280,8 @@ class FilteredPath {
            static_cast<int128>(a[2]) * b[2];
   }
 
+  // The semi-static stage inline (it decides nearly every sign), the rest
+  // out of line (sign_form_slow) so that the split's loops stay small.
   int sign_form(const Point& x, const IVec3& g) {
     ++evals_;
     switch (x.kk) {
@@ -294,6 +296,11 @@ class FilteredPath {
       case KeyKind::input: break;
     }
     if (const int s = x.ball.sign(g)) return s;
+    return sign_form_slow(x, g);
+  }
+
+  // Interval, expansion and exact stages of sign_form.
+  __attribute__((noinline, cold)) int sign_form_slow(const Point& x, const IVec3& g) {
     if (x.def == Def::input) {
       // Interval stage (input vertices keep their box): decides the exact
       // zeros of vertices on a plane when p − O is a double.
