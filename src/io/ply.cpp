@@ -378,14 +378,21 @@ void check_tetratree_ply(const PlyHeader& h, const std::string& path) {
 }
 
 // Little-endian bytes whatever the host's order.
-void put_le(std::string& out, std::uint64_t bits, int bytes) {
-  for (int i = 0; i < bytes; ++i) out += static_cast<char>((bits >> (8 * i)) & 0xff);
+// Stores the low `Bytes` bytes of `bits` at p, little-endian; returns p + Bytes.
+template <int Bytes>
+char* store_le(char* p, std::uint64_t bits) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(p, &bits, Bytes);
+#else
+  for (int i = 0; i < Bytes; ++i) p[i] = static_cast<char>((bits >> (8 * i)) & 0xff);
+#endif
+  return p + Bytes;
 }
 
-void put_double(std::string& out, double v) {
+char* store_double(char* p, double v) {
   std::uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
-  put_le(out, bits, 8);
+  return store_le<8>(p, bits);
 }
 
 // The fewest bytes the body of `h` can take: per item, at least a digit and a
@@ -507,23 +514,32 @@ std::string ply_bytes(const std::vector<Vec3>& points, const std::vector<Tri>& t
   out += "end_header\n";
 
   if (binary) {
-    out.reserve(out.size() + 33 * points.size() + 25 * nt);
+    // Fixed-size records: the body's size is known, written in place.
+    const std::size_t vertex_bytes = 24 + (vertices.support_kind.empty() ? 0 : 1) +
+                                     (vertices.support_a.empty() ? 0 : 4) + (vertices.support_b.empty() ? 0 : 4);
+    const std::size_t face_bytes = 13 + (faces.node.empty() ? 0 : 4) + (faces.source.empty() ? 0 : 4) +
+                                   (faces.kase.empty() ? 0 : 4) + (faces.color.empty() ? 0 : 3) +
+                                   (faces.layer.empty() ? 0 : 4);
+    const std::size_t header = out.size();
+    out.resize(header + vertex_bytes * np + face_bytes * nt);
+    char* p = &out[header];
     for (std::size_t i = 0; i < np; ++i) {
-      for (double c : points[i]) put_double(out, c);
-      if (!vertices.support_kind.empty()) put_le(out, vertices.support_kind[i], 1);
-      if (!vertices.support_a.empty()) put_le(out, vertices.support_a[i], 4);
-      if (!vertices.support_b.empty()) put_le(out, vertices.support_b[i], 4);
+      for (double c : points[i]) p = store_double(p, c);
+      if (!vertices.support_kind.empty()) p = store_le<1>(p, vertices.support_kind[i]);
+      if (!vertices.support_a.empty()) p = store_le<4>(p, vertices.support_a[i]);
+      if (!vertices.support_b.empty()) p = store_le<4>(p, vertices.support_b[i]);
     }
     for (std::size_t t = 0; t < nt; ++t) {
-      put_le(out, 3, 1);
-      for (std::uint32_t v : triangles[t]) put_le(out, v, 4);
-      if (!faces.node.empty()) put_le(out, faces.node[t], 4);
-      if (!faces.source.empty()) put_le(out, faces.source[t], 4);
-      if (!faces.kase.empty()) put_le(out, static_cast<std::uint32_t>(faces.kase[t]), 4);
+      p = store_le<1>(p, 3);
+      for (std::uint32_t v : triangles[t]) p = store_le<4>(p, v);
+      if (!faces.node.empty()) p = store_le<4>(p, faces.node[t]);
+      if (!faces.source.empty()) p = store_le<4>(p, faces.source[t]);
+      if (!faces.kase.empty()) p = store_le<4>(p, static_cast<std::uint32_t>(faces.kase[t]));
       if (!faces.color.empty())
-        for (std::uint8_t c : faces.color[t]) put_le(out, c, 1);
-      if (!faces.layer.empty()) put_le(out, static_cast<std::uint32_t>(faces.layer[t]), 4);
+        for (std::uint8_t c : faces.color[t]) p = store_le<1>(p, c);
+      if (!faces.layer.empty()) p = store_le<4>(p, static_cast<std::uint32_t>(faces.layer[t]));
     }
+    TETRATREE_CHECK(p == out.data() + out.size(), "write_ply: record sizes");
   } else {
     for (std::size_t i = 0; i < np; ++i) {
       for (int k = 0; k < 3; ++k) {
