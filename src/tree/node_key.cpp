@@ -7,14 +7,7 @@
 
 namespace tetratree {
 
-namespace {
-int bit_width(std::uint64_t x) { return x ? 64 - __builtin_clzll(x) : 0; }
-}  // namespace
-
-bool is_valid_key(NodeKey key) {
-  const int w = bit_width(key);
-  return w >= 6 && (w - 6) % 2 == 0 && (w - 6) / 2 + 1 <= kMaxDepth;
-}
+void key_detail::throw_invalid(NodeKey key) { throw UsageError("invalid node key " + std::to_string(key)); }
 
 NodeKey root_key(int root) {
   if (root < 0 || root >= 32) throw UsageError("root index out of range");
@@ -25,11 +18,6 @@ NodeKey child_key(NodeKey parent, int child) {
   if (child < 0 || child > 3) throw UsageError("child index out of range");
   if (key_depth(parent) >= kMaxDepth) throw UsageError("tree deeper than the maximum depth");
   return parent * 4 + static_cast<NodeKey>(child);
-}
-
-int key_depth(NodeKey key) {
-  if (!is_valid_key(key)) throw UsageError("invalid node key " + std::to_string(key));
-  return (bit_width(key) - 6) / 2 + 1;
 }
 
 NodeKey parent_key(NodeKey key) {
