@@ -159,7 +159,8 @@ def endtoend(runs, out, machine):
               "filtered_over_fast_ply", "filtered_over_fast_ply_wall", "filtered_coordinate_fallbacks",
               "floor_s", "fast_over_floor", "filtered_over_floor"]
     rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "ffo": [], "ffow": [],
-                             "mismatch": [], "target75k": [], "fast_floor": [], "filt_floor": []}
+                             "mismatch": [], "target75k": [], "fast_floor": [], "filt_floor": [], "adaptive": []}
+    per_tri = {}  # (mesh, setting) -> (filtered in-process s per output triangle, leaves)
     for mesh, setting in keys:
         group = [r for r in rs if r["mesh"] == mesh and r["setting"] == setting]
         pick = lambda tool, arith: best([r for r in group if r["tool"] == tool and r["arith"] == arith])
@@ -190,6 +191,8 @@ def endtoend(runs, out, machine):
         r_bfw = ratio(wall(bb), wall(filt)) if bb and bb["ok"] else None
         r_ffo, r_ffow = ratio(sec(filt_o), sec(fast_o)), ratio(wall(filt_o), wall(fast_o))
         r_fl, r_ffl = ratio(sec(fast), sec(floor)), ratio(sec(filt), sec(floor))
+        if filt and filt["ok"] and filt["final_triangles"]:
+            per_tri[(mesh, setting)] = (filt["seconds"] / filt["final_triangles"], filt["leaves"])
         if mesh == "camel_x1" and filt_o and filt_o["ok"]:
             agg["target75k"].append((filt_o["wall_s"], filt_o["seconds"], n_in.get(mesh)))
         for k, v in (("ff", r_ff), ("af", r_af), ("bf", r_bf), ("ffw", r_ffw), ("afw", r_afw), ("bfw", r_bfw),
@@ -223,6 +226,16 @@ def endtoend(runs, out, machine):
                   f"{cell(ver) if ver else 'not run'} | {fnum(ratio(sec(ver), sec(filt)), 1)} | "
                   f"{ply_cell(fast_o)} | {ply_cell(filt_o)} | {fnum(r_ffow)} | "
                   f"{ms(sec(floor)) if floor else '—'} | {fnum(r_fl, 1)} | {fnum(r_ffl, 1)} |")
+    # Adaptive against the uniform tree of the same mesh nearest in leaves, per
+    # output triangle (filtered, in-process).
+    for (mesh, setting), (a_cost, a_leaves) in per_tri.items():
+        if setting != "adaptive" or not a_leaves:
+            continue
+        uni = [(abs(math.log(l / a_leaves)), c, st, l) for (m, st), (c, l) in per_tri.items()
+               if m == mesh and st != "adaptive" and l]
+        if uni:
+            _, u_cost, u_set, u_leaves = min(uni)
+            agg["adaptive"].append((a_cost / u_cost, mesh, f"{a_leaves} leaves vs {u_set} {u_leaves}"))
     write_csv(os.path.join(out, "endtoend.csv"), header, rows)
     with open(os.path.join(out, "endtoend.md"), "w") as f:
         f.write("# End to end: tetratree remesh vs. two CGAL baselines\n\n")
@@ -449,6 +462,12 @@ def summary(out, machine, e2e, scal, par):
             L.append(f"- **filtered >= {target}x faster than {name}: {ok} of {len(items)} rows met; "
                      f"({key[0]})/filtered {spread(items, '{:.1f}')}. Uniform depths only: "
                      f"{spread(uni, '{:.1f}') if uni else 'none'}. Wall: {spread(e2e[keyw], '{:.1f}')}.")
+        if e2e["adaptive"]:
+            ad = e2e["adaptive"]
+            g = geomean([v for v, *_ in ad])
+            L.append(f"- **adaptive within 1.5x of a uniform tree of comparable size, per output triangle** "
+                     f"(filtered, in-process; the uniform row of the same mesh nearest in leaves): "
+                     f"{sum(v <= 1.5 for v, *_ in ad)} of {len(ad)} meshes met; " + spread(ad) + ".")
         if e2e["fast_floor"]:
             L.append(f"- Against the bare double kernel (tetratree_floor, uniform rows, in-process, no output): "
                      f"fast/floor {spread(e2e['fast_floor'])}; filtered/floor {spread(e2e['filt_floor'])}.")
