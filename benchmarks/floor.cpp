@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/tree/cone.h"
@@ -159,36 +160,23 @@ struct Floor {
   }
 };
 
-[[noreturn]] void usage(const std::string& msg) {
-  std::cerr << "tetratree_floor: " << msg << "\nusage: tetratree_floor MESH --depth D [--reps K] [--stats OUT.json]\n";
-  std::exit(2);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string input, stats;
-  int depth = 0, reps = 3;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage("missing value after " + s);
-      return argv[++i];
-    };
-    try {
-      if (s == "--depth" || s == "-d") depth = std::stoi(value());
-      else if (s == "--reps") reps = std::stoi(value());
-      else if (s == "--stats") stats = value();
-      else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
-      else if (input.empty()) input = s;
-      else usage("more than one input");
-    } catch (const std::logic_error&) {
-      usage("bad value for " + s);
-    }
+  int reps = 3;
+  const std::string usage_line = "MESH --depth D [--reps K] [--stats OUT.json]";
+  const tetratree_bench::BaselineArgs a =
+      tetratree_bench::parse_baseline_args(argc, argv, "tetratree_floor", usage_line, [&](const std::string& s, auto&& value) {
+        if (s != "--reps") return false;
+        reps = std::stoi(value());
+        return true;
+      });
+  const int depth = a.spec.depth;
+  const std::string &input = a.input, &stats = a.stats;
+  if (a.spec.adaptive || depth < 1 || depth > 7 || reps < 1) {
+    std::cerr << "tetratree_floor: uniform depths 1..7 only, --reps at least 1\nusage: tetratree_floor " << usage_line << "\n";
+    return 2;
   }
-  if (input.empty()) usage("no input mesh");
-  if (depth < 1 || depth > 7) usage("--depth must be 1..7");
-  if (reps < 1) usage("--reps must be at least 1");
   try {
     const tetratree::Mesh mesh = tetratree::read_mesh(input);
     tetratree::TreeOptions to;
