@@ -10,8 +10,9 @@
 // offset of 0.1% of the bounding box, and the same edit is applied both ways:
 // update(model, mesh, edits) and remesh(edited mesh) in the model's tree
 // (interleaved, best of --reps). The update is timed in place
-// (update_in_place on a copy of the model made before the clock starts; the
-// copying form update() adds that copy, shown as "copy s"). Then the
+// (update_in_place on a copy of the model made before the clock starts, with
+// room reserved as a loop's model has after its first update; the copying
+// form update() adds that copy, shown as "copy s"). Then the
 // interactive loop: one vertex dragged --drags times, each step an in-place
 // update of the previous model. --check compares each update with its
 // rebuild (same_model). Prints a markdown table; --csv writes the rows.
@@ -174,6 +175,7 @@ int main(int argc, char** argv) {
             auto t = cpu_now();
             Model u = model;
             best_copy = std::min(best_copy, since(t));
+            reserve_for_updates(u);  // as a loop's model after its first update
             t = cpu_now();
             update_in_place(u, mesh, e, &st, &edited);
             const double up = since(t);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>
@@ -169,22 +170,32 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   return r;
 }
 
-// Old triangles in source order (models from remesh and update already are).
-void sort_by_source(Model& m) {
-  if (std::is_sorted(m.source.begin(), m.source.end())) return;
-  std::vector<std::uint32_t> order(m.source.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return m.source[x] < m.source[y]; });
-  auto permute = [&](auto& v) {
-    if (v.size() != order.size()) return;
-    auto w = v;
-    for (std::size_t k = 0; k < order.size(); ++k) w[k] = v[order[k]];
-    v = std::move(w);
-  };
-  permute(m.triangles);
-  permute(m.node);
-  permute(m.source);
-  permute(m.kase);
+// Growing past the capacity reallocates (O(model); Rational coordinates are
+// copied), timed as renumbering; with half as much again reserved, later
+// updates of the same model rarely do.
+template <class V>
+void grow(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 2);
+  v.resize(n);
+}
+
+// An array of `size` entries shrinks to `n`: the places open[lo..) (ascending)
+// are free. Those below n are filled with the last entries that are not free;
+// returns the moves (from, to).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> fill_from_end(const std::vector<std::uint32_t>& open, std::size_t lo,
+                                                                  std::size_t size, std::size_t n) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> moves;
+  std::size_t hi = open.size();
+  auto from = static_cast<std::uint32_t>(size);
+  while (lo < hi && open[lo] < n) {
+    --from;
+    if (open[hi - 1] == from) {
+      --hi;  // the last entry is itself free
+      continue;
+    }
+    moves.push_back({from, open[lo++]});
+  }
+  return moves;
 }
 
 void check_updatable(const Model& model, const Mesh& old_mesh) {
@@ -215,7 +226,6 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
   const auto t2 = Clock::now();
 
-  sort_by_source(m);
   if (m.kase.size() != m.triangles.size()) m.kase.assign(m.triangles.size(), 0);
   const Selection sel = select(old_mesh, mesh, edits, m.tree, st);
   const auto t3 = Clock::now();
@@ -228,54 +238,51 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   const std::size_t nf_old = old_mesh.triangles.size();
   const std::size_t n_tri_old = m.triangles.size();
   const std::uint32_t n_new_old = static_cast<std::uint32_t>(m.new_vertices.size());
-  // The output triangles of an old input triangle (triangles are by
-  // source): first_of[f] .. first_of[f + 1], from one sequential pass (binary
-  // searches per triangle cost a cache miss per step on large models).
-  std::vector<std::uint32_t> first_of(nf_old + 1, 0);
-  for (std::uint32_t src : m.source) ++first_of[src + 1];
-  for (std::size_t f = 0; f < nf_old; ++f) first_of[f + 1] += first_of[f];
-  auto range_of = [&](std::size_t f) -> std::pair<std::size_t, std::size_t> {
-    if (f >= nf_old) return {n_tri_old, n_tri_old};
-    return {first_of[f], first_of[f + 1]};
-  };
-  // Old new vertices used by the dropped triangles (those of re-split sources).
-  std::vector<std::pair<std::size_t, std::size_t>> dropped_at;  // per re-split source, its old range
-  std::vector<std::uint32_t> cand;
-  dropped_at.reserve(sel.resplit.size());
-  for (std::uint32_t f : sel.resplit) {
-    dropped_at.push_back(range_of(f));
-    for (std::size_t k = dropped_at.back().first; k < dropped_at.back().second; ++k)
-      for (std::uint32_t v : m.triangles[k])
-        if (v >= nv_old) cand.push_back(v - nv_old);
-    st.dropped_output_triangles += dropped_at.back().second - dropped_at.back().first;
-  }
-  std::sort(cand.begin(), cand.end());
-  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-  // Kept triangles that may use such a vertex or one the engine makes again:
-  // a vertex on input edge (a, b) is used only by triangles with both corners,
-  // and a kept triangle keeps its corners. The old new vertices they use.
+  double seconds_renumber = 0;  // O(model) parts of the splice, timed apart
+  // Near vertices: the corners of the re-split triangles, old and new. Every
+  // dropped vertex and every vertex the engine makes lies on an edge between
+  // two of them or inside a re-split triangle, a vertex on input edge (a, b)
+  // is used only by triangles with both corners, and a kept triangle keeps
+  // its corners: only the kept triangles with two near corners may share a
+  // vertex with the re-split ones.
   std::vector<char> near = sel.corner;
-  for (std::uint32_t j : cand) {
-    const NewVertex& v = m.new_vertices[j];
-    if (v.support.kind == VertexSupport::edge) near[v.support.a] = near[v.support.b] = 1;
-  }
-  std::vector<char> is_kept_near(n_new_old, 0);
-  std::vector<std::uint32_t> kept_near;  // old new-vertex indices
+  for (std::uint32_t f : sel.resplit)
+    if (f < nf_old)
+      for (std::uint32_t v : old_mesh.triangles[f]) near[v] = 1;
+  // The old sources whose output triangles are needed (1: re-split, their
+  // triangles are dropped; 2: kept near), found by one pass over `source`
+  // (the output triangles are in no particular order: update.h).
+  std::vector<char> want(nf_old, 0);
+  for (std::uint32_t f : sel.resplit)
+    if (f < nf_old) want[f] = 1;
   for (std::size_t f = 0; f < nf_old; ++f) {
-    if (sel.in_resplit[f]) continue;
     const Tri& t = old_mesh.triangles[f];
-    if (near[t[0]] + near[t[1]] + near[t[2]] < 2) continue;
-    const auto r = range_of(f);
-    for (std::size_t k = r.first; k < r.second; ++k)
-      for (std::uint32_t v : m.triangles[k])
-        if (v >= nv_old && !is_kept_near[v - nv_old]) {
-          is_kept_near[v - nv_old] = 1;
-          kept_near.push_back(v - nv_old);
-        }
+    if (!want[f] && near[t[0]] + near[t[1]] + near[t[2]] >= 2) want[f] = 2;
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;  // (source, output triangle), sorted
+  for (std::size_t k = 0; k < n_tri_old; ++k)
+    if (want[m.source[k]]) found.push_back({m.source[k], static_cast<std::uint32_t>(k)});
+  std::sort(found.begin(), found.end());
+  // Per re-split source, its old triangles found[first, second), and the old
+  // new vertices they use.
+  std::vector<std::pair<std::size_t, std::size_t>> dropped_at(sel.resplit.size());
+  std::vector<std::uint32_t> cand, kept_near;  // old new-vertex indices
+  for (std::size_t r = 0, i = 0; r < sel.resplit.size(); ++r) {
+    while (i < found.size() && found[i].first < sel.resplit[r]) ++i;
+    const std::size_t lo = i;
+    while (i < found.size() && found[i].first == sel.resplit[r]) ++i;
+    dropped_at[r] = {lo, i};
+    st.dropped_output_triangles += i - lo;
+  }
+  for (const auto& [src, k] : found)
+    for (std::uint32_t v : m.triangles[k])
+      if (v >= nv_old) (want[src] == 1 ? cand : kept_near).push_back(v - nv_old);
+  for (auto* list : {&cand, &kept_near}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
   }
   std::vector<std::uint32_t> holes;  // dropped old new vertices, ascending
-  for (std::uint32_t j : cand)
-    if (!is_kept_near[j]) holes.push_back(j);
+  std::set_difference(cand.begin(), cand.end(), kept_near.begin(), kept_near.end(), std::back_inserter(holes));
   st.dropped_new_vertices = holes.size();
   st.kept_new_vertices = n_new_old - holes.size();
   // The kept vertices the engine may make again: on an edge between two
@@ -334,40 +341,23 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   // renumbered).
   const std::size_t n_new = n_new_old - holes.size() + made.size();
   std::vector<std::uint32_t> slot(made.size());
-  std::unordered_map<std::uint32_t, std::uint32_t> moved;  // old index -> new, for the moved last vertices
   for (std::size_t i = 0; i < made.size(); ++i)
     slot[i] = i < holes.size() ? holes[i] : static_cast<std::uint32_t>(n_new_old + (i - holes.size()));
-  if (made.size() < holes.size()) {
-    std::size_t lo = made.size(), hi = holes.size();  // holes[lo..hi) still open
-    std::uint32_t from = n_new_old;
-    while (lo < hi && holes[lo] < n_new) {
-      --from;
-      if (hi > lo && holes[hi - 1] == from) {
-        --hi;  // the last vertex is itself dropped
-        continue;
-      }
-      moved[from] = holes[lo++];
-    }
-  }
+  std::unordered_map<std::uint32_t, std::uint32_t> moved;  // old index -> new, for the moved last vertices
+  if (made.size() < holes.size())
+    for (const auto& [from, to] : fill_from_end(holes, made.size(), n_new_old, n_new)) moved[from] = to;
   auto final_old = [&](std::uint32_t j) {  // final vertex number of old new vertex j
     if (j >= n_new && !moved.empty()) j = moved.at(j);
     return nv + j;
   };
   const bool have_points = !m.points.empty(), have_exact = !m.exact_points.empty();
-  // Growing past the capacity reallocates (O(model): Rational copies),
-  // counted as renumbering; with half as much again reserved, later updates
-  // of the same model rarely do.
-  const auto tg = Clock::now();
-  auto grow = [](auto& v, std::size_t n) {
-    if (n > v.capacity()) v.reserve(n + n / 2);
-    v.resize(n);
-  };
   if (n_new > n_new_old) {
+    const auto tg = Clock::now();
     grow(m.new_vertices, n_new);
     if (have_points) grow(m.points, nv_old + n_new);
     if (have_exact) grow(m.exact_points, nv_old + n_new);
+    seconds_renumber += seconds(tg, Clock::now());
   }
-  const double seconds_grow = seconds(tg, Clock::now());
   for (const auto& [from, to] : moved) {
     m.new_vertices[to] = m.new_vertices[from];
     if (have_points) m.points[nv_old + to] = m.points[nv_old + from];
@@ -393,88 +383,81 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     const std::uint32_t o = sub_old[v - sub_in];
     return o & kMadeBit ? nv + slot[o & ~kMadeBit] : final_old(o);
   };
-  const auto t5 = Clock::now();
 
-  // --- renumbering: O(model) passes, only when numbers or places change ----
-  // Added input vertices shift every new vertex number; moved last vertices
-  // change theirs; a re-split triangle with another count of pieces shifts
-  // the triangles after it.
-  if (nv > nv_old) {
-    if (have_points) m.points.insert(m.points.begin() + nv_old, mesh.points.begin() + nv_old, mesh.points.end());
-    if (have_exact) {
-      std::vector<RVec3> added;
-      for (std::uint32_t i = nv_old; i < nv; ++i) added.push_back(to_rational(mesh.points[i]));
-      m.exact_points.insert(m.exact_points.begin() + nv_old, added.begin(), added.end());
+  // Renumbering (O(model), only when numbers change): added input vertices
+  // shift every new vertex number, moved last vertices change theirs. The
+  // dropped triangles are skipped (they are overwritten below).
+  if (nv > nv_old || !moved.empty()) {
+    const auto tr = Clock::now();
+    if (nv > nv_old) {
+      if (have_points) m.points.insert(m.points.begin() + nv_old, mesh.points.begin() + nv_old, mesh.points.end());
+      if (have_exact) {
+        std::vector<RVec3> added;
+        for (std::uint32_t i = nv_old; i < nv; ++i) added.push_back(to_rational(mesh.points[i]));
+        m.exact_points.insert(m.exact_points.begin() + nv_old, added.begin(), added.end());
+      }
     }
-  }
-  const bool renumber = nv > nv_old || !moved.empty();
-  auto kept_tri = [&](Tri t) {
-    if (renumber)
+    // Old numbers from `first` on change.
+    const std::uint32_t first = nv > nv_old ? nv_old : static_cast<std::uint32_t>(nv_old + n_new);
+    for (std::size_t k = 0; k < n_tri_old; ++k) {
+      Tri& t = m.triangles[k];
+      if (std::max({t[0], t[1], t[2]}) < first || want[m.source[k]] == 1) continue;
       for (auto& v : t)
         if (v >= nv_old) v = final_old(v - nv_old);
-    return t;
-  };
-  // The engine's triangles of each re-split source, in order (ring sources skipped).
-  std::vector<std::pair<std::size_t, std::size_t>> made_at(sel.resplit.size());
-  {
-    std::size_t k = 0;
-    for (std::size_t r = 0; r < sel.resplit.size(); ++r) {
-      while (k < sm.triangles.size() && sel.engine[sm.source[k]] < sel.resplit[r]) ++k;
-      const std::size_t lo = k;
-      while (k < sm.triangles.size() && sel.engine[sm.source[k]] == sel.resplit[r]) ++k;
-      made_at[r] = {lo, k};
-      st.new_output_triangles += k - lo;
     }
+    seconds_renumber += seconds(tr, Clock::now());
   }
-  auto put_made = [&](std::size_t k, std::size_t at, std::uint32_t src, std::vector<Tri>& tris,
-                      std::vector<NodeKey>& node, std::vector<std::uint32_t>& source, std::vector<std::int32_t>& kase) {
+
+  // The output triangles, filled in place: a re-split source's new triangles
+  // take its old ones' places; the extra ones take the places other re-split
+  // sources left (the lowest first), then are appended; places left over are
+  // filled with the last triangles (as the vertices).
+  auto put = [&](std::size_t k, std::size_t at, std::uint32_t src) {
     Tri t = sm.triangles[k];
     for (auto& v : t) v = sub_final(v);
-    tris[at] = t;
-    node[at] = sm.node[k];
-    source[at] = src;
-    kase[at] = sm.kase[k];
+    m.triangles[at] = t;
+    m.node[at] = sm.node[k];
+    m.source[at] = src;
+    m.kase[at] = sm.kase[k];
   };
-  bool same_places = true;
-  for (std::size_t r = 0; r < sel.resplit.size() && same_places; ++r)
-    same_places = made_at[r].second - made_at[r].first == dropped_at[r].second - dropped_at[r].first;
-  if (same_places) {
-    // Every re-split source has as many triangles as before: overwrite them.
-    if (renumber)
-      for (std::size_t k = 0; k < n_tri_old; ++k)
-        if (!sel.in_resplit[m.source[k]]) m.triangles[k] = kept_tri(m.triangles[k]);
-    for (std::size_t r = 0; r < sel.resplit.size(); ++r)
-      for (std::size_t k = made_at[r].first, at = dropped_at[r].first; k < made_at[r].second; ++k, ++at)
-        put_made(k, at, sel.resplit[r], m.triangles, m.node, m.source, m.kase);
-  } else {
-    // The kept runs copied, the re-split sources' new triangles between them.
-    const std::size_t n_tri = n_tri_old - st.dropped_output_triangles + st.new_output_triangles;
-    std::vector<Tri> tris(n_tri);
-    std::vector<NodeKey> node(n_tri);
-    std::vector<std::uint32_t> source(n_tri);
-    std::vector<std::int32_t> kase(n_tri);
-    std::size_t at = 0, pos = 0;
-    auto copy_kept = [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t k = lo; k < hi; ++k) tris[at + k - lo] = kept_tri(m.triangles[k]);
-      std::copy(m.node.begin() + lo, m.node.begin() + hi, node.begin() + at);
-      std::copy(m.source.begin() + lo, m.source.begin() + hi, source.begin() + at);
-      std::copy(m.kase.begin() + lo, m.kase.begin() + hi, kase.begin() + at);
-      at += hi - lo;
-    };
-    for (std::size_t r = 0; r < sel.resplit.size(); ++r) {
-      copy_kept(pos, dropped_at[r].first);
-      pos = dropped_at[r].second;
-      for (std::size_t k = made_at[r].first; k < made_at[r].second; ++k)
-        put_made(k, at++, sel.resplit[r], tris, node, source, kase);
+  std::vector<std::uint32_t> open;                            // places left by re-split sources
+  std::vector<std::pair<std::size_t, std::uint32_t>> extra;   // (engine triangle, source) without a place
+  for (std::size_t r = 0, k = 0; r < sel.resplit.size(); ++r) {
+    // The engine's triangles of this source, in order (ring sources skipped).
+    while (k < sm.triangles.size() && sel.engine[sm.source[k]] < sel.resplit[r]) ++k;
+    std::size_t at = dropped_at[r].first;
+    for (; k < sm.triangles.size() && sel.engine[sm.source[k]] == sel.resplit[r]; ++k, ++st.new_output_triangles) {
+      if (at < dropped_at[r].second) put(k, found[at++].second, sel.resplit[r]);
+      else extra.push_back({k, sel.resplit[r]});
     }
-    copy_kept(pos, n_tri_old);
-    m.triangles = std::move(tris);
-    m.node = std::move(node);
-    m.source = std::move(source);
-    m.kase = std::move(kase);
+    for (; at < dropped_at[r].second; ++at) open.push_back(found[at].second);
   }
-  st.kept_output_triangles = m.triangles.size() - st.new_output_triangles;
-  const auto t6 = Clock::now();
+  std::sort(open.begin(), open.end());
+  const std::size_t n_tri = n_tri_old - st.dropped_output_triangles + st.new_output_triangles;
+  for (std::size_t i = 0; i < extra.size() && i < open.size(); ++i) put(extra[i].first, open[i], extra[i].second);
+  if (extra.size() > open.size()) {
+    const auto tg = Clock::now();
+    grow(m.triangles, n_tri);
+    grow(m.node, n_tri);
+    grow(m.source, n_tri);
+    grow(m.kase, n_tri);
+    seconds_renumber += seconds(tg, Clock::now());
+    for (std::size_t i = open.size(); i < extra.size(); ++i)
+      put(extra[i].first, n_tri_old + (i - open.size()), extra[i].second);
+  } else if (extra.size() < open.size()) {
+    for (const auto& [from, to] : fill_from_end(open, extra.size(), n_tri_old, n_tri)) {
+      m.triangles[to] = m.triangles[from];
+      m.node[to] = m.node[from];
+      m.source[to] = m.source[from];
+      m.kase[to] = m.kase[from];
+    }
+    m.triangles.resize(n_tri);
+    m.node.resize(n_tri);
+    m.source.resize(n_tri);
+    m.kase.resize(n_tri);
+  }
+  st.kept_output_triangles = n_tri - st.new_output_triangles;
+  const auto t5 = Clock::now();
 
   m.input = new_print;
   m.input_points = nv;
@@ -493,11 +476,22 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   st.seconds_fingerprint = seconds(t1, t2);
   st.seconds_select = seconds(t2, t3);
   st.seconds_engine = seconds(t3, t4);
-  st.seconds_splice = seconds(t4, t5) - seconds_grow;
-  st.seconds_renumber = seconds(t5, t6) + seconds_grow;
-  st.seconds_total = seconds(t0, t6);
+  st.seconds_splice = seconds(t4, t5) - seconds_renumber;
+  st.seconds_renumber = seconds_renumber;
+  st.seconds_total = seconds(t0, t5);
   if (stats_out) *stats_out = st;
   if (edited) *edited = std::move(mesh);
+}
+
+void reserve_for_updates(Model& m) {
+  auto room = [](auto& v) { v.reserve(v.size() + std::max<std::size_t>(1024, v.size() / 8)); };
+  room(m.new_vertices);
+  if (!m.points.empty()) room(m.points);
+  if (!m.exact_points.empty()) room(m.exact_points);
+  room(m.triangles);
+  room(m.node);
+  room(m.source);
+  room(m.kase);
 }
 
 Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats, Mesh* edited) {

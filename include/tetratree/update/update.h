@@ -20,13 +20,22 @@
 // Result = rebuild: the model equals `remesh(apply(old_mesh, edits))` with
 // `RemeshOptions::given_tree = model.tree` (CLI: `remesh --tree MODEL`):
 // the same input fingerprint, vertices (coordinates, supports, definitions)
-// and triangles (corners, leaf, source, case), up to the order of the new
-// vertices. Output triangles are in the rebuild's order (by source triangle,
-// then as the engine makes them); new vertices are the kept ones in their old
-// places, the dropped ones' places taken by new ones (in the engine's order),
-// the rest appended; when fewer are made than dropped, the last ones fill the
-// remaining places. canonical.h states the canonical order and compares
-// models.
+// and triangles (corners, leaf, source, case), up to order: compare with
+// same_model (canonical.h states the canonical order). The update fills the
+// model in place: apart from one read of `source` (which finds the output
+// triangles of the sources near the edit), nothing runs over the whole model
+// unless vertex numbers change:
+//   - output triangles: a re-split source's new triangles (in the engine's
+//     order) take the places of its old ones; the extra ones take the places
+//     other re-split sources left (lowest first), then are appended; places
+//     still left are filled with the last triangles. So the triangles of a
+//     source are not contiguous, and the order is the rebuild's (by source)
+//     only until the first update that changes a count of pieces;
+//   - new vertices: the kept ones in their old places, the dropped ones'
+//     places taken by new ones (in the engine's order), the rest appended;
+//     when fewer are made than dropped, the last ones fill the remaining
+//     places (and the triangles using them are renumbered).
+// Input vertices added by the edit shift every new vertex number (renumbered).
 //
 // Preconditions: `model` is an exact model (filtered or exact arithmetic, not
 // deformed) of `old_mesh`. Its `stats` describe the counts of the result; the
@@ -52,12 +61,12 @@ struct UpdateStats {
   std::size_t kept_new_vertices = 0, made_new_vertices = 0, dropped_new_vertices = 0;
   // Seconds: applying the edits; finding the touched triangles; the engine on
   // them; splicing (matching the engine's vertices with the kept ones, filling
-  // the dropped ones' places: O(edit)); renumbering (O(model) passes of plain
-  // copies, only when numbers or places change: added input vertices shift
-  // every new vertex, fewer vertices made than dropped move the last ones,
-  // another count of pieces shifts the triangles after it); the input
-  // fingerprints (old mesh check and edited mesh, O(mesh)); copying the model
-  // (the copying form of update() only); all.
+  // the dropped ones' places, filling the triangles in place: O(edit), plus
+  // one read of `source`); renumbering (O(model), only when numbers change or
+  // arrays outgrow their capacity: added input vertices shift every new
+  // vertex, fewer vertices made than dropped move the last ones, reallocating
+  // a grown array); the input fingerprints (old mesh check and edited mesh,
+  // O(mesh)); copying the model (the copying form of update() only); all.
   double seconds_apply = 0, seconds_select = 0, seconds_engine = 0, seconds_splice = 0, seconds_renumber = 0,
          seconds_fingerprint = 0, seconds_copy = 0, seconds_total = 0;
 };
@@ -72,10 +81,18 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
              Mesh* edited = nullptr);
 
 // The same in place: `model` becomes the model of the edited mesh, without a
-// copy of its kept part (what an interactive loop wants). On an exception
+// copy of its kept part (what an interactive loop wants). An update that
+// outgrows the capacity of the model's arrays reallocates them (O(model),
+// timed as renumbering) with half as much again to spare; reserve_for_updates
+// gives a model that room beforehand. On an exception
 // the model is left as it was when the edits or the model are refused (the
 // checks come first), unspecified otherwise.
 void update_in_place(Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats = nullptr,
                      Mesh* edited = nullptr);
+
+// Reserves an eighth more (at least 1024 entries) in the model's vertex and
+// triangle arrays, so that in-place updates adding that much do not
+// reallocate them (a copied or freshly read model has no capacity to spare).
+void reserve_for_updates(Model& model);
 
 }  // namespace tetratree
