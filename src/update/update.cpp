@@ -84,8 +84,14 @@ Selection select(const Mesh& old_mesh, const Mesh& mesh, const Edits& edits, con
   for (std::size_t i = 0; i < old_mesh.points.size(); ++i) st.moved_vertices += moved[i];
   st.added_vertices = nv - old_mesh.points.size();
   st.added_triangles = nf - old_mesh.triangles.size();
-  for (std::size_t f = 0; f < old_mesh.triangles.size(); ++f) {
-    if (old_mesh.triangles[f] == mesh.triangles[f]) continue;
+  // Only `r` and set_face edits change an old triangle (each counted once).
+  std::vector<std::uint32_t> changed;
+  for (const Edit& e : edits.list)
+    if (e.kind == Edit::Kind::remove_face || e.kind == Edit::Kind::set_face) changed.push_back(e.index);
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  for (std::uint32_t f : changed) {
+    if (f >= old_mesh.triangles.size() || old_mesh.triangles[f] == mesh.triangles[f]) continue;
     if (is_removed(mesh.triangles[f]) && !is_removed(old_mesh.triangles[f])) ++st.removed_triangles;
     else ++st.changed_triangles;
   }
@@ -93,7 +99,7 @@ Selection select(const Mesh& old_mesh, const Mesh& mesh, const Edits& edits, con
   Selection s;
   for (std::size_t f = 0; f < nf; ++f) {
     const Tri& t = mesh.triangles[f];
-    if (touched[f] || moved[t[0]] || moved[t[1]] || moved[t[2]]) {
+    if (touched[f] | moved[t[0]] | moved[t[1]] | moved[t[2]]) {  // no branch per test: most are 0
       touched[f] = 1;
       s.resplit.push_back(static_cast<std::uint32_t>(f));
     }
