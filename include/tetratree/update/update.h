@@ -24,13 +24,13 @@
 // same_model (canonical.h states the canonical order). The update fills the
 // model in place: apart from one read of `source` (which finds the output
 // triangles of the sources near the edit), nothing runs over the whole model
-// unless vertex numbers change:
+// unless vertex numbers change or an array outgrows its capacity:
 //   - output triangles: a re-split source's new triangles (in the engine's
 //     order) take the places of its old ones; the extra ones take the places
 //     other re-split sources left (lowest first), then are appended; places
 //     still left are filled with the last triangles. So the triangles of a
-//     source are not contiguous, and the order is the rebuild's (by source)
-//     only until the first update that changes a count of pieces;
+//     source need not be contiguous, and the order is the rebuild's (by
+//     source) only until the first update that changes a count of pieces;
 //   - new vertices: the kept ones in their old places, the dropped ones'
 //     places taken by new ones (in the engine's order), the rest appended;
 //     when fewer are made than dropped, the last ones fill the remaining
