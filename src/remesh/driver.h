@@ -4,11 +4,15 @@
 // T-junction pass for non-uniform trees, triangulation of the pieces, and
 // output coordinates. Instantiated once per path (src/remesh_<path>.cpp).
 #pragma once
+#include <CGAL/Interval_nt.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "engine.h"
@@ -26,8 +30,8 @@ class Driver {
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
   // The phases in order, each timed in the stats: split, number_vertices,
-  // exact_offsets (for T-junctions or exact output), t_junctions (adaptive
-  // trees), triangulate, coordinates. (build_tree runs before, in remesh.)
+  // exact_offsets (exact output only), t_junctions (adaptive trees),
+  // triangulate, coordinates. (build_tree runs before, in remesh.)
   Model run(const Tree& given) {
     using clock = std::chrono::steady_clock;
     auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
@@ -54,12 +58,11 @@ class Driver {
     st.seconds_number = since(t);
 
     t = clock::now();
-    const bool need_exact = (o_.coordinates && o_.exact_coordinates) || !tree.is_uniform();
-    if (need_exact) exact_offsets(w);
+    if (o_.coordinates && o_.exact_coordinates) exact_offsets(w);
     st.seconds_coordinates = since(t);
 
     t = clock::now();
-    if (!tree.is_uniform()) insert_t_junction_vertices(tree, w.n_in, w.threads, w.fresh, w.exact_new, w.pieces, w.refs);
+    if (!tree.is_uniform()) insert_t_junction_vertices(tree, w);
     st.seconds_t_junctions = since(t);
 
     t = clock::now();
@@ -89,14 +92,27 @@ class Driver {
 
   // Adaptive tree (DESIGN §1): subdivide a node while more than
   // max_triangles input triangles have a positive-area piece in it and its
-  // depth is below max_depth.
+  // depth is below max_depth. One descent: the triangles' pieces in a node
+  // are clipped into its children (Engine::child_pieces), once per node.
   Tree build_adaptive(const Vec3& apex) {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
-    Tree probe = Tree::uniform(roots, apex, kMaxDepth);
+    const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
     ConeCache cache(roots, 1);
-    std::vector<std::uint32_t> all(mesh_.triangles.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+    // Every triangle's pieces in the roots, in one pass over the triangles.
+    std::vector<PolyList<Path>> at_root(n_roots);
+    {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, probe, path, cache);
+      Poly<Path> piece;
+      for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
+        if (!engine.begin_pieces(t)) continue;
+        for (std::size_t r = 0; r < n_roots; ++r)
+          if (engine.root_piece(static_cast<int>(r), piece)) at_root[r].push(t, piece);
+      }
+    }
     // Roots are independent subtrees: built in parallel, one engine each.
     std::vector<std::vector<NodeKey>> internal_of(n_roots);
     parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
@@ -104,16 +120,25 @@ class Driver {
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
-      std::function<void(NodeKey, const std::vector<std::uint32_t>&)> visit =
-          [&](NodeKey key, const std::vector<std::uint32_t>& list) {
-            std::vector<std::uint32_t> here;
-            for (std::uint32_t t : list)
-              if (engine.has_piece(t, key)) here.push_back(t);
-            if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
-            internal_of[r].push_back(key);
-            for (int c = 0; c < 4; ++c) visit(child_key(key, c), here);
-          };
-      visit(root_key(static_cast<int>(r)), all);
+      std::function<void(NodeKey, const Cone&, PolyList<Path>&)> visit = [&](NodeKey key, const Cone& K,
+                                                                            PolyList<Path>& here) {
+        if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
+        internal_of[r].push_back(key);
+        const std::array<IVec3, 3> split = split_forms(K);
+        std::array<PolyList<Path>, 4> below;
+        Poly<Path> piece;
+        std::array<Poly<Path>, 4> out;
+        std::array<bool, 4> has;
+        for (std::size_t i = 0; i < here.size(); ++i) {
+          here.get(i, piece);
+          engine.child_pieces(here.tri(i), piece, K, split, out, has);
+          for (int c = 0; c < 4; ++c)
+            if (has[c]) below[c].push(here.tri(i), out[c]);
+        }
+        here = {};
+        for (int c = 0; c < 4; ++c) visit(child_key(key, c), child_cone(K, c), below[c]);
+      };
+      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r]);
     });
     std::unordered_set<NodeKey> internal;
     for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
@@ -130,8 +155,54 @@ class Driver {
     std::vector<V<Path>> fresh;       // new vertices, by number − n_in
     std::vector<PieceRef> pieces;     // refs: input vertex or n_in + new vertex number
     std::vector<std::uint32_t> refs;
-    std::vector<RVec3> exact_new;     // P − O exactly, when needed
+    std::vector<RVec3> exact_new;     // P − O exactly, for exact output
   };
+
+  using I = CGAL::Interval_nt<false>;
+  using IBox = std::array<I, 3>;
+
+  // P − O of the model's vertices (input, or n_in + new vertex number) for
+  // the T-junction pass and ear clipping: an interval box (round-upward
+  // mode), exact signs, and the exact offset on demand (w.exact_new when
+  // built, else from the vertex's definition, cached here).
+  class Offsets {
+   public:
+    Offsets(const Mesh& mesh, const Vec3& apex, const Work& w, Path& path)
+        : mesh_(mesh), apex_(apex), w_(w), path_(path) {}
+    IBox box(std::uint32_t id) const {
+      if (id >= w_.n_in) return path_.offset_box(w_.fresh[id - w_.n_in].p);
+      const Vec3& p = mesh_.points[id];
+      return {I(p[0]) - I(apex_[0]), I(p[1]) - I(apex_[1]), I(p[2]) - I(apex_[2])};
+    }
+    // Sign of g·(P − O), exact, for a new vertex.
+    int sign_new(std::uint32_t id, const IVec3& g) { return path_.exact_sign(w_.fresh[id - w_.n_in].p, g); }
+    RVec3 exact(std::uint32_t id) {
+      if (id < w_.n_in) {
+        const Vec3& p = mesh_.points[id];
+        return {Rational(p[0]) - Rational(apex_[0]), Rational(p[1]) - Rational(apex_[1]),
+                Rational(p[2]) - Rational(apex_[2])};
+      }
+      if (!w_.exact_new.empty()) return w_.exact_new[id - w_.n_in];
+      auto it = cache_.find(id);
+      if (it == cache_.end()) it = cache_.emplace(id, path_.exact_offset(w_.fresh[id - w_.n_in].p)).first;
+      return it->second;
+    }
+    void clear() { cache_.clear(); }
+
+   private:
+    const Mesh& mesh_;
+    Vec3 apex_;
+    const Work& w_;
+    Path& path_;
+    std::unordered_map<std::uint32_t, RVec3> cache_;
+  };
+
+  // Whether some component of u × v is certainly non-zero.
+  static bool certainly_not_parallel(const IBox& u, const IBox& v) {
+    for (const I& x : vec::cross(u, v))
+      if (x.inf() > 0 || x.sup() < 0) return true;
+    return false;
+  }
 
   // Split, in parallel over triangle ranges (chunks, taken in any order by
   // the threads; each chunk's output depends only on its triangles).
@@ -247,7 +318,7 @@ class Driver {
     });
   }
 
-  // P − O exactly for every new vertex (T-junction pass, exact output).
+  // P − O exactly for every new vertex (exact output).
   void exact_offsets(Work& w) {
     Path path = make_();
     w.exact_new.resize(w.fresh.size());
@@ -264,7 +335,6 @@ class Driver {
   // when the T-junction pass put flat vertices on it), with its leaf, source
   // and case; piece i's triangles start at offset[i], filled in parallel.
   void triangulate(const Tree& tree, const Work& w, Model& res) {
-    const RVec3 apex_q = to_rational(tree.apex());
     const auto& pieces = w.pieces;
     std::vector<std::size_t> offset(pieces.size() + 1, 0);
     for (std::size_t i = 0; i < pieces.size(); ++i) offset[i + 1] = offset[i] + pieces[i].count - 2;
@@ -272,7 +342,7 @@ class Driver {
     res.node.resize(offset.back());
     res.source.resize(offset.back());
     res.kase.resize(offset.back());
-    parallel_for(w.threads, pieces.size(), [&](std::size_t i) {
+    parallel_for_paths(w.threads, pieces.size(), [&](Path& path, std::size_t i) {
       const PieceRef& p = pieces[i];
       const std::uint32_t* v = w.refs.data() + p.first;
       const std::size_t at = offset[i];
@@ -280,8 +350,8 @@ class Driver {
         for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
       } else {
         std::vector<Tri> tris;
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count),
-                               [&](std::uint32_t id) { return exact_point(w, apex_q, id); }, tris);
+        Offsets off(mesh_, tree.apex(), w, path);
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), off, tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -359,26 +429,39 @@ class Driver {
     });
   }
 
+  // f(path, i) likewise, each thread with its own path, in round-upward
+  // mode (the interval filters of Offsets).
+  template <class F>
+  void parallel_for_paths(int threads, std::size_t n, F&& f) const {
+    const std::size_t block = std::max<std::size_t>(1, std::min<std::size_t>(1024, n / (16 * static_cast<std::size_t>(threads)) + 1));
+    std::atomic<std::size_t> next{0};
+    run_threads(threads, [&]() {
+      CGAL::Protect_FPU_rounding<true> upward;
+      Path path = make_();
+      for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
+        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(path, i);
+    });
+  }
+
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller
   // neighbours put on its boundary (their rays), so that no T-junction
-  // remains. Exact coordinates decide which side a vertex lies on.
-  void insert_t_junction_vertices(const Tree& tree, std::uint32_t n_in, int threads, const std::vector<V<Path>>& fresh,
-                                  const std::vector<RVec3>& q, std::vector<PieceRef>& pieces,
-                                  std::vector<std::uint32_t>& refs) {
+  // remains. A candidate (a new vertex of the triangle's pieces or edges)
+  // goes on the boundary of every piece of the triangle whose leaf's closed
+  // cone holds it (three exact signs: on interval boxes, else from the
+  // vertex definition) and whose edge holds it strictly inside (decided on
+  // the boxes where they show the candidate off the edge's line, exactly
+  // otherwise). Same decisions as exact point location (walk_holding).
+  void insert_t_junction_vertices(const Tree& tree, Work& w) {
+    const std::uint32_t n_in = w.n_in;
+    const auto& fresh = w.fresh;
+    auto& pieces = w.pieces;
+    auto& refs = w.refs;
+    const std::unordered_map<NodeKey, std::array<IVec3, 3>> faces = leaf_faces(tree);
     // New vertices on each input edge, from every triangle.
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> on_edge;
     for (std::size_t i = 0; i < fresh.size(); ++i)
       if (fresh[i].sup.kind == Support::edge)
         on_edge[{fresh[i].sup.a, fresh[i].sup.b}].push_back(n_in + static_cast<std::uint32_t>(i));
-    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
-    auto off = [&](std::uint32_t id) -> RVec3 {
-      if (id < n_in) {
-        const Vec3& p = mesh_.points[id];
-        const Vec3& o = tree.apex();
-        return {Rational(p[0]) - Rational(o[0]), Rational(p[1]) - Rational(o[1]), Rational(p[2]) - Rational(o[2])};
-      }
-      return q[id - n_in];
-    };
     // Triangles are independent: each group of pieces (one input triangle)
     // is done in parallel into its own output, concatenated in order.
     std::vector<std::pair<std::size_t, std::size_t>> groups;
@@ -390,7 +473,7 @@ class Driver {
     }
     std::vector<std::vector<PieceRef>> group_pieces(groups.size());
     std::vector<std::vector<std::uint32_t>> group_refs(groups.size());
-    parallel_for(threads, groups.size(), [&](std::size_t g) {
+    parallel_for_paths(w.threads, groups.size(), [&](Path& path, std::size_t g) {
       const std::size_t i = groups[g].first, j = groups[g].second;
       std::vector<PieceRef>& out_pieces = group_pieces[g];
       std::vector<std::uint32_t>& out_refs = group_refs[g];
@@ -407,31 +490,55 @@ class Driver {
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      // The leaves around each candidate, by exact point location: a vertex
-      // goes on the boundary of every piece of this triangle whose leaf holds it.
-      std::unordered_map<NodeKey, std::size_t> piece_of;
-      for (std::size_t k = i; k < j; ++k) piece_of[pieces[k].leaf] = k;
+      Offsets off(mesh_, tree.apex(), w, path);
+      // Each piece's vertex boxes and their bounding box: a candidate held
+      // by a piece's leaf lies in the piece (both lie in T, and the piece is
+      // T ∩ the closed leaf), so a candidate box off that bounding box rules
+      // the pair out (exact paths only: the fast path's pieces are not
+      // exactly T ∩ leaf).
+      std::vector<std::vector<IBox>> piece_box(j - i);
+      std::vector<std::array<double, 6>> bound(j - i);
+      for (std::size_t k = i; k < j; ++k) {
+        auto& pb = piece_box[k - i];
+        auto& bb = bound[k - i];
+        bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+        for (std::uint32_t m = 0; m < pieces[k].count; ++m) {
+          pb.push_back(off.box(refs[pieces[k].first + m]));
+          for (int d = 0; d < 3; ++d) {
+            bb[d] = std::min(bb[d], pb.back()[d].inf());
+            bb[3 + d] = std::max(bb[3 + d], pb.back()[d].sup());
+          }
+        }
+      }
       std::vector<std::vector<std::vector<std::pair<Rational, std::uint32_t>>>> extra(j - i);
-      std::vector<std::vector<RVec3>> piece_q(j - i);
       for (std::uint32_t c : cand) {
-        const RVec3 x = off(c);
-        for (NodeKey leaf : leaves_holding(tree, x)) {
-          auto it = piece_of.find(leaf);
-          if (it == piece_of.end()) continue;
-          const std::size_t k = it->second - i;
-          const PieceRef& p = pieces[it->second];
+        const IBox xb = off.box(c);
+        // Exact sign of g·(x − O): on the box when it decides, else from the
+        // vertex definition.
+        auto sign = [&](const IVec3& g) {
+          const auto s = CGAL::sign(I(static_cast<double>(g[0])) * xb[0] + I(static_cast<double>(g[1])) * xb[1] +
+                                    I(static_cast<double>(g[2])) * xb[2]);
+          return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
+        };
+        for (std::size_t k = i; k < j; ++k) {
+          const auto& bb = bound[k - i];
+          if (!Path::kApproximate && (xb[0].sup() < bb[0] || xb[1].sup() < bb[1] || xb[2].sup() < bb[2] ||
+                                      xb[0].inf() > bb[3] || xb[1].inf() > bb[4] || xb[2].inf() > bb[5]))
+            continue;
+          const PieceRef& p = pieces[k];
           const std::uint32_t* poly = refs.data() + p.first;
           if (std::find(poly, poly + p.count, c) != poly + p.count) continue;
-          if (piece_q[k].empty()) {
-            for (std::uint32_t m = 0; m < p.count; ++m) piece_q[k].push_back(off(poly[m]));
-            extra[k].resize(p.count);
-          }
-          const auto& pq = piece_q[k];
+          const std::array<IVec3, 3>& f = faces.at(p.leaf);
+          if (sign(f[0]) < 0 || sign(f[1]) < 0 || sign(f[2]) < 0) continue;
+          // Leaf p.leaf holds c: on an edge of its piece, or inside it.
+          const auto& pb = piece_box[k - i];
+          if (extra[k - i].empty()) extra[k - i].resize(p.count);
           for (std::size_t s = 0; s < p.count; ++s) {
-            const RVec3 &a = pq[s], &b = pq[(s + 1) % p.count];
-            const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a), xb = vec::sub(b, x);
-            if (!(vec::cross(ab, ax) == zero) || vec::dot(ax, xb) <= 0) continue;
-            extra[k][s].push_back({vec::dot(ax, ab), c});
+            const std::size_t s1 = (s + 1) % p.count;
+            if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
+            Rational along;
+            if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), along)) continue;
+            extra[k - i][s].push_back({along, c});
             break;
           }
         }
@@ -467,22 +574,48 @@ class Driver {
     }
   }
 
+  // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and
+  // (x − a)·(b − x) > 0; then `along` = (x − a)·(b − a), its order on ab.
+  static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, Rational& along) {
+    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
+    const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a), xb = vec::sub(b, x);
+    if (!(vec::cross(ab, ax) == zero) || vec::dot(ax, xb) <= 0) return false;
+    along = vec::dot(ax, ab);
+    return true;
+  }
+
+  // The inward face normals of every leaf, by one walk down the tree.
+  static std::unordered_map<NodeKey, std::array<IVec3, 3>> leaf_faces(const Tree& tree) {
+    std::unordered_map<NodeKey, std::array<IVec3, 3>> out;
+    std::function<void(NodeKey, const Cone&)> walk = [&](NodeKey key, const Cone& K) {
+      if (tree.is_leaf(key)) {
+        out.emplace(key, K.plane);
+        return;
+      }
+      for (int c = 0; c < 4; ++c) walk(child_key(key, c), child_cone(K, c));
+    };
+    const auto& roots = root_cones(tree.roots());
+    for (std::size_t r = 0; r < roots.size(); ++r) walk(root_key(static_cast<int>(r)), roots[r]);
+    return out;
+  }
+
   // Ear clipping of a convex polygon whose boundary may carry flat vertices:
   // an ear is a strict corner; with only three corners left, one next to a
   // flat vertex. Gives k − 2 non-degenerate triangles, T's orientation kept.
-  template <class GetPoint>
-  static void triangulate_with_flats(std::vector<std::uint32_t> poly, GetPoint&& at, std::vector<Tri>& out) {
-    std::vector<RVec3> pts;
-    for (std::uint32_t id : poly) pts.push_back(at(id));
+  // A vertex is a corner when its two edges are not parallel: decided on the
+  // interval boxes when they show it, exactly otherwise.
+  static void triangulate_with_flats(std::vector<std::uint32_t> poly, Offsets& off, std::vector<Tri>& out) {
+    std::vector<IBox> box;
+    for (std::uint32_t id : poly) box.push_back(off.box(id));
     std::vector<std::size_t> idx(poly.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
     const RVec3 zero{Rational(0), Rational(0), Rational(0)};
     auto corner = [&](std::size_t k) {
       const std::size_t n = idx.size();
-      const RVec3& a = pts[idx[(k + n - 1) % n]];
-      const RVec3& b = pts[idx[k]];
-      const RVec3& c = pts[idx[(k + 1) % n]];
-      return !(vec::cross(vec::sub(b, a), vec::sub(c, b)) == zero);
+      const std::size_t a = idx[(k + n - 1) % n], b = idx[k], c = idx[(k + 1) % n];
+      if (certainly_not_parallel(vec::sub(box[b], box[a]), vec::sub(box[c], box[b]))) return true;
+      const RVec3 pa = off.exact(poly[a]), pb = off.exact(poly[b]), pc = off.exact(poly[c]);
+      return !(vec::cross(vec::sub(pb, pa), vec::sub(pc, pb)) == zero);
     };
     while (idx.size() > 3) {
       const std::size_t n = idx.size();

@@ -22,6 +22,12 @@
 //                                              the point of segment xy on test's plane
 //   static Key key(const V&)                   identity of a new vertex
 //   RVec3 exact_offset(const Point&)           P − O exactly (exact output)
+//   int exact_sign(const Point&, const IVec3& g) sign of g·(P − O) for that
+//                                              exact P, whatever the path
+//   array<Interval_nt<false>, 3> offset_box(const Point&)
+//                                              a box around that P − O
+//                                              (round-upward mode)
+//                                              (the last three: T-junction pass)
 //   Vec3 double_point(const Point&, uint64_t& fallbacks)
 //                                              P in double (PLY output), the
 //                                              nearest doubles to the exact point
@@ -129,6 +135,34 @@ struct Poly {
   }
 };
 
+// Many polygons stored back to back (one vertex and edge array for all), with
+// the triangle each came from: what the adaptive tree construction carries
+// from a node to its children, a few hundred bytes per piece instead of a
+// whole Poly.
+template <class Path>
+class PolyList {
+ public:
+  std::size_t size() const { return tri_.size(); }
+  std::uint32_t tri(std::size_t i) const { return tri_[i]; }
+  void push(std::uint32_t t, const Poly<Path>& p) {
+    tri_.push_back(t);
+    first_.push_back(static_cast<std::uint32_t>(v_.size()));
+    v_.insert(v_.end(), p.v.begin(), p.v.begin() + p.n);
+    e_.insert(e_.end(), p.e.begin(), p.e.begin() + p.n);
+  }
+  // Polygon i (never touching nor lost: only positive-area pieces are kept).
+  void get(std::size_t i, Poly<Path>& p) const {
+    const std::size_t lo = first_[i], hi = i + 1 < first_.size() ? first_[i + 1] : v_.size();
+    p.reset();
+    for (std::size_t k = lo; k < hi; ++k) p.push(v_[k], e_[k]);
+  }
+
+ private:
+  std::vector<std::uint32_t> tri_, first_;
+  std::vector<V<Path>> v_;
+  std::vector<EdgeSup> e_;
+};
+
 enum class ClipResult { whole, cut, touch, empty, lost };
 
 // One piece at its leaf, with its vertices (input vertex index or new-vertex
@@ -228,27 +262,34 @@ class Engine {
     }
   }
 
-  // Whether triangle t has a positive-area piece in node `key` (not merely
-  // touching it, nor lost to the tie-break). Clips from the root down.
-  bool has_piece(std::uint32_t t, NodeKey key) {
-    if (!prepare(t)) return false;
-    Poly<Path> cur;
-    const int r = key_root(key);
-    if (!clip_to_root(r, cur)) return false;
-    Cone K = roots_[static_cast<std::size_t>(r)];
-    NodeKey k = root_key(r);
-    for (int c : key_path(key)) {
-      const std::array<IVec3, 3> split = split_forms(K);
-      Poly<Path> next;
-      if (!clip_to_child(cur, K, split, c, nullptr, next)) return false;
-      cur = next;
-      K = child_cone(K, c);
-      k = child_key(k, c);
+  // Adaptive tree construction (Driver::build_adaptive), one descent for
+  // all triangles: each triangle's piece in a node is clipped once into the
+  // node's children, as descend() does. A piece counts when it has positive
+  // area (not merely touching, nor lost to the tie-break); touching and lost
+  // stay so in every descendant, so such pieces are dropped.
+  //
+  // Sets up triangle t (false when zero-area); then root_piece(r) is its
+  // piece in root r, if it counts.
+  bool begin_pieces(std::uint32_t t) { return prepare(t); }
+  bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out) && counts(out); }
+
+  // The pieces in the four children of node (K, its split forms) of
+  // triangle t's piece `poly` there; has[c] when child c's piece counts.
+  void child_pieces(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
+                    std::array<Poly<Path>, 4>& out, std::array<bool, 4>& has) {
+    tri_ = t;
+    path_.begin_triangle(t);
+    std::array<std::array<int, kPolyCapacity>, 3> s;
+    for (int j = 0; j < 3; ++j) {
+      const Test test = split_test(split, j);
+      for (int k = 0; k < poly.n; ++k) s[j][k] = path_.sign(poly.v[k].p, test);
     }
-    return cur.n >= 3 && !cur.touch && !cur.lost;
+    for (int c = 0; c < 4; ++c) has[c] = clip_to_child(poly, K, split, c, &s, out[c]) && counts(out[c]);
   }
 
  private:
+  static bool counts(const Poly<Path>& p) { return p.n >= 3 && !p.touch && !p.lost; }
+
   static Test face_test(const Cone& c, int i) {
     Test t;
     t.g = c.plane[i];
@@ -480,18 +521,25 @@ class Engine {
     for (int c = 0; c < 4; ++c) collect_planes(child_key(key, c), child_cone_of(key, K, c), d, out);
   }
 
-  const ConeCache::Entry& entry(NodeKey key, const Cone& cone, ConeCache::Entry& scratch) {
+  // The cone and split forms of a node: from the shared cache, or (nodes
+  // deeper than it, in adaptive trees) from this engine's own, filled on
+  // first visit (elements of an unordered_map stay where they are).
+  const ConeCache::Entry& entry(NodeKey key, const Cone& cone) {
     const ConeCache::Entry* e = cache_.find(key);
     if (e && e->ready) return *e;
-    scratch.cone = cone;
-    scratch.split = split_forms(cone);
-    scratch.ready = true;
-    return scratch;
+    auto it = deep_.find(key);
+    if (it == deep_.end()) {
+      ConeCache::Entry x;
+      x.cone = cone;
+      x.split = split_forms(cone);
+      x.ready = true;
+      it = deep_.emplace(key, x).first;
+    }
+    return it->second;
   }
 
   void descend(Poly<Path>& poly, NodeKey key, const Cone& cone_in) {
-    ConeCache::Entry scratch;
-    const ConeCache::Entry& E = entry(key, cone_in, scratch);
+    const ConeCache::Entry& E = entry(key, cone_in);
     const Cone& K = E.cone;
     if (tree_.is_leaf(key)) {
       emit(poly, key, K);
@@ -510,9 +558,11 @@ class Engine {
   }
 
   Cone child_cone_of(NodeKey key, const Cone& K, int c) const {
-    const ConeCache::Entry* e = cache_.find(child_key(key, c));
+    const NodeKey k = child_key(key, c);
+    const ConeCache::Entry* e = cache_.find(k);
     if (e && e->ready) return e->cone;
-    return child_cone(K, c);
+    const auto it = deep_.find(k);
+    return it != deep_.end() ? it->second.cone : child_cone(K, c);
   }
 
 
@@ -607,6 +657,7 @@ class Engine {
   Poly<Path> base_;
   std::vector<std::array<int, 3>> plane_signs_;
   std::map<IVec3, std::vector<IVec3>> through_;  // planes_through cache
+  std::unordered_map<NodeKey, ConeCache::Entry> deep_;  // entry() beyond cache_
 };
 
 // Path::line_of for paths whose points do not know it: whether point p, cut

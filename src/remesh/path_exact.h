@@ -3,6 +3,8 @@
 // coordinates. Slow and obviously right: the reference the other paths are
 // checked against.
 #pragma once
+#include <CGAL/Interval_nt.h>
+
 #include <functional>
 
 #include "engine.h"
@@ -67,6 +69,15 @@ class ExactPath {
   int line_of(const Point& p, const IVec3& g, const CutCtx& ctx, IVec3& ray) { return line_by_signs(*this, p, g, ctx, ray); }
 
   RVec3 exact_offset(const Point& x) const { return x.q; }
+  int exact_sign(const Point& x, const IVec3& g) const {
+    Test t;
+    t.g = g;
+    return sign(x, t);
+  }
+  std::array<CGAL::Interval_nt<false>, 3> offset_box(const Point& x) const {
+    using I = CGAL::Interval_nt<false>;
+    return {I(CGAL::to_interval(x.q[0])), I(CGAL::to_interval(x.q[1])), I(CGAL::to_interval(x.q[2]))};
+  }
   Vec3 double_point(const Point& x, std::uint64_t&) const {
     return to_double(RVec3{x.q[0] + apex_[0], x.q[1] + apex_[1], x.q[2] + apex_[2]});
   }

@@ -4,6 +4,8 @@
 // polygon edge at hand, and a new vertex is the same vertex only if its
 // doubles coincide (so the two triangles of an edge may disagree: a crack).
 #pragma once
+#include <CGAL/Interval_nt.h>
+
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -95,10 +97,23 @@ class FastPath {
   static Key key(const V<FastPath>& x) { return {x.sup, x.p.q}; }
   int line_of(const Point& p, const IVec3& g, const CutCtx& ctx, IVec3& ray) { return line_by_signs(*this, p, g, ctx, ray); }
 
+  // The exact point of a fast vertex is its output double (position()).
   RVec3 exact_offset(const Point& x) const {
-    const Vec3 p = position(x);
+    const Vec3 p = position_nearest(x);
     return {Rational(p[0]) - Rational(apex_[0]), Rational(p[1]) - Rational(apex_[1]),
             Rational(p[2]) - Rational(apex_[2])};
+  }
+  int exact_sign(const Point& x, const IVec3& g) const {
+    const auto s = CGAL::sign(dot(offset_box(x), g));
+    if (CGAL::is_certain(s)) return CGAL::get_certain(s);
+    const RVec3 q = exact_offset(x);
+    return CGAL::sign(Rational(static_cast<double>(g[0])) * q[0] + Rational(static_cast<double>(g[1])) * q[1] +
+                      Rational(static_cast<double>(g[2])) * q[2]);
+  }
+  std::array<CGAL::Interval_nt<false>, 3> offset_box(const Point& x) const {
+    using I = CGAL::Interval_nt<false>;
+    const Vec3 p = position_nearest(x);
+    return {I(p[0]) - I(apex_[0]), I(p[1]) - I(apex_[1]), I(p[2]) - I(apex_[2])};
   }
   Vec3 double_point(const Point& x, std::uint64_t&) const { return position(x); }
 
@@ -107,6 +122,16 @@ class FastPath {
 
  private:
   Vec3 position(const Point& x) const { return {apex_[0] + x.q[0], apex_[1] + x.q[1], apex_[2] + x.q[2]}; }
+  // The same in round-to-nearest whatever the caller's mode (the T-junction
+  // pass runs round-upward).
+  Vec3 position_nearest(const Point& x) const {
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    return position(x);
+  }
+  static CGAL::Interval_nt<false> dot(const std::array<CGAL::Interval_nt<false>, 3>& q, const IVec3& g) {
+    using I = CGAL::Interval_nt<false>;
+    return I(static_cast<double>(g[0])) * q[0] + I(static_cast<double>(g[1])) * q[1] + I(static_cast<double>(g[2])) * q[2];
+  }
   const Mesh& mesh_;
   Vec3 apex_;
   double eps_;

@@ -236,6 +236,18 @@ class FilteredPath {
     return 1;
   }
 
+  int exact_sign(const Point& x, const IVec3& g) { return sign_form(x, g); }
+
+  // The ball as a box (the input vertices' own boxes).
+  IBox offset_box(const Point& x) const {
+    if (x.def == Def::input) return boxes_[x.u];
+    IBox b;
+    for (int i = 0; i < 3; ++i)
+      b[i] = std::isfinite(x.ball.c[i]) && std::isfinite(x.ball.r[i]) ? I(x.ball.c[i]) + I(-x.ball.r[i], x.ball.r[i])
+                                                                      : I::largest();
+    return b;
+  }
+
   // P − O exactly, from the definition.
   RVec3 exact_offset(const Point& x) const {
     switch (x.def) {

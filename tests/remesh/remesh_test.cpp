@@ -208,6 +208,57 @@ TEST(Remesh, AdaptiveTreesAreVerified) {
   }
 }
 
+// The adaptive rule (DESIGN §1) computed independently of the tree builder:
+// the input triangles with a positive-area piece in a node of depth d are
+// the sources of the uniform depth-d model's triangles in that node (touching
+// and lost pieces make none). The tree must subdivide exactly the nodes with
+// more than max_triangles of them, below max_depth, under subdivided parents.
+Tree adaptive_tree_by_the_rule(const Mesh& mesh, const TreeOptions& t) {
+  std::unordered_set<NodeKey> internal;
+  for (int d = 1; d < t.max_depth; ++d) {
+    TreeOptions u = t;
+    u.adaptive = false;
+    u.depth = d;
+    const Model m = run(mesh, Arithmetic::filtered, d, u);
+    std::map<NodeKey, std::set<std::uint32_t>> sources;
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) sources[m.node[i]].insert(m.source[i]);
+    for (const auto& [key, s] : sources)
+      if (s.size() > t.max_triangles && (d == 1 || internal.count(parent_key(key)))) internal.insert(key);
+  }
+  return Tree::from_internal(t.roots, compute_apex(mesh, t), internal);
+}
+
+TEST(Remesh, AdaptiveTreeIsTheOneItsRuleDefines) {
+  struct Input {
+    std::string name;
+    Mesh mesh;
+    TreeOptions tree;
+  };
+  std::vector<Input> inputs;
+  for (const char* name : {"sphere966.off", "mesh_with_border.off", "cube-meshed.off"})
+    if (std::filesystem::exists(repo_mesh_dir() + "/" + name))
+      inputs.push_back({name, read_mesh(repo_mesh_dir() + "/" + name), TreeOptions()});
+  LimitCaseOptions lo;
+  lo.triangles = 80;
+  for (const char* name : {"vertices_on_rays", "triangles_in_face_planes", "closed_octahedron_on_rays"}) {
+    LimitCase c = limit_case(name, lo);
+    inputs.push_back({name, c.mesh, c.tree});
+  }
+  ASSERT_GE(inputs.size(), 4u);
+  for (const Input& in : inputs)
+    for (RootKind roots : {RootKind::cube, RootKind::octahedron})
+      for (std::size_t n : {4u, 12u, 40u}) {
+        TreeOptions t = in.tree;
+        t.roots = roots;
+        t.adaptive = true;
+        t.max_triangles = n;
+        t.max_depth = 5;
+        const Tree built = build_tree(in.mesh, t);
+        const Tree expected = adaptive_tree_by_the_rule(in.mesh, t);
+        EXPECT_EQ(built.leaves(), expected.leaves()) << in.name << " " << root_kind_name(roots) << " N=" << n;
+      }
+}
+
 TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
   const Mesh mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
   TreeOptions t;
