@@ -125,18 +125,35 @@ class Driver {
         if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
         internal_of[r].push_back(key);
         const std::array<IVec3, 3> split = split_forms(K);
-        std::array<PolyList<Path>, 4> below;
-        Poly<Path> piece;
-        std::array<Poly<Path>, 4> out;
-        std::array<bool, 4> has;
-        for (std::size_t i = 0; i < here.size(); ++i) {
+        // Counts first; corner pieces then only for the children that are
+        // subdivided in turn (most children are leaves).
+        const std::size_t n = here.size();
+        Poly<Path> piece, centre;
+        std::vector<typename Engine<Path>::Signs> signs(n);
+        std::vector<std::array<bool, 4>> has(n);
+        PolyList<Path> centres;
+        std::array<std::size_t, 4> count{};
+        for (std::size_t i = 0; i < n; ++i) {
           here.get(i, piece);
-          engine.child_pieces(here.tri(i), piece, K, split, out, has);
-          for (int c = 0; c < 4; ++c)
-            if (has[c]) below[c].push(here.tri(i), out[c]);
+          engine.child_counts(here.tri(i), piece, K, split, signs[i], has[i], centre);
+          for (int c = 0; c < 4; ++c) count[c] += has[i][c];
+          if (has[i][3]) centres.push(here.tri(i), centre);
         }
+        std::array<bool, 4> want;
+        for (int c = 0; c < 4; ++c)
+          want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
+        std::array<PolyList<Path>, 4> below;
+        below[3] = std::move(centres);
+        for (std::size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c)
+            if (want[c] && has[i][c]) {
+              here.get(i, piece);
+              engine.corner_piece(here.tri(i), piece, K, split, signs[i], c, centre);
+              below[c].push(here.tri(i), centre);
+            }
         here = {};
-        for (int c = 0; c < 4; ++c) visit(child_key(key, c), child_cone(K, c), below[c]);
+        for (int c = 0; c < 4; ++c)
+          if (want[c]) visit(child_key(key, c), child_cone(K, c), below[c]);
       };
       visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r]);
     });

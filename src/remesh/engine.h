@@ -273,21 +273,38 @@ class Engine {
   bool begin_pieces(std::uint32_t t) { return prepare(t); }
   bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out) && counts(out); }
 
-  // The pieces in the four children of node (K, its split forms) of
-  // triangle t's piece `poly` there; has[c] when child c's piece counts.
-  void child_pieces(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
-                    std::array<Poly<Path>, 4>& out, std::array<bool, 4>& has) {
+  // The split signs of triangle t's piece `poly` in node (K, its split
+  // forms), s[j][k] for split j and vertex k, and in which of the four
+  // children the piece counts (has[c]); the centre child's piece in
+  // `centre`. A corner child's count follows from the signs alone (what
+  // clip() would decide: some vertex on the positive side, or all in the
+  // plane and the tie-break won), so its piece is built only when asked
+  // for (corner_piece), for the children that are subdivided in turn.
+  using Signs = std::array<std::array<int, kPolyCapacity>, 3>;
+  void child_counts(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
+                    Signs& s, std::array<bool, 4>& has, Poly<Path>& centre) {
     tri_ = t;
     path_.begin_triangle(t);
-    std::array<std::array<int, kPolyCapacity>, 3> s;
     for (int j = 0; j < 3; ++j) {
       const Test test = split_test(split, j);
-      for (int k = 0; k < poly.n; ++k) s[j][k] = path_.sign(poly.v[k].p, test);
+      int pos = 0, neg = 0;
+      for (int k = 0; k < poly.n; ++k) {
+        s[j][k] = path_.sign(poly.v[k].p, test);
+        pos += s[j][k] > 0;
+        neg += s[j][k] < 0;
+      }
+      has[j] = pos > 0 || (neg == 0 && lex_positive(test.g));
     }
-    for (int c = 0; c < 4; ++c) has[c] = clip_to_child(poly, K, split, c, &s, out[c]) && counts(out[c]);
+    has[3] = clip_to_child(poly, K, split, 3, &s, centre) && counts(centre);
+  }
+  // Corner child c < 3's piece, from child_counts' signs (has[c] true).
+  void corner_piece(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
+                    const Signs& s, int c, Poly<Path>& out) {
+    tri_ = t;
+    path_.begin_triangle(t);
+    clip_to_child(poly, K, split, c, &s, out);
   }
 
- private:
   static bool counts(const Poly<Path>& p) { return p.n >= 3 && !p.touch && !p.lost; }
 
   static Test face_test(const Cone& c, int i) {
