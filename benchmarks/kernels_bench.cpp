@@ -28,6 +28,13 @@
 //   for; filtered rounds them from the definitions by expansions), or with
 //   exact rational coordinates too (`--exact-out`, verify).
 //
+// BM_RemeshAdaptive/<max_triangles>/<max_depth>, BM_RemeshUniform/<depth>
+//   Issue 14's adaptive claim: tetratree::remesh (filtered, doubles out, as
+//   `remesh -o OUT.ply`) of camel.off (../shared/meshes, else the bench mesh)
+//   with an adaptive tree (tree built inside the run) or a uniform one.
+//   One thread. Counter s_per_out_tri: CPU time per output triangle, to
+//   compare between the two (target: adaptive within 1.5x of uniform).
+//
 // BM_RoundEdgePoint{Expansion,Rational}
 //   Correctly rounded doubles of edge ∩ plane points of the bench mesh: by
 //   exact expansions (round_quotient, the filtered path's output rounding)
@@ -43,6 +50,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -253,6 +261,48 @@ void BM_RemeshFilteredPly(benchmark::State& state) {
 void BM_RemeshFilteredExactCoordinates(benchmark::State& state) {
   remesh_coordinates_bench(state, tetratree::Arithmetic::filtered, true);
 }
+
+// The camel mesh of issue 14's adaptive figures, or the bench mesh.
+const tetratree::Mesh& camel_mesh() {
+  static const tetratree::Mesh mesh = [] {
+    const std::string here = std::string(__FILE__).substr(0, std::string(__FILE__).find_last_of('/'));
+    const std::string camel = here + "/../../shared/meshes/camel.off";
+    return std::ifstream(camel).good() ? tetratree::read_mesh(camel) : bench_mesh();
+  }();
+  return mesh;
+}
+
+void adaptive_bench(benchmark::State& state, bool adaptive) {
+  const tetratree::Mesh& mesh = camel_mesh();
+  tetratree::RemeshOptions o;
+  o.tree.adaptive = adaptive;
+  if (adaptive) {
+    o.tree.max_triangles = static_cast<std::size_t>(state.range(0));
+    o.tree.max_depth = static_cast<int>(state.range(1));
+  } else {
+    o.tree.depth = static_cast<int>(state.range(0));
+  }
+  o.coordinates = true;
+  o.exact_coordinates = false;
+  o.threads = 1;  // CPU time of this thread is the whole cost (a loaded machine's wall time is not)
+  tetratree::RemeshStats st;
+  for (auto _ : state) {
+    const tetratree::Model r = tetratree::remesh(mesh, o);
+    st = r.stats;
+    benchmark::DoNotOptimize(r.points.data());
+  }
+  state.counters["out_tri"] = static_cast<double>(st.final_triangles);
+  state.counters["leaves"] = static_cast<double>(st.leaves);
+  state.counters["s_per_out_tri"] = benchmark::Counter(static_cast<double>(st.final_triangles),
+                                                       benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
+  state.counters["tree_ms"] = st.seconds_tree * 1e3;
+  state.counters["t_junctions_ms"] = st.seconds_t_junctions * 1e3;
+}
+void BM_RemeshAdaptive(benchmark::State& state) { adaptive_bench(state, true); }
+void BM_RemeshUniform(benchmark::State& state) { adaptive_bench(state, false); }
+BENCHMARK(BM_RemeshAdaptive)->ArgNames({"max_triangles", "max_depth"})->Args({32, 8})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RemeshUniform)->ArgName("depth")->Arg(4)->Unit(benchmark::kMillisecond);
 
 // Output rounding of one new vertex: an edge ∩ plane point of the bench
 // mesh, x = ((pu·fv − pv·fu)/(fv − fu)) with f a tree-like integer form,

@@ -527,6 +527,14 @@ class Driver {
           }
         }
       }
+      // Exact paths: every candidate and piece vertex lies exactly in T's
+      // plane; an axis on which T's normal is certainly non-zero.
+      int axis = -1;
+      if (!Path::kApproximate) {
+        const IBox n = vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
+        for (int d = 0; d < 3; ++d)
+          if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
+      }
       std::vector<std::vector<std::vector<std::pair<Rational, std::uint32_t>>>> extra(j - i);
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
@@ -554,7 +562,7 @@ class Driver {
             const std::size_t s1 = (s + 1) % p.count;
             if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
             Rational along;
-            if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), along)) continue;
+            if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, along)) continue;
             extra[k - i][s].push_back({along, c});
             break;
           }
@@ -593,10 +601,19 @@ class Driver {
 
   // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and
   // (x − a)·(b − x) > 0; then `along` = (x − a)·(b − a), its order on ab.
-  static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, Rational& along) {
-    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
-    const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a), xb = vec::sub(b, x);
-    if (!(vec::cross(ab, ax) == zero) || vec::dot(ax, xb) <= 0) return false;
+  // With a, b, x exactly in a plane whose normal has a non-zero component
+  // `axis` (>= 0), the cross product is along that normal: its component
+  // `axis` alone decides whether it is zero.
+  static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, int axis, Rational& along) {
+    const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a);
+    if (axis >= 0) {
+      const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+      if (ab[j] * ax[k] != ab[k] * ax[j]) return false;
+    } else {
+      const RVec3 zero{Rational(0), Rational(0), Rational(0)};
+      if (!(vec::cross(ab, ax) == zero)) return false;
+    }
+    if (vec::dot(ax, vec::sub(b, x)) <= 0) return false;
     along = vec::dot(ax, ab);
     return true;
   }
