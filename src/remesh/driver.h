@@ -12,7 +12,6 @@
 #include <cmath>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <thread>
 
 #include "engine.h"

@@ -27,7 +27,7 @@
 //   array<Interval_nt<false>, 3> offset_box(const Point&)
 //                                              a box around that P − O
 //                                              (round-upward mode)
-//                                              (the last three: T-junction pass)
+//                                              (these two: T-junction pass)
 //   Vec3 double_point(const Point&, uint64_t& fallbacks)
 //                                              P in double (PLY output), the
 //                                              nearest doubles to the exact point
