@@ -9,9 +9,11 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "engine.h"
+#include "uninitialized.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/tree/locate.h"
 #include "tetratree/numbers/vec.h"
@@ -59,7 +61,7 @@ class Driver {
     st.seconds_coordinates = since(t);
 
     t = clock::now();
-    if (!tree.is_uniform()) insert_t_junction_vertices(tree, w.n_in, w.threads, w.fresh, w.exact_new, w.pieces, w.refs);
+    if (!tree.is_uniform()) insert_t_junction_vertices(tree, w);
     st.seconds_t_junctions = since(t);
 
     t = clock::now();
@@ -121,30 +123,39 @@ class Driver {
   }
 
  private:
-  // The state passed from phase to phase.
+  // The state passed from phase to phase. The large arrays are not
+  // zero-filled (uninitialized.h): each phase's parallel loop writes them.
   struct Work {
     std::uint32_t n_in = 0;
     int threads = 1;
+    Fingerprint input;                // of the mesh, taken during the split
     std::vector<Chunk<Path>> chunks;  // split: one per range of input triangles
     std::uint64_t evals = 0, fallbacks = 0;
-    std::vector<V<Path>> fresh;       // new vertices, by number − n_in
-    std::vector<PieceRef> pieces;     // refs: input vertex or n_in + new vertex number
-    std::vector<std::uint32_t> refs;
+    std::optional<Path> path;         // a split's path, kept for the later phases (const use)
+    UninitVector<V<Path>> fresh;      // new vertices, by number − n_in
+    UninitVector<PieceRef> pieces;    // refs: input vertex or n_in + new vertex number
+    UninitVector<std::uint32_t> refs;
     std::vector<RVec3> exact_new;     // P − O exactly, when needed
   };
 
   // Split, in parallel over triangle ranges (chunks, taken in any order by
-  // the threads; each chunk's output depends only on its triangles).
+  // the threads; each chunk's output depends only on its triangles). Chunks
+  // are small (64 per thread) so that the threads finish close together.
+  // Before splitting, one thread hashes the input (the fingerprint: a serial
+  // chain over its bytes) while the others start, the first of them building
+  // the cone cache (once per process).
   void split(const Tree& tree, Work& w) {
-    const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
     const std::size_t nt = mesh_.triangles.size();
-    const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(w.threads) * 16) + 1);
+    const std::size_t chunk_size = std::max<std::size_t>(256, nt / (static_cast<std::size_t>(w.threads) * 64) + 1);
     const std::size_t n_chunks = (nt + chunk_size - 1) / chunk_size;
     w.chunks.resize(n_chunks);
     std::atomic<std::size_t> next{0}, done{0};
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
-    std::mutex progress_mutex;
+    std::atomic<bool> fingerprint_taken{false};
+    std::mutex mutex;  // progress, w.path
     auto worker = [&]() {
+      if (!fingerprint_taken.exchange(true)) w.input = fingerprint(mesh_);
+      const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
@@ -157,12 +168,14 @@ class Driver {
         w.chunks[c].index = {};
         const std::size_t d = ++done;
         if (o_.progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
+          std::lock_guard<std::mutex> lock(mutex);
           o_.progress(static_cast<double>(d) / static_cast<double>(n_chunks));
         }
       }
       evals += path.sign_evaluations();
       fallbacks += path.exact_fallbacks();
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!w.path) w.path.emplace(std::move(path));
     };
     run_threads(w.threads, worker);
     w.evals = evals;
@@ -249,7 +262,7 @@ class Driver {
 
   // P − O exactly for every new vertex (T-junction pass, exact output).
   void exact_offsets(Work& w) {
-    Path path = make_();
+    const Path& path = *w.path;
     w.exact_new.resize(w.fresh.size());
     parallel_for(w.threads, w.fresh.size(), [&](std::size_t i) { w.exact_new[i] = path.exact_offset(w.fresh[i].p); });
   }
@@ -266,12 +279,12 @@ class Driver {
   void triangulate(const Tree& tree, const Work& w, Model& res) {
     const RVec3 apex_q = to_rational(tree.apex());
     const auto& pieces = w.pieces;
-    std::vector<std::size_t> offset(pieces.size() + 1, 0);
+    UninitVector<std::size_t> offset(pieces.size() + 1);
+    offset[0] = 0;
     for (std::size_t i = 0; i < pieces.size(); ++i) offset[i + 1] = offset[i] + pieces[i].count - 2;
-    res.triangles.resize(offset.back());
-    res.node.resize(offset.back());
-    res.source.resize(offset.back());
-    res.kase.resize(offset.back());
+    const std::size_t n = offset.back();
+    side_by_side(w.threads, [&] { res.triangles.resize(n); }, [&] { res.node.resize(n); },
+                 [&] { res.source.resize(n); }, [&] { res.kase.resize(n); });
     parallel_for(w.threads, pieces.size(), [&](std::size_t i) {
       const PieceRef& p = pieces[i];
       const std::uint32_t* v = w.refs.data() + p.first;
@@ -300,20 +313,19 @@ class Driver {
     const auto& fresh = w.fresh;
     const std::uint32_t n_in = w.n_in;
     res.input_points = n_in;
-    res.input = fingerprint(mesh_);
-    res.new_vertices.resize(fresh.size());
+    res.input = w.input;
+    const std::size_t n_points = o_.coordinates ? n_in + fresh.size() : 0;
+    side_by_side(w.threads, [&] { res.new_vertices.resize(fresh.size()); }, [&] { res.points.resize(n_points); });
     parallel_for(w.threads, fresh.size(), [&](std::size_t i) {
       const auto& x = fresh[i];
       res.new_vertices[i] = {{x.sup.kind == Support::edge ? VertexSupport::edge : VertexSupport::face, x.sup.a, x.sup.b}, x.dir};
     });
     if (!o_.coordinates) return;
-    Path path = make_();
-    res.points = mesh_.points;
-    res.points.resize(n_in + fresh.size());
+    const Path& path = *w.path;
     std::atomic<std::uint64_t> rounding_fallbacks{0};
-    parallel_for(w.threads, fresh.size(), [&](std::size_t i) {
+    parallel_for(w.threads, n_points, [&](std::size_t i) {
       std::uint64_t f = 0;
-      res.points[n_in + i] = path.double_point(fresh[i].p, f);
+      res.points[i] = i < n_in ? mesh_.points[i] : path.double_point(fresh[i - n_in].p, f);
       if (f) rounding_fallbacks += f;
     });
     res.stats.coordinate_fallbacks = rounding_fallbacks;
@@ -348,6 +360,14 @@ class Driver {
     if (error) std::rethrow_exception(error);
   }
 
+  // Runs the tasks side by side: resizes of separate std::vectors, each of
+  // which zero-fills (and page-faults) its array in one thread.
+  template <class... F>
+  static void side_by_side(int threads, F&&... f) {
+    const std::array<std::function<void()>, sizeof...(F)> tasks{std::forward<F>(f)...};
+    parallel_for(threads, tasks.size(), [&](std::size_t i) { tasks[i](); });
+  }
+
   template <class F>
   // f(i) for i in [0, n), in blocks handed out to the threads.
   static void parallel_for(int threads, std::size_t n, F&& f) {
@@ -362,9 +382,13 @@ class Driver {
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller
   // neighbours put on its boundary (their rays), so that no T-junction
   // remains. Exact coordinates decide which side a vertex lies on.
-  void insert_t_junction_vertices(const Tree& tree, std::uint32_t n_in, int threads, const std::vector<V<Path>>& fresh,
-                                  const std::vector<RVec3>& q, std::vector<PieceRef>& pieces,
-                                  std::vector<std::uint32_t>& refs) {
+  void insert_t_junction_vertices(const Tree& tree, Work& w) {
+    const std::uint32_t n_in = w.n_in;
+    const int threads = w.threads;
+    const auto& fresh = w.fresh;
+    const auto& q = w.exact_new;
+    auto& pieces = w.pieces;
+    auto& refs = w.refs;
     // New vertices on each input edge, from every triangle.
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> on_edge;
     for (std::size_t i = 0; i < fresh.size(); ++i)

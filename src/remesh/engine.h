@@ -138,7 +138,8 @@ struct PieceRef {
   NodeKey leaf;
   Case code;
   std::uint32_t first, count;
-  bool flats = false;  // carries flat vertices (T-junction pass): needs ear clipping
+  bool flats;  // carries flat vertices (T-junction pass): needs ear clipping
+  // (no default initialisers: the driver's arrays of pieces are not zero-filled)
 };
 
 // The output of a run over a range of triangles.
