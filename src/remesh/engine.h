@@ -142,9 +142,11 @@ struct PieceRef {
   // (no default initialisers: the driver's arrays of pieces are not zero-filled)
 };
 
-// The output of a run over a range of triangles.
+// The output of a run over a range of triangles. Cache-line aligned: the
+// threads fill neighbouring chunks of one array at once, and a line shared by
+// two chunks' counters and vector ends would bounce between them at every piece.
 template <class Path>
-struct Chunk {
+struct alignas(64) Chunk {
   std::vector<PieceRef> pieces;
   std::vector<std::uint32_t> refs;  // < n_input: input vertex; else n_input + local new index
   std::vector<V<Path>> fresh;       // new vertices in first-appearance order
