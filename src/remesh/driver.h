@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "engine.h"
+#include "parallel.h"
 #include "uninitialized.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/tree/locate.h"
@@ -336,47 +337,6 @@ class Driver {
         res.exact_points[i] = exact_point(w, apex_q, static_cast<std::uint32_t>(i));
       });
     }
-  }
-
-  template <class F>
-  static void run_threads(int threads, F&& f) {
-    if (threads <= 1) {
-      f();
-      return;
-    }
-    std::vector<std::thread> pool;
-    std::exception_ptr error;
-    std::mutex m;
-    for (int i = 0; i < threads; ++i)
-      pool.emplace_back([&]() {
-        try {
-          f();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(m);
-          if (!error) error = std::current_exception();
-        }
-      });
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-  }
-
-  // Runs the tasks side by side: resizes of separate std::vectors, each of
-  // which zero-fills (and page-faults) its array in one thread.
-  template <class... F>
-  static void side_by_side(int threads, F&&... f) {
-    const std::array<std::function<void()>, sizeof...(F)> tasks{std::forward<F>(f)...};
-    parallel_for(threads, tasks.size(), [&](std::size_t i) { tasks[i](); });
-  }
-
-  template <class F>
-  // f(i) for i in [0, n), in blocks handed out to the threads.
-  static void parallel_for(int threads, std::size_t n, F&& f) {
-    const std::size_t block = std::max<std::size_t>(1, std::min<std::size_t>(1024, n / (16 * static_cast<std::size_t>(threads)) + 1));
-    std::atomic<std::size_t> next{0};
-    run_threads(threads, [&]() {
-      for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
-        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(i);
-    });
   }
 
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller

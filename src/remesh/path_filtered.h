@@ -25,6 +25,8 @@
 
 #include "engine.h"
 #include "expansion.h"
+#include "parallel.h"
+#include "uninitialized.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/numbers/vec.h"
 
@@ -106,13 +108,28 @@ class FilteredPath {
     }
   };
 
-  FilteredPath(const Mesh& mesh, const Vec3& apex) : mesh_(mesh), apex_(apex), apex_q_(to_rational(apex)) {
-    boxes_.reserve(mesh.points.size());
-    for (const Vec3& p : mesh.points)
-      boxes_.push_back({I(p[0]) - I(apex[0]), I(p[1]) - I(apex[1]), I(p[2]) - I(apex[2])});
-    balls_.reserve(boxes_.size());
-    for (const IBox& b : boxes_) balls_.push_back(Ball::from(b));
-  }
+  // The boxes of the input vertices' P − O (and their balls), built once,
+  // in parallel, and shared by every thread's path.
+  struct Inputs {
+    UninitVector<IBox> boxes;
+    UninitVector<Ball> balls;
+    Inputs(const Mesh& mesh, const Vec3& apex, int threads) : boxes(mesh.points.size()), balls(mesh.points.size()) {
+      constexpr std::size_t kBlock = 4096;
+      const std::size_t n = mesh.points.size();
+      parallel_for(threads, (n + kBlock - 1) / kBlock, [&](std::size_t b) {
+        Rounding guard;  // upward, as the interval operations need
+        (void)guard;
+        for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+          const Vec3& p = mesh.points[i];
+          boxes[i] = {I(p[0]) - I(apex[0]), I(p[1]) - I(apex[1]), I(p[2]) - I(apex[2])};
+          balls[i] = Ball::from(boxes[i]);
+        }
+      });
+    }
+  };
+
+  FilteredPath(const Mesh& mesh, const Vec3& apex, const Inputs& inputs)
+      : mesh_(mesh), apex_(apex), apex_q_(to_rational(apex)), boxes_(inputs.boxes), balls_(inputs.balls) {}
 
   void begin_triangle(std::uint32_t t) {
     tri_ = t;
@@ -425,8 +442,8 @@ class FilteredPath {
   const Mesh& mesh_;
   Vec3 apex_;
   RVec3 apex_q_;
-  std::vector<IBox> boxes_;
-  std::vector<Ball> balls_;
+  const UninitVector<IBox>& boxes_;
+  const UninitVector<Ball>& balls_;
   std::uint32_t tri_ = 0;
   IBox nT_;
   int orient_ = 0;

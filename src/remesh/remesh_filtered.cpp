@@ -1,4 +1,6 @@
 // The filtered instantiation of the remeshing driver.
+#include <chrono>
+
 #include "path_filtered.h"
 #include "driver.h"
 #include "paths.h"
@@ -6,9 +8,16 @@
 namespace tetratree::detail {
 
 Model remesh_filtered(const Mesh& mesh, const Tree& tree, const RemeshOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   const Vec3 apex = tree.apex();
-  Driver<FilteredPath> driver(mesh, options, [&]() { return FilteredPath(mesh, apex); });
-  return driver.run(tree);
+  const FilteredPath::Inputs inputs(mesh, apex, std::max(1, options.threads));
+  const double seconds_inputs = std::chrono::duration<double>(clock::now() - t0).count();
+  Driver<FilteredPath> driver(mesh, options, [&]() { return FilteredPath(mesh, apex, inputs); });
+  Model m = driver.run(tree);
+  m.stats.seconds_split += seconds_inputs;  // the split's input boxes
+  m.stats.seconds_total += seconds_inputs;
+  return m;
 }
 
 Tree build_adaptive_tree(const Mesh& mesh, const TreeOptions& options, int threads) {
@@ -16,7 +25,8 @@ Tree build_adaptive_tree(const Mesh& mesh, const TreeOptions& options, int threa
   RemeshOptions ro;
   ro.tree = options;
   ro.threads = threads;
-  Driver<FilteredPath> driver(mesh, ro, [&]() { return FilteredPath(mesh, apex); });
+  const FilteredPath::Inputs inputs(mesh, apex, std::max(1, threads));
+  Driver<FilteredPath> driver(mesh, ro, [&]() { return FilteredPath(mesh, apex, inputs); });
   return driver.build_adaptive(apex);
 }
 
