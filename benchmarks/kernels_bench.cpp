@@ -209,18 +209,25 @@ const tetratree::Mesh& bench_mesh() {
   return mesh;
 }
 
+// The timed loop of the remeshing benchmarks; the last run's statistics.
+tetratree::RemeshStats remesh_loop(benchmark::State& state, const tetratree::Mesh& mesh, const tetratree::RemeshOptions& o) {
+  tetratree::RemeshStats st;
+  for (auto _ : state) {
+    const tetratree::Model r = tetratree::remesh(mesh, o);
+    st = r.stats;
+    benchmark::DoNotOptimize(r.points.data());
+    benchmark::DoNotOptimize(st.final_triangles);
+  }
+  return st;
+}
+
 void remesh_bench(benchmark::State& state, tetratree::Arithmetic arith) {
   const tetratree::Mesh& mesh = bench_mesh();
   tetratree::RemeshOptions o;
   o.tree.depth = static_cast<int>(state.range(0));
   o.arithmetic = arith;
   o.coordinates = false;
-  tetratree::RemeshStats st;
-  for (auto _ : state) {
-    const tetratree::Model r = tetratree::remesh(mesh, o);
-    st = r.stats;
-    benchmark::DoNotOptimize(st.final_triangles);
-  }
+  const tetratree::RemeshStats st = remesh_loop(state, mesh, o);
   state.counters["in_tri/s"] = benchmark::Counter(static_cast<double>(st.input_triangles),
                                                   benchmark::Counter::kIsIterationInvariantRate);
   state.counters["out_tri"] = static_cast<double>(st.final_triangles);
@@ -244,12 +251,7 @@ void remesh_coordinates_bench(benchmark::State& state, tetratree::Arithmetic ari
   o.arithmetic = arith;
   o.coordinates = true;
   o.exact_coordinates = exact;
-  tetratree::RemeshStats st;
-  for (auto _ : state) {
-    const tetratree::Model r = tetratree::remesh(mesh, o);
-    st = r.stats;
-    benchmark::DoNotOptimize(r.points.data());
-  }
+  const tetratree::RemeshStats st = remesh_loop(state, mesh, o);
   state.counters["out_tri"] = static_cast<double>(st.final_triangles);
   state.counters["coordinates_ms"] = st.seconds_coordinates * 1e3;
   state.counters["coordinate_fallbacks"] = static_cast<double>(st.coordinate_fallbacks);
@@ -285,12 +287,7 @@ void adaptive_bench(benchmark::State& state, bool adaptive) {
   o.coordinates = true;
   o.exact_coordinates = false;
   o.threads = 1;  // CPU time of this thread is the whole cost (a loaded machine's wall time is not)
-  tetratree::RemeshStats st;
-  for (auto _ : state) {
-    const tetratree::Model r = tetratree::remesh(mesh, o);
-    st = r.stats;
-    benchmark::DoNotOptimize(r.points.data());
-  }
+  const tetratree::RemeshStats st = remesh_loop(state, mesh, o);
   state.counters["out_tri"] = static_cast<double>(st.final_triangles);
   state.counters["leaves"] = static_cast<double>(st.leaves);
   state.counters["s_per_out_tri"] = benchmark::Counter(static_cast<double>(st.final_triangles),
