@@ -25,11 +25,6 @@ NodeKey parent_key(NodeKey key) {
   return key >> 2;
 }
 
-int key_root(NodeKey key) {
-  const int d = key_depth(key);
-  return static_cast<int>((key >> (2 * (d - 1))) - 32);
-}
-
 std::vector<int> key_path(NodeKey key) {
   const int d = key_depth(key);
   std::vector<int> path(d - 1);

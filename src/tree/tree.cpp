@@ -111,19 +111,15 @@ int Tree::max_depth() const {
 }
 
 bool Tree::contains(NodeKey key) const {
-  if (!is_valid_key(key)) return false;
+  if (!is_valid_key(key) || static_cast<std::size_t>(key_root(key)) >= root_count()) return false;
   const int d = key_depth(key);
-  if ((key >> (2 * (d - 1))) - 32 >= root_count()) return false;
   if (is_uniform()) return d <= uniform_depth_;
   return d == 1 || internal_.count(key >> 2) > 0;
 }
 
 bool Tree::is_leaf(NodeKey key) const {
-  if (is_uniform()) {  // (the descent's question, once per node: one depth)
-    if (!is_valid_key(key)) return false;
-    const int d = key_depth(key);
-    return d == uniform_depth_ && (key >> (2 * (d - 1))) - 32 < root_count();
-  }
+  if (is_uniform())  // (the descent asks once per node: depth first)
+    return is_valid_key(key) && key_depth(key) == uniform_depth_ && static_cast<std::size_t>(key_root(key)) < root_count();
   return contains(key) && internal_.count(key) == 0;
 }
 

@@ -35,7 +35,7 @@ inline int key_depth(NodeKey key) {
 NodeKey root_key(int root);                 // root in [0, 32)
 NodeKey child_key(NodeKey parent, int child);
 NodeKey parent_key(NodeKey key);            // precondition: depth(key) > 1
-int key_root(NodeKey key);
+inline int key_root(NodeKey key) { return static_cast<int>((key >> (2 * (key_depth(key) - 1))) - 32); }
 // Child indices from the root down (size depth - 1).
 std::vector<int> key_path(NodeKey key);
 // Human form "r5.0.3.1" (root 5, then children) and back (throws UsageError).
