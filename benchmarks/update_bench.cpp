@@ -7,15 +7,17 @@
 // (exact coordinates, as --exact-out writes it); then for each fraction f and
 // each pattern (random: f·V vertices drawn uniformly; clustered: the f·V
 // vertices nearest to a random vertex) every chosen vertex moves by a random
-// offset of 0.1% of the bounding box, and the same edit is applied both ways:
-// update(model, mesh, edits) and remesh(edited mesh) in the model's tree
-// (interleaved, best of --reps). The update is timed in place
-// (update_in_place on a copy of the model made before the clock starts, with
-// room reserved as a loop's model has after its first update; the copying
-// form update() adds that copy, shown as "copy s"). Then the
-// interactive loop: one vertex dragged --drags times, each step an in-place
-// update of the previous model. --check compares each update with its
-// rebuild (same_model). Prints a markdown table; --csv writes the rows.
+// offset of 0.1% of the bounding box, and the same edit is applied three
+// ways, interleaved, best of --reps: UpdateSession::update (the session made
+// before the clock starts, on a copy of the model with room reserved as a
+// loop's model has after its first update), then model() on it ("model() s":
+// the deferred hash of the edited mesh, once), the one-shot update_in_place
+// (on such a copy; "one-shot s"), and remesh(edited mesh) in the model's
+// tree. Then the interactive loop: one vertex dragged --drags times, each
+// step a session update, model() taken once at the end. --check compares the
+// session's model with the rebuild (same_model). Prints a markdown table and,
+// per depth, the session's construction time and index size; --csv writes
+// the rows.
 //
 // Times are the process's CPU time (single-threaded runs), so that a loaded
 // machine slows both sides alike; the phases of an update (UpdateStats, wall
@@ -137,61 +139,82 @@ int main(int argc, char** argv) {
     const double step = 1e-3 * extent;
     std::ostringstream rows;
     rows << "mesh,triangles,depth,pattern,fraction,moved,resplit,rebuild_cpu_s,update_cpu_s,speedup,engine_share,"
-            "splice_share,renumber_share,fingerprint_share,copy_s,updates_per_s,same\n";
+            "splice_share,renumber_share,model_s,oneshot_s,updates_per_s,same\n";
     std::cout << "| triangles | depth | edit | moved | re-split | rebuild cpu s | update cpu s | speed-up | engine | splice "
-                 "| renumber | fingerprints | copy s | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                 "| renumber | model() s | one-shot s | same |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::mt19937_64 rng(42);
     for (const std::string& ds : split_list(depths)) {
       TreeOptions to;
       to.depth = std::atoi(ds.c_str());
       const Tree tree = build_tree(mesh, to);
       const Model model = rebuild(mesh, tree);
+      auto session_of = [&] {
+        Model copy = model;
+        reserve_for_updates(copy);  // as a loop's model after its first update (a copy has no room)
+        return UpdateSession(std::move(copy), mesh);
+      };
+      {
+        const double t = cpu_now();
+        const UpdateSession s = session_of();
+        const double made = since(t);
+        std::cout << "  session: " << mesh.triangles.size() << " triangles, depth " << to.depth << ": made in "
+                  << std::setprecision(4) << std::fixed << made << " CPU s (model copy, check hash, adjacency, lists); index "
+                  << std::setprecision(1) << static_cast<double>(s.index_bytes()) / 1048576.0 << " MB" << std::endl;
+      }
       auto row = [&](const std::string& pattern, double f, std::size_t moved, const UpdateStats& st, double rb,
-                     double up, double ups, double copy, const std::string& same) {
+                     double up, double ups, double model_s, double oneshot, const std::string& same) {
         const double wall = st.seconds_total > 0 ? st.seconds_total : 1;
-        const double e = st.seconds_engine / wall, sp = st.seconds_splice / wall, rn = st.seconds_renumber / wall,
-                     fp = st.seconds_fingerprint / wall;
+        const double e = st.seconds_engine / wall, sp = st.seconds_splice / wall, rn = st.seconds_renumber / wall;
         std::cout << std::fixed << "| " << mesh.triangles.size() << " | " << to.depth << " | " << pattern;
         if (f > 0) std::cout << " " << std::setprecision(1) << 100 * f << "%";
         std::cout << " | " << moved << " | " << st.resplit_triangles << " | " << std::setprecision(3) << rb << " | "
                   << std::setprecision(4) << up << " | " << std::setprecision(1) << (rb > 0 ? rb / up : 0) << "x | "
-                  << std::setprecision(0) << 100 * e << "% | " << 100 * sp << "% | " << 100 * rn << "% | " << 100 * fp
-                  << "% | " << std::setprecision(4) << copy << " | " << same << " |" << std::endl;
+                  << std::setprecision(0) << 100 * e << "% | " << 100 * sp << "% | " << 100 * rn << "% | "
+                  << std::setprecision(4) << model_s << " | ";
+        if (oneshot > 0) std::cout << oneshot;
+        else std::cout << "-";
+        std::cout << " | " << same << " |" << std::endl;
         rows << mesh_path << "," << mesh.triangles.size() << "," << to.depth << "," << pattern << "," << f << ","
              << moved << "," << st.resplit_triangles << "," << rb << "," << up << "," << (rb > 0 ? rb / up : 0) << ","
-             << e << "," << sp << "," << rn << "," << fp << "," << copy << "," << ups << "," << same << "\n";
+             << e << "," << sp << "," << rn << "," << model_s << "," << oneshot << "," << ups << "," << same << "\n";
       };
       for (const std::string& fs : split_list(fractions)) {
         const double f = std::atof(fs.c_str());
         for (bool clustered : {false, true}) {
           const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(f * static_cast<double>(mesh.points.size())));
           const Edits e = moves(mesh, choose(mesh, k, clustered, rng), step, rng);
-          double best_up = 1e30, best_rb = 1e30, best_copy = 1e30;
+          double best_up = 1e30, best_rb = 1e30, best_model = 1e30, best_one = 1e30;
           UpdateStats best_st;
           std::string same = "-";
           for (int r = 0; r < reps; ++r) {  // interleaved: the machine's load hits both alike
             UpdateStats st;
-            Mesh edited;
-            auto t = cpu_now();
-            Model u = model;
-            best_copy = std::min(best_copy, since(t));
-            reserve_for_updates(u);  // as a loop's model after its first update
-            t = cpu_now();
-            update_in_place(u, mesh, e, &st, &edited);
-            const double up = since(t);
-            t = cpu_now();
-            Model full = rebuild(edited, tree);
-            best_rb = std::min(best_rb, since(t));
-            if (up < best_up) best_up = up, best_st = st;
-            if (check && r == 0) same = same_model(u, full).empty() ? "yes" : "NO";
+            {
+              UpdateSession s = session_of();
+              auto t = cpu_now();
+              s.update(e, &st);
+              const double up = since(t);
+              t = cpu_now();
+              const Model& u = s.model();
+              best_model = std::min(best_model, since(t));
+              if (up < best_up) best_up = up, best_st = st;
+              t = cpu_now();
+              const Model full = rebuild(s.mesh(), tree);
+              best_rb = std::min(best_rb, since(t));
+              if (check && r == 0) same = same_model(u, full).empty() ? "yes" : "NO";
+            }
+            Model one = model;
+            reserve_for_updates(one);
+            const auto t = cpu_now();
+            update_in_place(one, mesh, e);
+            best_one = std::min(best_one, since(t));
           }
-          row(clustered ? "clustered" : "random", f, k, best_st, best_rb, best_up, 0, best_copy, same);
+          row(clustered ? "clustered" : "random", f, k, best_st, best_rb, best_up, 0, best_model, best_one, same);
         }
       }
-      // Interactive: drag one vertex, each step updating the last model.
+      // Interactive: drag one vertex, each step a session update; the model
+      // (and so the hash of the mesh) taken once at the end.
       if (drags > 0) {
-        Model m = model;
-        Mesh cur = mesh;
+        UpdateSession s = session_of();
         const std::uint32_t v = static_cast<std::uint32_t>(std::uniform_int_distribution<std::size_t>(0, mesh.points.size() - 1)(rng));
         UpdateStats sum, st;
         const double t = cpu_now();
@@ -201,16 +224,13 @@ int main(int argc, char** argv) {
           Edit ed;
           ed.kind = Edit::Kind::move_vertex;
           ed.index = v;
-          ed.point = cur.points[v];
+          ed.point = s.mesh().points[v];
           ed.point[i % 3] += (i % 2 ? -0.5 : 1.0) * step;
           e.list.push_back(ed);
-          Mesh next;
-          update_in_place(m, cur, e, &st, &next);
-          cur = std::move(next);
+          s.update(e, &st);
           sum.seconds_engine += st.seconds_engine;
           sum.seconds_splice += st.seconds_splice;
           sum.seconds_renumber += st.seconds_renumber;
-          sum.seconds_fingerprint += st.seconds_fingerprint;
           sum.seconds_total += st.seconds_total;
           sum.resplit_triangles = std::max(sum.resplit_triangles, st.resplit_triangles);
         }
@@ -219,16 +239,18 @@ int main(int argc, char** argv) {
         sum.seconds_engine /= drags;
         sum.seconds_splice /= drags;
         sum.seconds_renumber /= drags;
-        sum.seconds_fingerprint /= drags;
         sum.seconds_total /= drags;
-        const double t2 = cpu_now();
-        const Model full = rebuild(cur, tree);
-        const double rb = since(t2);
+        double tm = cpu_now();
+        const Model& m = s.model();
+        const double model_s = since(tm);
+        tm = cpu_now();
+        const Model full = rebuild(s.mesh(), tree);
+        const double rb = since(tm);
         const std::string same = check ? (same_model(m, full).empty() ? "yes" : "NO") : "-";
-        row("drag x" + std::to_string(drags), 0, 1, sum, rb, per, 1.0 / per, 0, same);
+        row("drag x" + std::to_string(drags), 0, 1, sum, rb, per, 1.0 / per, model_s, 0, same);
         std::cout << "  drag: " << mesh.triangles.size() << " triangles, depth " << to.depth << ": "
                   << std::setprecision(1) << 1.0 / per << " updates/s (" << std::setprecision(5) << per
-                  << " CPU s each)" << std::endl;
+                  << " CPU s each; model() once at the end " << std::setprecision(4) << model_s << " s)" << std::endl;
       }
     }
     if (!csv.empty()) write_text_file(csv, rows.str());

@@ -121,56 +121,86 @@ Edits diff_meshes(const Mesh& old_mesh, const Mesh& new_mesh, const std::string&
   return e;
 }
 
+void apply_in_place(Mesh& m, const Edits& edits) {
+  // Undo log: every change is undone, in reverse, when an edit is refused.
+  struct Undo {
+    bool face;
+    std::uint32_t index;
+    Vec3 point;
+    Tri corners;
+  };
+  std::vector<Undo> undo;
+  const std::size_t np = m.points.size(), nt = m.triangles.size(), ns = m.source_face.size(), nfile = m.file_faces;
+  try {
+    if (m.source_face.size() != m.triangles.size()) m.source_face.resize(m.triangles.size(), 0);
+    for (const Edit& ed : edits.list) {
+      auto fail = [&](const std::string& problem) { return edit_error(edits, ed.line, problem); };
+      auto check_vertex = [&](std::uint32_t i) {
+        if (i >= m.points.size())
+          throw fail("vertex " + std::to_string(i) + " does not exist (the mesh has " + std::to_string(m.points.size()) +
+                     " vertices)");
+      };
+      auto check_face = [&](std::uint32_t f) {
+        if (f >= m.triangles.size())
+          throw fail("triangle " + std::to_string(f) + " does not exist (the mesh has " +
+                     std::to_string(m.triangles.size()) + " triangles)");
+      };
+      auto check_corners = [&](const Tri& t) {
+        for (std::uint32_t v : t) check_vertex(v);
+        if (is_removed(t)) throw fail("a triangle needs corners that are not all one vertex");
+      };
+      auto set_face = [&](std::uint32_t f, const Tri& t) {
+        if (f < nt) undo.push_back({true, f, {}, m.triangles[f]});
+        m.triangles[f] = t;
+      };
+      for (double x : ed.point)
+        if (!std::isfinite(x)) throw fail("non-finite coordinate");
+      switch (ed.kind) {
+        case Edit::Kind::move_vertex:
+          check_vertex(ed.index);
+          if (ed.index < np) undo.push_back({false, ed.index, m.points[ed.index], {}});
+          m.points[ed.index] = ed.point;
+          break;
+        case Edit::Kind::add_vertex:
+          if (m.points.size() >= 0xffffffffu) throw fail("too many vertices");
+          m.points.push_back(ed.point);
+          break;
+        case Edit::Kind::add_face:
+          check_corners(ed.corners);
+          if (m.triangles.size() >= 0xffffffffu) throw fail("too many triangles");
+          m.triangles.push_back(ed.corners);
+          m.source_face.push_back(static_cast<std::uint32_t>(m.file_faces++));
+          break;
+        case Edit::Kind::remove_face: {
+          check_face(ed.index);
+          const Tri& t = m.triangles[ed.index];
+          if (is_removed(t)) throw fail("triangle " + std::to_string(ed.index) + " is already removed");
+          set_face(ed.index, {t[0], t[0], t[0]});
+          break;
+        }
+        case Edit::Kind::set_face:
+          check_face(ed.index);
+          for (std::uint32_t v : ed.corners) check_vertex(v);
+          set_face(ed.index, ed.corners);
+          break;
+      }
+    }
+  } catch (...) {
+    for (auto u = undo.rbegin(); u != undo.rend(); ++u) {
+      if (u->face) m.triangles[u->index] = u->corners;
+      else m.points[u->index] = u->point;
+    }
+    m.points.resize(np);
+    m.triangles.resize(nt);
+    m.source_face.resize(ns);
+    m.file_faces = nfile;
+    throw;
+  }
+}
+
 Mesh apply(const Mesh& mesh, const Edits& edits) {
   Mesh m = mesh;
-  if (m.source_face.size() != m.triangles.size()) m.source_face.resize(m.triangles.size(), 0);
-  for (const Edit& ed : edits.list) {
-    auto fail = [&](const std::string& problem) { return edit_error(edits, ed.line, problem); };
-    auto check_vertex = [&](std::uint32_t i) {
-      if (i >= m.points.size())
-        throw fail("vertex " + std::to_string(i) + " does not exist (the mesh has " + std::to_string(m.points.size()) +
-                   " vertices)");
-    };
-    auto check_face = [&](std::uint32_t f) {
-      if (f >= m.triangles.size())
-        throw fail("triangle " + std::to_string(f) + " does not exist (the mesh has " +
-                   std::to_string(m.triangles.size()) + " triangles)");
-    };
-    auto check_corners = [&](const Tri& t) {
-      for (std::uint32_t v : t) check_vertex(v);
-      if (is_removed(t)) throw fail("a triangle needs corners that are not all one vertex");
-    };
-    for (double x : ed.point)
-      if (!std::isfinite(x)) throw fail("non-finite coordinate");
-    switch (ed.kind) {
-      case Edit::Kind::move_vertex:
-        check_vertex(ed.index);
-        m.points[ed.index] = ed.point;
-        break;
-      case Edit::Kind::add_vertex:
-        if (m.points.size() >= 0xffffffffu) throw fail("too many vertices");
-        m.points.push_back(ed.point);
-        break;
-      case Edit::Kind::add_face:
-        check_corners(ed.corners);
-        if (m.triangles.size() >= 0xffffffffu) throw fail("too many triangles");
-        m.triangles.push_back(ed.corners);
-        m.source_face.push_back(static_cast<std::uint32_t>(m.file_faces++));
-        break;
-      case Edit::Kind::remove_face: {
-        check_face(ed.index);
-        Tri& t = m.triangles[ed.index];
-        if (is_removed(t)) throw fail("triangle " + std::to_string(ed.index) + " is already removed");
-        t = {t[0], t[0], t[0]};
-        break;
-      }
-      case Edit::Kind::set_face:
-        check_face(ed.index);
-        for (std::uint32_t v : ed.corners) check_vertex(v);
-        m.triangles[ed.index] = ed.corners;
-        break;
-    }
-  }
+  apply_in_place(m, edits);
   return m;
 }
 

@@ -24,115 +24,358 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 
+}  // namespace
+
+// Types the session keeps (UpdateSession::Index holds them).
+namespace update_detail {
+
+// Flags over [0, n), reset through the list of the entries set: clearing
+// costs what was set, not n, so a session keeps them across updates.
+class Flags {
+ public:
+  void grow(std::size_t n) {
+    if (n > f_.size()) f_.resize(n, 0);
+  }
+  std::uint8_t operator[](std::size_t i) const { return f_[i]; }
+  void set(std::uint32_t i, std::uint8_t v = 1) {  // v != 0
+    if (!f_[i]) set_.push_back(i);
+    f_[i] = v;
+  }
+  void clear() {
+    for (std::uint32_t i : set_) f_[i] = 0;
+    set_.clear();
+  }
+  const std::vector<std::uint32_t>& entries() const { return set_; }  // in the order set
+  std::size_t bytes() const { return f_.capacity(); }
+
+ private:
+  std::vector<std::uint8_t> f_;
+  std::vector<std::uint32_t> set_;
+};
+
+// The flags one update uses: per vertex of the edited mesh moved, a corner
+// of a re-split triangle (new corners), near (old or new corners); per
+// triangle re-split, and wanted (1: a re-split old source, whose output
+// triangles are dropped; 2: a kept old source near the edit).
+struct Scratch {
+  Flags moved, corner, near, resplit, want;
+  void grow(std::size_t nv, std::size_t nf) {
+    for (Flags* f : {&moved, &corner, &near}) f->grow(nv);
+    for (Flags* f : {&resplit, &want}) f->grow(nf);
+  }
+  void clear() {
+    for (Flags* f : {&moved, &corner, &near, &resplit, &want}) f->clear();
+  }
+};
+
+// Vertex -> incident triangles of the mesh: CSR built from the mesh, plus a
+// small overflow for triangles added or given new corners since. An entry is
+// stale when its triangle no longer has that corner: for_faces skips those.
+// A triangle may be listed twice (callers dedupe).
+class Adjacency {
+ public:
+  void build(const Mesh& mesh) {
+    const std::size_t nv = mesh.points.size();
+    start_.assign(nv + 1, 0);
+    for (const Tri& t : mesh.triangles)
+      for (int c = 0; c < 3; ++c)
+        if (first_of(t, c)) ++start_[t[c] + 1];
+    std::partial_sum(start_.begin(), start_.end(), start_.begin());
+    faces_.resize(start_[nv]);
+    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+      const Tri& t = mesh.triangles[f];
+      for (int c = 0; c < 3; ++c)
+        if (first_of(t, c)) faces_[at[t[c]]++] = static_cast<std::uint32_t>(f);
+    }
+    extra_.clear();
+    extra_entries_ = 0;
+  }
+  // Triangle f got corners t (added, or changed from `before`): listed at its new corners.
+  void add(std::uint32_t f, const Tri& t, const Tri* before = nullptr) {
+    for (int c = 0; c < 3; ++c)
+      if (first_of(t, c) && !(before && has(*before, t[c]))) {
+        extra_[t[c]].push_back(f);
+        ++extra_entries_;
+      }
+  }
+  // Rebuilt from the mesh when the overflow grew past a quarter of the CSR
+  // (O(mesh), amortised over as many added entries).
+  void compact(const Mesh& mesh) {
+    if (extra_entries_ > std::max<std::size_t>(4096, faces_.size() / 4)) build(mesh);
+  }
+  template <class F>
+  void for_faces(std::uint32_t v, const Mesh& mesh, F&& f) const {
+    if (v + 1 < start_.size())
+      for (std::uint32_t i = start_[v]; i < start_[v + 1]; ++i)
+        if (has(mesh.triangles[faces_[i]], v)) f(faces_[i]);
+    if (extra_entries_ == 0) return;
+    const auto it = extra_.find(v);
+    if (it != extra_.end())
+      for (std::uint32_t g : it->second)
+        if (has(mesh.triangles[g], v)) f(g);
+  }
+  std::size_t bytes() const { return 4 * (start_.capacity() + faces_.capacity() + extra_entries_); }
+  static bool has(const Tri& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+ private:
+  static bool first_of(const Tri& t, int c) {  // corner c is not a repeat of an earlier one
+    return (c < 1 || t[c] != t[0]) && (c < 2 || t[c] != t[1]);
+  }
+  std::vector<std::uint32_t> start_, faces_;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> extra_;
+  std::size_t extra_entries_ = 0;
+};
+
+// Source input triangle -> its output triangles: a singly linked list per
+// source (head per source, next per output triangle, kNone ends it).
+struct Pieces {
+  std::vector<std::uint32_t> head, next;
+  void build(const Model& m, std::size_t sources) {
+    head.assign(sources, kNone);
+    next.assign(m.source.size(), kNone);
+    for (std::size_t k = m.source.size(); k-- > 0;) {
+      next[k] = head[m.source[k]];
+      head[m.source[k]] = static_cast<std::uint32_t>(k);
+    }
+  }
+  std::size_t bytes() const { return 4 * (head.capacity() + next.capacity()); }
+};
+
+}  // namespace update_detail
+
+using update_detail::Adjacency;
+using update_detail::Flags;
+using update_detail::Pieces;
+using update_detail::Scratch;
+
+namespace {
+
+// What a batch of edits changes, read before it is applied: the old sizes,
+// the vertices moved (move_vertex indices, in edit order) and the old
+// triangles an `r` or set_face edit changes, with their corners before
+// (sorted by triangle, distinct).
+struct Change {
+  std::uint32_t nv_old = 0, nf_old = 0;
+  std::vector<std::uint32_t> moved;
+  std::vector<std::pair<std::uint32_t, Tri>> old_faces;
+  const Tri& old_corners(std::uint32_t f, const Mesh& mesh) const {
+    const auto it = std::lower_bound(old_faces.begin(), old_faces.end(), f,
+                                     [](const std::pair<std::uint32_t, Tri>& x, std::uint32_t g) { return x.first < g; });
+    return it != old_faces.end() && it->first == f ? it->second : mesh.triangles[f];
+  }
+};
+
+Change change_of(const Mesh& old_mesh, const Edits& edits) {
+  Change ch;
+  ch.nv_old = static_cast<std::uint32_t>(old_mesh.points.size());
+  ch.nf_old = static_cast<std::uint32_t>(old_mesh.triangles.size());
+  for (const Edit& e : edits.list) {
+    if (e.kind == Edit::Kind::move_vertex) ch.moved.push_back(e.index);
+    if ((e.kind == Edit::Kind::remove_face || e.kind == Edit::Kind::set_face) && e.index < ch.nf_old)
+      ch.old_faces.push_back({e.index, old_mesh.triangles[e.index]});
+  }
+  std::stable_sort(ch.old_faces.begin(), ch.old_faces.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  ch.old_faces.erase(std::unique(ch.old_faces.begin(), ch.old_faces.end(),
+                                 [](const auto& x, const auto& y) { return x.first == y.first; }),
+                     ch.old_faces.end());
+  return ch;
+}
+
 // Which input triangles of the edited mesh are re-split (`resplit`) and which
 // go through the engine (`engine`: resplit, plus in adaptive trees their edge
 // neighbours, whose vertices the T-junction pass needs). Sorted, ascending.
+// The scratch flags hold the re-split triangles and their (new) corners.
 struct Selection {
   std::vector<std::uint32_t> resplit, engine;
-  std::vector<char> in_resplit;  // per triangle of the edited mesh
-  std::vector<char> corner;      // per vertex: a corner of a re-split triangle
   std::size_t neighbours = 0;
 };
 
-// Faces (not yet marked) that share an edge in `edges`; `near` flags the
-// vertices of those edges, to test only the triangles with two such corners.
-std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh, const std::vector<char>& marked,
-                                           const std::unordered_set<std::uint64_t>& edges,
-                                           const std::vector<char>& near) {
+// Sorted distinct edge keys.
+void sort_unique(std::vector<std::uint64_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+void sort_unique(std::vector<std::uint32_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+// The edges (and their vertices, flagged in `near`) of the given triangles,
+// in the edited mesh and, with `ch`, in the old one too. Sorted, distinct.
+std::vector<std::uint64_t> collect_edges(const std::vector<std::uint32_t>& faces, const Mesh& mesh, const Change* ch,
+                                         Flags& near) {
+  std::vector<std::uint64_t> edges;
+  auto add = [&](const Tri& t) {
+    for (int e = 0; e < 3; ++e) {
+      near.set(t[e]);
+      if (t[e] != t[(e + 1) % 3]) edges.push_back(edge_key(t[e], t[(e + 1) % 3]));
+    }
+  };
+  for (std::uint32_t f : faces) {
+    add(mesh.triangles[f]);
+    if (ch && f < ch->nf_old) add(ch->old_corners(f, mesh));
+  }
+  sort_unique(edges);
+  return edges;
+}
+
+// The triangles (not `marked`) sharing one of `edges`: a triangle with both
+// ends of an edge as corners has that edge. Sorted, distinct. By a scan of
+// every triangle (`near` flags the edges' vertices, to test only the
+// triangles with two such corners), or through the adjacency.
+std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh, const Flags& marked, const std::vector<std::uint64_t>& edges,
+                                           const Flags& near) {
   std::vector<std::uint32_t> out;
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     if (marked[f]) continue;
     const Tri& t = mesh.triangles[f];
     if (near[t[0]] + near[t[1]] + near[t[2]] < 2) continue;
     for (int e = 0; e < 3; ++e)
-      if (edges.count(edge_key(t[e], t[(e + 1) % 3]))) {
+      if (std::binary_search(edges.begin(), edges.end(), edge_key(t[e], t[(e + 1) % 3]))) {
         out.push_back(static_cast<std::uint32_t>(f));
         break;
       }
   }
   return out;
 }
-
-// The edges (and their vertices) of the given triangles, in the edited mesh
-// and, for triangles the old mesh had, in the old one too.
-void collect_edges(const std::vector<std::uint32_t>& faces, const Mesh& mesh, const Mesh* old_mesh,
-                   std::unordered_set<std::uint64_t>& edges, std::vector<char>& near) {
-  auto add = [&](const Tri& t) {
-    for (int e = 0; e < 3; ++e) {
-      near[t[e]] = 1;
-      if (t[e] != t[(e + 1) % 3]) edges.insert(edge_key(t[e], t[(e + 1) % 3]));
-    }
-  };
-  for (std::uint32_t f : faces) {
-    add(mesh.triangles[f]);
-    if (old_mesh && f < old_mesh->triangles.size()) add(old_mesh->triangles[f]);
+std::vector<std::uint32_t> edge_neighbours(const Mesh& mesh, const Adjacency& adj, const Flags& marked,
+                                           const std::vector<std::uint64_t>& edges) {
+  std::vector<std::uint32_t> out;
+  for (std::uint64_t e : edges) {
+    const auto a = static_cast<std::uint32_t>(e >> 32), b = static_cast<std::uint32_t>(e);
+    adj.for_faces(a, mesh, [&](std::uint32_t f) {
+      if (!marked[f] && Adjacency::has(mesh.triangles[f], b)) out.push_back(f);
+    });
   }
+  sort_unique(out);
+  return out;
 }
 
-Selection select(const Mesh& old_mesh, const Mesh& mesh, const Edits& edits, const Tree& tree, UpdateStats& st) {
+// Flags the edits' triangles (removed, changed, added) and moved vertices;
+// counts what the edits did.
+void mark_edits(const Mesh& mesh, const Change& ch, Scratch& sc, UpdateStats& st) {
   const std::size_t nv = mesh.points.size(), nf = mesh.triangles.size();
-  std::vector<char> moved(nv, 0), touched(nf, 0);
-  for (const Edit& e : edits.list) {
-    switch (e.kind) {
-      case Edit::Kind::move_vertex: moved[e.index] = 1; break;
-      case Edit::Kind::add_vertex: break;
-      case Edit::Kind::add_face: break;
-      case Edit::Kind::remove_face: touched[e.index] = 1; break;
-      case Edit::Kind::set_face: touched[e.index] = 1; break;
-    }
-  }
-  for (std::size_t i = 0; i < old_mesh.points.size(); ++i) st.moved_vertices += moved[i];
-  st.added_vertices = nv - old_mesh.points.size();
-  st.added_triangles = nf - old_mesh.triangles.size();
-  // Only `r` and set_face edits change an old triangle (each counted once).
-  std::vector<std::uint32_t> changed;
-  for (const Edit& e : edits.list)
-    if (e.kind == Edit::Kind::remove_face || e.kind == Edit::Kind::set_face) changed.push_back(e.index);
-  std::sort(changed.begin(), changed.end());
-  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-  for (std::uint32_t f : changed) {
-    if (f >= old_mesh.triangles.size() || old_mesh.triangles[f] == mesh.triangles[f]) continue;
-    if (is_removed(mesh.triangles[f]) && !is_removed(old_mesh.triangles[f])) ++st.removed_triangles;
+  for (std::uint32_t v : ch.moved) sc.moved.set(v);
+  for (std::uint32_t v : sc.moved.entries()) st.moved_vertices += v < ch.nv_old;
+  st.added_vertices = nv - ch.nv_old;
+  st.added_triangles = nf - ch.nf_old;
+  for (const auto& [f, before] : ch.old_faces) {
+    sc.resplit.set(f);
+    if (before == mesh.triangles[f]) continue;
+    if (is_removed(mesh.triangles[f]) && !is_removed(before)) ++st.removed_triangles;
     else ++st.changed_triangles;
   }
-  for (std::size_t f = old_mesh.triangles.size(); f < nf; ++f) touched[f] = 1;
-  Selection s;
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Tri& t = mesh.triangles[f];
-    if (touched[f] | moved[t[0]] | moved[t[1]] | moved[t[2]]) {  // no branch per test: most are 0
-      touched[f] = 1;
-      s.resplit.push_back(static_cast<std::uint32_t>(f));
-    }
-  }
-  s.corner.assign(nv, 0);
+  for (std::size_t f = ch.nf_old; f < nf; ++f) sc.resplit.set(static_cast<std::uint32_t>(f));
+}
+
+// The selection once the re-split triangles are flagged and listed in
+// s.resplit (sorted): their T-junction neighbours in adaptive trees, the
+// engine's triangles, the corner flags. `neighbours(edges)` finds the
+// unflagged triangles sharing one of the edges.
+template <class Neighbours>
+void finish_selection(const Mesh& mesh, const Change& ch, const Tree& tree, Scratch& sc, Selection& s,
+                      Neighbours&& neighbours, UpdateStats& st) {
   if (!tree.is_uniform()) {
     // T-junction neighbours: their pieces get vertices from the touched ones.
-    std::unordered_set<std::uint64_t> edges;
-    collect_edges(s.resplit, mesh, &old_mesh, edges, s.corner);
-    const auto extra = edge_neighbours(mesh, touched, edges, s.corner);
+    const auto extra = neighbours(collect_edges(s.resplit, mesh, &ch, sc.corner));
     s.neighbours = extra.size();
-    for (std::uint32_t f : extra) touched[f] = 1;
+    for (std::uint32_t f : extra) sc.resplit.set(f);
     s.resplit.insert(s.resplit.end(), extra.begin(), extra.end());
     std::sort(s.resplit.begin(), s.resplit.end());
     // Their own edge neighbours go through the engine for their vertices.
-    std::unordered_set<std::uint64_t> edges2;
-    std::fill(s.corner.begin(), s.corner.end(), 0);
-    collect_edges(s.resplit, mesh, nullptr, edges2, s.corner);
-    const auto ring = edge_neighbours(mesh, touched, edges2, s.corner);
+    sc.corner.clear();
+    const auto ring = neighbours(collect_edges(s.resplit, mesh, nullptr, sc.corner));
     s.engine = s.resplit;
     s.engine.insert(s.engine.end(), ring.begin(), ring.end());
     std::sort(s.engine.begin(), s.engine.end());
   } else {
     for (std::uint32_t f : s.resplit)
-      for (std::uint32_t v : mesh.triangles[f]) s.corner[v] = 1;
+      for (std::uint32_t v : mesh.triangles[f]) sc.corner.set(v);
     s.engine = s.resplit;
   }
-  s.in_resplit = std::move(touched);
   st.resplit_triangles = s.resplit.size();
   st.neighbour_triangles = s.neighbours;
   st.engine_triangles = s.engine.size();
-  st.kept_triangles = nf - s.resplit.size();
+  st.kept_triangles = mesh.triangles.size() - s.resplit.size();
+}
+
+// The selection by scans of every triangle (the one-shot update).
+Selection select_by_scan(const Mesh& mesh, const Change& ch, const Tree& tree, Scratch& sc, UpdateStats& st) {
+  mark_edits(mesh, ch, sc, st);
+  Selection s;
+  const Flags& moved = sc.moved;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Tri& t = mesh.triangles[f];
+    if (sc.resplit[f] | moved[t[0]] | moved[t[1]] | moved[t[2]]) {  // no branch per test: most are 0
+      sc.resplit.set(static_cast<std::uint32_t>(f));
+      s.resplit.push_back(static_cast<std::uint32_t>(f));
+    }
+  }
+  finish_selection(mesh, ch, tree, sc, s,
+                   [&](const std::vector<std::uint64_t>& edges) { return edge_neighbours(mesh, sc.resplit, edges, sc.corner); },
+                   st);
   return s;
+}
+
+// The same through the adjacency (the session): O(edit).
+Selection select_by_adjacency(const Mesh& mesh, const Adjacency& adj, const Change& ch, const Tree& tree, Scratch& sc,
+                              UpdateStats& st) {
+  mark_edits(mesh, ch, sc, st);
+  for (std::uint32_t v : sc.moved.entries())
+    adj.for_faces(v, mesh, [&](std::uint32_t f) { sc.resplit.set(f); });
+  Selection s;
+  s.resplit = sc.resplit.entries();
+  std::sort(s.resplit.begin(), s.resplit.end());
+  finish_selection(mesh, ch, tree, sc, s,
+                   [&](const std::vector<std::uint64_t>& edges) { return edge_neighbours(mesh, adj, sc.resplit, edges); },
+                   st);
+  return s;
+}
+
+// Near vertices: the corners of the re-split triangles, old and new. Every
+// dropped vertex and every vertex the engine makes lies on an edge between
+// two of them or inside a re-split triangle, a vertex on input edge (a, b)
+// is used only by triangles with both corners, and a kept triangle keeps
+// its corners: only the kept triangles with two near corners may share a
+// vertex with the re-split ones. Flags them (want 1: re-split old sources;
+// want 2: kept ones near), by a scan of the old triangles or through the
+// adjacency (a kept triangle has the same corners in both meshes).
+void mark_near(const Mesh& mesh, const Change& ch, const Selection& sel, Scratch& sc, const Adjacency* adj) {
+  for (std::uint32_t v : sc.corner.entries()) sc.near.set(v);
+  for (std::uint32_t f : sel.resplit)
+    if (f < ch.nf_old) {
+      for (std::uint32_t v : ch.old_corners(f, mesh)) sc.near.set(v);
+      sc.want.set(f, 1);
+    }
+  auto test = [&](std::uint32_t f) {
+    const Tri& t = mesh.triangles[f];
+    if (f < ch.nf_old && !sc.want[f] && sc.near[t[0]] + sc.near[t[1]] + sc.near[t[2]] >= 2) sc.want.set(f, 2);
+  };
+  if (adj) {
+    const std::size_t n = sc.near.entries().size();  // near is not changed below
+    for (std::size_t i = 0; i < n; ++i) adj->for_faces(sc.near.entries()[i], mesh, test);
+  } else {
+    for (std::uint32_t f = 0; f < ch.nf_old; ++f) test(f);
+  }
+}
+
+// (source, output triangle) of the wanted sources, sorted: by one read of
+// `source` (the output triangles are in no particular order: update.h), or
+// through the session's lists.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted_pieces(const Model& m, const Scratch& sc,
+                                                                  const Pieces* pieces) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
+  if (pieces) {
+    for (std::uint32_t f : sc.want.entries())
+      for (std::uint32_t k = pieces->head[f]; k != kNone; k = pieces->next[k]) found.push_back({f, k});
+  } else {
+    for (std::size_t k = 0; k < m.source.size(); ++k)
+      if (sc.want[m.source[k]]) found.push_back({m.source[k], static_cast<std::uint32_t>(k)});
+  }
+  std::sort(found.begin(), found.end());
+  return found;
 }
 
 // The engine on the selected triangles, as a mesh of their own: their corners
@@ -218,57 +461,25 @@ void check_updatable(const Model& model, const Mesh& old_mesh) {
       throw UsageError("the model does not record the supports of its new vertices (a version-1 .ttx or a PLY): remesh again");
 }
 
-}  // namespace
 
-void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats_out, Mesh* edited) {
-  const auto t0 = Clock::now();
-  UpdateStats st;
-  check_updatable(m, old_mesh);
-  Mesh mesh = apply(old_mesh, edits);
-  const auto t1 = Clock::now();
-  // The old mesh checked, the edited one recorded (both hashed in one pass).
-  const auto [old_print, new_print] = fingerprints(old_mesh, mesh);
-  if (old_print != m.input)
-    throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
-  const auto t2 = Clock::now();
+// What the splice did to the output triangles (for the session's lists):
+// every new triangle's place and source, and the triangles moved (from, to)
+// into places left over.
+struct Placement {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> put, moves;
+};
 
-  if (m.kase.size() != m.triangles.size()) m.kase.assign(m.triangles.size(), 0);
-  const Selection sel = select(old_mesh, mesh, edits, m.tree, st);
-  const auto t3 = Clock::now();
-  const SubRun sub = run_engine(mesh, sel.engine, m);
-  const auto t4 = Clock::now();
-
-  // --- splice: O(edit) work on the model, in place -------------------------
-  const std::uint32_t nv_old = static_cast<std::uint32_t>(old_mesh.points.size());
+// The splice: O(edit) work on the model, in place (plus the O(model)
+// renumbering when vertex numbers change). `found` = wanted_pieces.
+// Returns the seconds of renumbering.
+double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel, const Scratch& sc, const SubRun& sub,
+              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& found, UpdateStats& st, Placement* placement) {
+  const std::uint32_t nv_old = ch.nv_old;
   const std::uint32_t nv = static_cast<std::uint32_t>(mesh.points.size());
-  const std::size_t nf_old = old_mesh.triangles.size();
   const std::size_t n_tri_old = m.triangles.size();
   const std::uint32_t n_new_old = static_cast<std::uint32_t>(m.new_vertices.size());
   double seconds_renumber = 0;  // O(model) parts of the splice, timed apart
-  // Near vertices: the corners of the re-split triangles, old and new. Every
-  // dropped vertex and every vertex the engine makes lies on an edge between
-  // two of them or inside a re-split triangle, a vertex on input edge (a, b)
-  // is used only by triangles with both corners, and a kept triangle keeps
-  // its corners: only the kept triangles with two near corners may share a
-  // vertex with the re-split ones.
-  std::vector<char> near = sel.corner;
-  for (std::uint32_t f : sel.resplit)
-    if (f < nf_old)
-      for (std::uint32_t v : old_mesh.triangles[f]) near[v] = 1;
-  // The old sources whose output triangles are needed (1: re-split, their
-  // triangles are dropped; 2: kept near), found by one pass over `source`
-  // (the output triangles are in no particular order: update.h).
-  std::vector<char> want(nf_old, 0);
-  for (std::uint32_t f : sel.resplit)
-    if (f < nf_old) want[f] = 1;
-  for (std::size_t f = 0; f < nf_old; ++f) {
-    const Tri& t = old_mesh.triangles[f];
-    if (!want[f] && near[t[0]] + near[t[1]] + near[t[2]] >= 2) want[f] = 2;
-  }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;  // (source, output triangle), sorted
-  for (std::size_t k = 0; k < n_tri_old; ++k)
-    if (want[m.source[k]]) found.push_back({m.source[k], static_cast<std::uint32_t>(k)});
-  std::sort(found.begin(), found.end());
+  const Flags& want = sc.want;
   // Per re-split source, its old triangles found[first, second), and the old
   // new vertices they use.
   std::vector<std::pair<std::size_t, std::size_t>> dropped_at(sel.resplit.size());
@@ -297,7 +508,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   std::vector<std::pair<std::uint64_t, std::uint32_t>> shared;  // (edge, kept old new-vertex index), sorted
   for (std::uint32_t j : kept_near) {
     const NewVertex& v = m.new_vertices[j];
-    if (v.support.kind == VertexSupport::edge && sel.corner[v.support.a] && sel.corner[v.support.b])
+    if (v.support.kind == VertexSupport::edge && sc.corner[v.support.a] && sc.corner[v.support.b])
       shared.push_back({edge_key(v.support.a, v.support.b), j});
   }
   std::sort(shared.begin(), shared.end());
@@ -308,7 +519,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   };
   std::vector<char> used_sub(sm.new_vertices.size(), 0);  // used by a re-split triangle
   for (std::size_t k = 0; k < sm.triangles.size(); ++k) {
-    if (!sel.in_resplit[sel.engine[sm.source[k]]]) continue;
+    if (!sc.resplit[sel.engine[sm.source[k]]]) continue;
     for (std::uint32_t v : sm.triangles[k])
       if (v >= sub_in) used_sub[v - sub_in] = 1;
   }
@@ -379,10 +590,10 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     if (have_points) m.points.resize(nv_old + n_new);
     if (have_exact) m.exact_points.resize(nv_old + n_new);
   }
-  for (const Edit& e : edits.list)
-    if (e.kind == Edit::Kind::move_vertex && e.index < nv_old) {
-      if (have_points) m.points[e.index] = mesh.points[e.index];
-      if (have_exact) m.exact_points[e.index] = to_rational(mesh.points[e.index]);
+  for (std::uint32_t v : sc.moved.entries())
+    if (v < nv_old) {
+      if (have_points) m.points[v] = mesh.points[v];
+      if (have_exact) m.exact_points[v] = to_rational(mesh.points[v]);
     }
   auto sub_final = [&](std::uint32_t v) {  // final number of an engine vertex
     if (v < sub_in) return sub.vertex[v];
@@ -425,6 +636,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     m.node[at] = sm.node[k];
     m.source[at] = src;
     m.kase[at] = sm.kase[k];
+    if (placement) placement->put.push_back({static_cast<std::uint32_t>(at), src});
   };
   std::vector<std::uint32_t> open;                            // places left by re-split sources
   std::vector<std::pair<std::size_t, std::uint32_t>> extra;   // (engine triangle, source) without a place
@@ -452,6 +664,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
       put(extra[i].first, n_tri_old + (i - open.size()), extra[i].second);
   } else if (extra.size() < open.size()) {
     for (const auto& [from, to] : fill_from_end(open, extra.size(), n_tri_old, n_tri)) {
+      if (placement) placement->moves.push_back({from, to});
       m.triangles[to] = m.triangles[from];
       m.node[to] = m.node[from];
       m.source[to] = m.source[from];
@@ -463,10 +676,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
     m.kase.resize(n_tri);
   }
   st.kept_output_triangles = n_tri - st.new_output_triangles;
-  const auto t5 = Clock::now();
 
-  m.input = new_print;
-  m.input_points = nv;
   RemeshStats& rs = m.stats;
   rs = RemeshStats{};
   rs.arithmetic = Arithmetic::filtered;
@@ -477,16 +687,147 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   rs.nodes = m.tree.node_count();
   rs.leaves = m.tree.leaf_count();
   rs.depth = m.tree.max_depth();
+  m.input_points = nv;
+  return seconds_renumber;
+}
 
+void finish_stats(UpdateStats& st, double renumber, Clock::time_point t0, Clock::time_point t1, Clock::time_point t2,
+                  Clock::time_point t3, Clock::time_point t4, Clock::time_point t5) {
   st.seconds_apply = seconds(t0, t1);
   st.seconds_fingerprint = seconds(t1, t2);
   st.seconds_select = seconds(t2, t3);
   st.seconds_engine = seconds(t3, t4);
-  st.seconds_splice = seconds(t4, t5) - seconds_renumber;
-  st.seconds_renumber = seconds_renumber;
+  st.seconds_splice = seconds(t4, t5) - renumber;
+  st.seconds_renumber = renumber;
   st.seconds_total = seconds(t0, t5);
+}
+
+}  // namespace
+
+void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats_out, Mesh* edited) {
+  const auto t0 = Clock::now();
+  UpdateStats st;
+  check_updatable(m, old_mesh);
+  const Change ch = change_of(old_mesh, edits);
+  Mesh mesh = apply(old_mesh, edits);
+  const auto t1 = Clock::now();
+  // The old mesh checked, the edited one recorded (both hashed in one pass).
+  const auto [old_print, new_print] = fingerprints(old_mesh, mesh);
+  if (old_print != m.input)
+    throw InputError(edits.file, "the model was not made from the old mesh (its input fingerprint differs)");
+  const auto t2 = Clock::now();
+
+  if (m.kase.size() != m.triangles.size()) m.kase.assign(m.triangles.size(), 0);
+  Scratch sc;
+  sc.grow(mesh.points.size(), mesh.triangles.size());
+  const Selection sel = select_by_scan(mesh, ch, m.tree, sc, st);
+  const auto t3 = Clock::now();
+  const SubRun sub = run_engine(mesh, sel.engine, m);
+  const auto t4 = Clock::now();
+  mark_near(mesh, ch, sel, sc, nullptr);
+  const double renumber = splice(m, mesh, ch, sel, sc, sub, wanted_pieces(m, sc, nullptr), st, nullptr);
+  m.input = new_print;
+  const auto t5 = Clock::now();
+  finish_stats(st, renumber, t0, t1, t2, t3, t4, t5);
   if (stats_out) *stats_out = st;
   if (edited) *edited = std::move(mesh);
+}
+
+// --- the session -------------------------------------------------------------
+
+struct UpdateSession::Index {
+  Adjacency adjacency;
+  Pieces pieces;
+  Scratch scratch;
+};
+
+UpdateSession::UpdateSession(Model model, Mesh mesh) : model_(std::move(model)), mesh_(std::move(mesh)) {
+  check_updatable(model_, mesh_);
+  if (fingerprint(mesh_) != model_.input)
+    throw InputError("mesh", "the model was not made from this mesh (its input fingerprint differs)");
+  if (model_.kase.size() != model_.triangles.size()) model_.kase.assign(model_.triangles.size(), 0);
+  if (mesh_.source_face.size() != mesh_.triangles.size()) mesh_.source_face.resize(mesh_.triangles.size(), 0);
+  index_ = std::make_unique<Index>();
+  index_->adjacency.build(mesh_);
+  index_->pieces.build(model_, mesh_.triangles.size());
+  index_->scratch.grow(mesh_.points.size(), mesh_.triangles.size());
+}
+
+UpdateSession::~UpdateSession() = default;
+UpdateSession::UpdateSession(UpdateSession&&) noexcept = default;
+UpdateSession& UpdateSession::operator=(UpdateSession&&) noexcept = default;
+
+const Model& UpdateSession::model() {
+  if (stale_print_) {
+    model_.input = fingerprint(mesh_);
+    stale_print_ = false;
+  }
+  return model_;
+}
+
+Model UpdateSession::release() && {
+  model();
+  return std::move(model_);
+}
+
+std::size_t UpdateSession::index_bytes() const {
+  const Scratch& sc = index_->scratch;
+  return index_->adjacency.bytes() + index_->pieces.bytes() + sc.moved.bytes() + sc.corner.bytes() + sc.near.bytes() +
+         sc.resplit.bytes() + sc.want.bytes();
+}
+
+void UpdateSession::update(const Edits& edits, UpdateStats* stats_out) {
+  if (broken_) throw UsageError("an update of this session failed half-way: start a new session");
+  const auto t0 = Clock::now();
+  UpdateStats st;
+  Change ch = change_of(mesh_, edits);
+  apply_in_place(mesh_, edits);  // checks every edit first: on an error nothing changed
+  broken_ = true;                // until the model matches the mesh again
+  Model& m = model_;
+  Index& ix = *index_;
+  Scratch& sc = ix.scratch;
+  const std::size_t nv = mesh_.points.size(), nf = mesh_.triangles.size();
+  sc.grow(nv, nf);
+  for (const auto& [f, before] : ch.old_faces)
+    if (mesh_.triangles[f] != before) ix.adjacency.add(f, mesh_.triangles[f], &before);
+  for (std::size_t f = ch.nf_old; f < nf; ++f) ix.adjacency.add(static_cast<std::uint32_t>(f), mesh_.triangles[f]);
+  ix.adjacency.compact(mesh_);
+  const auto t1 = Clock::now();
+
+  const Selection sel = select_by_adjacency(mesh_, ix.adjacency, ch, m.tree, sc, st);
+  const auto t3 = Clock::now();
+  const SubRun sub = run_engine(mesh_, sel.engine, m);
+  const auto t4 = Clock::now();
+  mark_near(mesh_, ch, sel, sc, &ix.adjacency);
+  Placement placed;
+  const double renumber = splice(m, mesh_, ch, sel, sc, sub, wanted_pieces(m, sc, &ix.pieces), st, &placed);
+
+  // The source lists: a re-split source's list is its new triangles; a
+  // triangle moved into a place left over takes its old node's place.
+  Pieces& p = ix.pieces;
+  if (p.head.size() < nf) p.head.resize(nf, kNone);
+  if (p.next.size() < m.triangles.size()) p.next.resize(m.triangles.size(), kNone);
+  for (std::uint32_t f : sel.resplit) p.head[f] = kNone;
+  for (const auto& [at, src] : placed.put) {
+    p.next[at] = p.head[src];
+    p.head[src] = at;
+  }
+  for (const auto& [from, to] : placed.moves) {
+    std::uint32_t* link = &p.head[m.source[to]];
+    while (*link != from) {
+      TETRATREE_CHECK(*link != kNone, "update session: a moved triangle is not in its source's list");
+      link = &p.next[*link];
+    }
+    *link = to;
+    p.next[to] = p.next[from];
+  }
+  p.next.resize(m.triangles.size());
+  sc.clear();
+  stale_print_ = stale_print_ || !edits.list.empty();
+  broken_ = false;
+  const auto t5 = Clock::now();
+  finish_stats(st, renumber, t0, t1, t1, t3, t4, t5);
+  if (stats_out) *stats_out = st;
 }
 
 void reserve_for_updates(Model& m) {

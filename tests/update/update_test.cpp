@@ -37,7 +37,10 @@ std::string error_of(const std::function<void()>& f) {
 // ray or the apex of the tree (whose apex is dyadic, so the points are exact).
 class EditMaker {
  public:
-  EditMaker(const Tree& tree, double scale, std::uint64_t seed) : tree_(tree), leaves_(tree.leaves()), rng_(seed) {
+  // set_faces: also give existing triangles new corners (set_face edits, as
+  // `--new-input` makes them).
+  EditMaker(const Tree& tree, double scale, std::uint64_t seed, bool set_faces = false)
+      : tree_(tree), leaves_(tree.leaves()), rng_(seed), set_faces_(set_faces) {
     scale_ = std::exp2(std::round(std::log2(scale)));
   }
 
@@ -48,7 +51,13 @@ class EditMaker {
     for (int i = 0; i < count; ++i) {
       Edit ed;
       const int what = pick(20);
-      if (what < 9) {  // jitter a vertex
+      if (set_faces_ && pick(8) == 0) {  // new corners for a triangle of the mesh
+        ed.kind = Edit::Kind::set_face;
+        ed.index = live_face(m, m.triangles.size());
+        const Tri& t = m.triangles[ed.index];
+        ed.corners = {t[1], t[0], static_cast<std::uint32_t>(pick(nv))};
+        if (is_removed(ed.corners)) ed.corners[2] = (ed.corners[0] + 1) % static_cast<std::uint32_t>(nv);
+      } else if (what < 9) {  // jitter a vertex
         ed.kind = Edit::Kind::move_vertex;
         ed.index = static_cast<std::uint32_t>(pick(nv));
         ed.point = m.points[ed.index];
@@ -110,6 +119,7 @@ class EditMaker {
   std::vector<NodeKey> leaves_;
   std::mt19937_64 rng_;
   double scale_ = 1;
+  bool set_faces_ = false;
   std::vector<std::uint32_t> removed_;  // this batch
  public:
   void new_batch() { removed_.clear(); }
@@ -350,6 +360,115 @@ TEST_P(UpdateSlowFamily, RandomSequencesEqualRebuild) {
 }
 INSTANTIATE_TEST_SUITE_P(LimitCases, UpdateSlowFamily, ::testing::ValuesIn(limit_case_names()),
                          [](const auto& info) { return info.param; });
+
+// The session (UpdateSession): the same random sequences plus set_face
+// edits, one session over the whole sequence. After every step its model is
+// the one-shot update_in_place's (same places) and the rebuild's
+// (same_model), its fingerprint is its mesh's; the verifier every
+// `verify_every` steps and at the end.
+void run_session(const Mesh& start, const Tree& tree, std::size_t min_edits, std::uint64_t seed, int verify_every) {
+  const auto box = bounding_box(start);
+  double extent = 0;
+  for (int k = 0; k < 3; ++k) extent = std::max(extent, box[1][k] - box[0][k]);
+  EditMaker maker(tree, extent / 2, seed, true);
+  UpdateSession session(rebuild(start, tree), start);
+  Model one_shot = session.model();
+  Mesh mesh = start;
+  std::size_t edits = 0;
+  for (int step = 0; edits < min_edits; ++step) {
+    maker.new_batch();
+    const Edits e = maker.next(mesh, 1 + step % 5);
+    edits += e.list.size();
+    UpdateStats st, st1;
+    session.update(e, &st);
+    Mesh edited;
+    update_in_place(one_shot, mesh, e, &st1, &edited);
+    mesh = std::move(edited);
+    ASSERT_EQ(session.mesh().points, mesh.points) << "step " << step;
+    ASSERT_EQ(session.mesh().triangles, mesh.triangles) << "step " << step;
+    EXPECT_EQ(st.resplit_triangles, st1.resplit_triangles) << "step " << step;
+    EXPECT_EQ(st.engine_triangles, st1.engine_triangles) << "step " << step;
+    EXPECT_EQ(st.seconds_fingerprint, 0.0);
+    const Model& m = session.model();
+    EXPECT_EQ(m.input, fingerprint(session.mesh())) << "step " << step;
+    // The same places as the one-shot update.
+    ASSERT_EQ(m.triangles, one_shot.triangles) << "step " << step;
+    ASSERT_EQ(m.source, one_shot.source) << "step " << step;
+    ASSERT_EQ(m.node, one_shot.node) << "step " << step;
+    ASSERT_EQ(m.new_vertices, one_shot.new_vertices) << "step " << step;
+    ASSERT_EQ(m.points, one_shot.points) << "step " << step;
+    const std::string diff = same_model(m, rebuild(session.mesh(), tree));
+    ASSERT_EQ(diff, "") << "step " << step;
+    if (step % verify_every == 0 || edits >= min_edits) {
+      const VerifyReport rep = test::verify_result(m, session.mesh());
+      ASSERT_TRUE(rep.ok()) << "step " << step << "\n" << rep.text();
+    }
+  }
+  EXPECT_GE(edits, min_edits);
+}
+
+TEST(UpdateSession, RandomSequencesOnASharedMeshEqualRebuild) {
+  if (test::shared_mesh_dir().empty()) GTEST_SKIP() << "no shared meshes";
+  for (const Config& c : {Config{"sphere966.off", 2, false}, Config{"mesh_with_border.off", 0, true}}) {
+    SCOPED_TRACE(std::string(c.mesh) + (c.adaptive ? " adaptive" : " depth " + std::to_string(c.depth)));
+    const Mesh m = read_mesh(test::shared_mesh_dir() + "/" + c.mesh);
+    run_session(m, shared_tree(m, c), 120, 17, 10);
+  }
+}
+
+TEST(UpdateSession, RandomSequencesOnLimitCasesEqualRebuild) {
+  LimitCaseOptions lo;
+  lo.triangles = 40;
+  for (const char* name : {"vertices_on_rays", "triangles_in_face_planes"}) {
+    SCOPED_TRACE(name);
+    const LimitCase lc = limit_case(name, lo);
+    TreeOptions t = lc.tree;
+    t.depth = 3;
+    run_session(lc.mesh, build_tree(lc.mesh, t), 110, 19, 10);
+    t.adaptive = true;
+    t.max_triangles = 8;
+    t.max_depth = 4;
+    run_session(lc.mesh, build_tree(lc.mesh, t), 110, 23, 10);
+  }
+}
+
+TEST(UpdateSession, RefusedEditsLeaveTheSessionUnchanged) {
+  const Mesh m = read_mesh(test::repo_mesh_dir() + "/sphere966.off");
+  const Tree tree = build_tree(m, dyadic_apex(m, [] { TreeOptions t; t.depth = 3; return t; }()));
+  Mesh other = m;
+  other.points[0][0] += 1;
+  EXPECT_EQ(error_of([&] { UpdateSession(rebuild(m, tree), other); }),
+            "mesh: the model was not made from this mesh (its input fingerprint differs)");
+  UpdateSession s(rebuild(m, tree), m);
+  s.update(parse_edits("v 5 0.1 0.2 0.3\nr 7\na 0 0 0.5\nf 1 2 926\n", "e"));
+  const Mesh before = s.mesh();
+  const Model kept = s.model();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"v 0 0 0 0\nv 927 0 0 0\n", "e: line 2: vertex 927 does not exist (the mesh has 927 vertices)"},
+      {"r 5\nr 5\n", "e: line 2: triangle 5 is already removed"},
+      {"r 7\n", "e: line 1: triangle 7 is already removed"},
+      {"a 1 1 1\nf 0 1 927\nr 1850\n", "e: line 3: triangle 1850 does not exist (the mesh has 1850 triangles)"},
+      {"f 3 4 5\nr 1849\nr 1849\n", "e: line 3: triangle 1849 is already removed"},
+      {"f 3 3 3\n", "e: line 1: a triangle needs corners that are not all one vertex"},
+  };
+  for (const auto& [text, message] : bad) {
+    EXPECT_EQ(error_of([&] { s.update(parse_edits(text, "e")); }), message) << text;
+    EXPECT_EQ(s.mesh().points, before.points) << text;
+    EXPECT_EQ(s.mesh().triangles, before.triangles) << text;
+    EXPECT_EQ(s.mesh().source_face, before.source_face) << text;
+    EXPECT_EQ(s.mesh().file_faces, before.file_faces) << text;
+    EXPECT_EQ(s.model().triangles, kept.triangles) << text;
+    EXPECT_EQ(s.model().input, kept.input) << text;
+  }
+  // Still usable: the next update equals the rebuild.
+  s.update(parse_edits("v 6 0.2 0.1 0.3\nr 5\nf 926 3 4\n", "e"));
+  EXPECT_EQ(same_model(s.model(), rebuild(s.mesh(), tree)), "");
+  EXPECT_TRUE(test::verify_result(s.model(), s.mesh()).ok());
+  EXPECT_GT(s.index_bytes(), 4 * m.triangles.size());
+  const Mesh last = s.mesh();
+  const Model out = std::move(s).release();
+  EXPECT_EQ(out.input, fingerprint(last));
+}
 
 TEST(UpdateCli, UpdatesAModelFileAndEqualsRemeshTree) {
   const std::string dir = test::scratch_dir("update_cli");

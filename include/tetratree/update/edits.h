@@ -68,4 +68,9 @@ Edits diff_meshes(const Mesh& old_mesh, const Mesh& new_mesh, const std::string&
 // "FILE: line N: problem" (nothing is changed in `mesh`).
 Mesh apply(const Mesh& mesh, const Edits& edits);
 
+// The same on `mesh` itself, in O(edits) (plus the arrays' growth): the same
+// checks and errors; on an error every change made so far is undone, so that
+// `mesh` is left as it was.
+void apply_in_place(Mesh& mesh, const Edits& edits);
+
 }  // namespace tetratree

@@ -43,6 +43,7 @@
 // pairs of the triangles it keeps).
 #pragma once
 #include <cstddef>
+#include <memory>
 
 #include "tetratree/model/model.h"
 #include "tetratree/update/edits.h"
@@ -81,7 +82,9 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
              Mesh* edited = nullptr);
 
 // The same in place: `model` becomes the model of the edited mesh, without a
-// copy of its kept part (what an interactive loop wants). An update that
+// copy of its kept part. One-shot: it runs over the whole mesh and model
+// (copy of the mesh, both fingerprints, scans to find the touched triangles
+// and their output triangles); a loop of updates wants UpdateSession below. An update that
 // outgrows the capacity of the model's arrays reallocates them (O(model),
 // timed as renumbering) with half as much again to spare; reserve_for_updates
 // gives a model that room beforehand. On an exception
@@ -89,6 +92,73 @@ Model update(const Model& model, const Mesh& old_mesh, const Edits& edits, Updat
 // checks come first), unspecified otherwise.
 void update_in_place(Model& model, const Mesh& old_mesh, const Edits& edits, UpdateStats* stats = nullptr,
                      Mesh* edited = nullptr);
+
+// A persistent update session (the interactive loop): it owns the model and
+// its mesh and keeps what makes an update local, so that an update costs
+// O(edit), not O(mesh):
+//   - vertex -> incident triangles (CSR of the mesh it was given, plus an
+//     overflow for triangles added or changed since, rebuilt when it outgrows
+//     a quarter of the CSR);
+//   - input triangle (source) -> its output triangles (a linked list: a head
+//     per source and a link per output triangle, kept up to date by the
+//     splice);
+//   - flag arrays over the vertices and triangles, cleared through the list
+//     of the entries set (nothing of the mesh's size is allocated or cleared
+//     per update);
+// and it edits its mesh in place (apply_in_place: every edit is checked
+// first, and on an error nothing changes).
+//
+// Cost: construction O(mesh + model) (it hashes the mesh once to check it
+// against model.input, builds the adjacency and the lists). update(): the
+// edit's triangles and their neighbourhood only (the engine on the re-split
+// triangles, the splice), except the O(model) renumbering (added input
+// vertices shift every new vertex number; fewer vertices made than dropped
+// renumber the triangles using the moved last ones; an array outgrowing its
+// capacity). The edited mesh's fingerprint is NOT computed per update: it is
+// deferred to model(), which hashes the mesh (O(mesh), once after any number
+// of updates) to bring model.input up to date. mesh() and update() never hash.
+// Memory on top of the model and mesh: 4 bytes per triangle corner and per
+// vertex (adjacency), 4 per input triangle and per output triangle (lists),
+// 3 bytes per vertex and 2 per triangle (flags); index_bytes() reports it.
+//
+// Results are update_in_place's: after every update, model() is the model
+// update_in_place would make (same places), equal to the rebuild of mesh()
+// in the model's tree up to order (same_model).
+class UpdateSession {
+ public:
+  // Takes the model and the mesh it was made from. Throws InputError
+  // "mesh: the model was not made from this mesh ..." when the fingerprints
+  // differ, UsageError as update() for a model that cannot be updated.
+  UpdateSession(Model model, Mesh mesh);
+  ~UpdateSession();
+  UpdateSession(UpdateSession&&) noexcept;
+  UpdateSession& operator=(UpdateSession&&) noexcept;
+
+  // Applies the edits to the mesh and updates the model (the stats' seconds:
+  // apply includes the adjacency's update; fingerprint is 0). A refused edit
+  // (InputError "FILE: line N: problem", as apply()) leaves the session as it
+  // was; any other exception leaves it unusable (update() then throws
+  // UsageError).
+  void update(const Edits& edits, UpdateStats* stats = nullptr);
+
+  const Mesh& mesh() const { return mesh_; }
+  // The model of mesh(); hashes the mesh first if it changed since the last
+  // call (O(mesh)), so that model().input is its fingerprint.
+  const Model& model();
+  // The model, moved out (brought up to date as model() does); the session
+  // is then spent.
+  Model release() &&;
+  // Bytes of the adjacency, lists and flags kept (capacities).
+  std::size_t index_bytes() const;
+
+ private:
+  struct Index;
+  Model model_;
+  Mesh mesh_;
+  std::unique_ptr<Index> index_;
+  bool stale_print_ = false;  // model_.input is not mesh_'s fingerprint yet
+  bool broken_ = false;
+};
 
 // Reserves an eighth more (at least 1024 entries) in the model's vertex and
 // triangle arrays, so that in-place updates adding that much do not
