@@ -470,10 +470,13 @@ struct Placement {
 };
 
 // The splice: O(edit) work on the model, in place (plus the O(model)
-// renumbering when vertex numbers change). `found` = wanted_pieces.
-// Returns the seconds of renumbering.
+// renumbering when vertex numbers change). `found` = wanted_pieces. With the
+// session's adjacency and lists, the kept triangles using the last vertices
+// moved into holes are found through those vertices' supports instead of a
+// read of every triangle. Returns the seconds of O(model) renumbering.
 double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel, const Scratch& sc, const SubRun& sub,
-              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& found, UpdateStats& st, Placement* placement) {
+              const std::vector<std::pair<std::uint32_t, std::uint32_t>>& found, UpdateStats& st, Placement* placement,
+              const Adjacency* adj = nullptr, const Pieces* pieces = nullptr) {
   const std::uint32_t nv_old = ch.nv_old;
   const std::uint32_t nv = static_cast<std::uint32_t>(mesh.points.size());
   const std::size_t n_tri_old = m.triangles.size();
@@ -604,7 +607,28 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
   // Renumbering (O(model), only when numbers change): added input vertices
   // shift every new vertex number, moved last vertices change theirs. The
   // dropped triangles are skipped (they are overwritten below).
-  if (nv > nv_old || !moved.empty()) {
+  if (nv == nv_old && !moved.empty() && adj && pieces) {
+    // A vertex on input edge (a, b) is used only by the triangles of the
+    // sources with both corners, a vertex inside triangle a only by a's own
+    // (as for the near sources above). Visiting a triangle twice changes
+    // nothing: every final number is below every moved old number.
+    for (const auto& [from, to] : moved) {
+      const std::uint32_t old_number = nv_old + from, number = nv + to;
+      auto renumber = [&](std::uint32_t src) {
+        if (src >= ch.nf_old || want[src] == 1) return;  // no old triangles, or dropped ones
+        for (std::uint32_t k = pieces->head[src]; k != kNone; k = pieces->next[k])
+          for (auto& v : m.triangles[k])
+            if (v == old_number) v = number;
+      };
+      const VertexSupport& su = m.new_vertices[to].support;
+      if (su.kind == VertexSupport::edge)
+        adj->for_faces(su.a, mesh, [&](std::uint32_t f) {
+          if (Adjacency::has(mesh.triangles[f], su.b)) renumber(f);
+        });
+      else
+        renumber(su.a);
+    }
+  } else if (nv > nv_old || !moved.empty()) {
     const auto tr = Clock::now();
     if (nv > nv_old) {
       if (have_points) m.points.insert(m.points.begin() + nv_old, mesh.points.begin() + nv_old, mesh.points.end());
@@ -800,7 +824,8 @@ void UpdateSession::update(const Edits& edits, UpdateStats* stats_out) {
   const auto t4 = Clock::now();
   mark_near(mesh_, ch, sel, sc, &ix.adjacency);
   Placement placed;
-  const double renumber = splice(m, mesh_, ch, sel, sc, sub, wanted_pieces(m, sc, &ix.pieces), st, &placed);
+  const double renumber = splice(m, mesh_, ch, sel, sc, sub, wanted_pieces(m, sc, &ix.pieces), st, &placed,
+                                &ix.adjacency, &ix.pieces);
 
   // The source lists: a re-split source's list is its new triangles; a
   // triangle moved into a place left over takes its old node's place.
