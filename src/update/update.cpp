@@ -37,6 +37,8 @@ class Flags {
     if (n > f_.size()) f_.resize(n, 0);
   }
   std::uint8_t operator[](std::size_t i) const { return f_[i]; }
+  // The flags as an array (for scans: stays valid until the next grow()).
+  const std::uint8_t* data() const { return f_.data(); }
   void set(std::uint32_t i, std::uint8_t v = 1) {  // v != 0
     if (!f_[i]) set_.push_back(i);
     f_[i] = v;
@@ -305,10 +307,10 @@ void finish_selection(const Mesh& mesh, const Change& ch, const Tree& tree, Scra
 Selection select_by_scan(const Mesh& mesh, const Change& ch, const Tree& tree, Scratch& sc, UpdateStats& st) {
   mark_edits(mesh, ch, sc, st);
   Selection s;
-  const Flags& moved = sc.moved;
+  const std::uint8_t *moved = sc.moved.data(), *resplit = sc.resplit.data();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const Tri& t = mesh.triangles[f];
-    if (sc.resplit[f] | moved[t[0]] | moved[t[1]] | moved[t[2]]) {  // no branch per test: most are 0
+    if (resplit[f] | moved[t[0]] | moved[t[1]] | moved[t[2]]) {  // no branch per test: most are 0
       sc.resplit.set(static_cast<std::uint32_t>(f));
       s.resplit.push_back(static_cast<std::uint32_t>(f));
     }
@@ -349,9 +351,10 @@ void mark_near(const Mesh& mesh, const Change& ch, const Selection& sel, Scratch
       for (std::uint32_t v : ch.old_corners(f, mesh)) sc.near.set(v);
       sc.want.set(f, 1);
     }
+  const std::uint8_t *near = sc.near.data(), *want = sc.want.data();
   auto test = [&](std::uint32_t f) {
     const Tri& t = mesh.triangles[f];
-    if (f < ch.nf_old && !sc.want[f] && sc.near[t[0]] + sc.near[t[1]] + sc.near[t[2]] >= 2) sc.want.set(f, 2);
+    if (!want[f] && near[t[0]] + near[t[1]] + near[t[2]] >= 2 && f < ch.nf_old) sc.want.set(f, 2);
   };
   if (adj) {
     const std::size_t n = sc.near.entries().size();  // near is not changed below
@@ -371,8 +374,10 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted_pieces(const Model& 
     for (std::uint32_t f : sc.want.entries())
       for (std::uint32_t k = pieces->head[f]; k != kNone; k = pieces->next[k]) found.push_back({f, k});
   } else {
-    for (std::size_t k = 0; k < m.source.size(); ++k)
-      if (sc.want[m.source[k]]) found.push_back({m.source[k], static_cast<std::uint32_t>(k)});
+    const std::uint8_t* want = sc.want.data();
+    const std::uint32_t* source = m.source.data();
+    for (std::size_t k = 0, n = m.source.size(); k < n; ++k)
+      if (want[source[k]]) found.push_back({source[k], static_cast<std::uint32_t>(k)});
   }
   std::sort(found.begin(), found.end());
   return found;
