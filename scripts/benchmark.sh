@@ -379,10 +379,11 @@ if has update; then
   {
     echo "# Updates: update vs rebuild in process"
     echo
-    echo "Each row: the same edit applied by \`update\` (the library call, model in memory) and by a rebuild"
-    echo "(remesh of the edited mesh in the model's tree); best of $REPS. Exact model (exact coordinates)."
-    echo "Engine = the remesher on the touched triangles; splice = merging, renumbering and copying the kept"
-    echo "part (O(model)); fingerprints = hashing the old and the edited mesh (O(mesh))."
+    echo "Each row: the same edit applied by an \`UpdateSession\` (the library's update loop, model in memory),"
+    echo "by the one-shot \`update_in_place\` and by a rebuild (remesh of the edited mesh in the model's tree);"
+    echo "best of $REPS. Exact model (exact coordinates). Engine = the remesher on the touched triangles;"
+    echo "splice = matching, filling places, exact coordinates of new vertices (O(edit)); renumber = O(model)"
+    echo "passes when numbers shift; model() s = the deferred hash of the edited mesh, once (O(mesh))."
     echo
     cat "$WORK/machine.txt"
     echo
@@ -398,11 +399,11 @@ if has update; then
     tail -n +2 "$WORK/update_$name.csv" >> "$OUT/update.csv"
   done
   {
-    echo "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine | splice | renumber | fingerprints | copy s | same |"
+    echo "| triangles | depth | edit | moved | re-split | rebuild s | update s | speed-up | engine | splice | renumber | model() s | one-shot s | same |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     grep "^|" "$WORK/update_rows.md"
     echo
-    grep "drag:" "$WORK/update_rows.md" | sed 's/^ */- /'
+    grep "drag:\|session:" "$WORK/update_rows.md" | sed 's/^ */- /'
   } >> "$OUT/update.md"
   # The whole CLI run on its own: model file in, 1% of the vertices moved, files out.
   f="${UPD[0]}"

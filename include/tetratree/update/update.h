@@ -23,8 +23,9 @@
 // and triangles (corners, leaf, source, case), up to order: compare with
 // same_model (canonical.h states the canonical order). The update fills the
 // model in place: apart from one read of `source` (which finds the output
-// triangles of the sources near the edit), nothing runs over the whole model
-// unless vertex numbers change or an array outgrows its capacity:
+// triangles of the sources near the edit; an UpdateSession finds them
+// through its lists instead), nothing runs over the whole model unless
+// vertex numbers change or an array outgrows its capacity:
 //   - output triangles: a re-split source's new triangles (in the engine's
 //     order) take the places of its old ones; the extra ones take the places
 //     other re-split sources left (lowest first), then are appended; places
