@@ -470,6 +470,23 @@ TEST(UpdateSession, RefusedEditsLeaveTheSessionUnchanged) {
   EXPECT_EQ(out.input, fingerprint(last));
 }
 
+// The session on every limit-case family (ctest label "slow").
+class UpdateSlowSessionFamily : public ::testing::TestWithParam<std::string> {};
+TEST_P(UpdateSlowSessionFamily, RandomSequencesEqualRebuild) {
+  LimitCaseOptions lo;
+  lo.triangles = 120;
+  const LimitCase lc = limit_case(GetParam(), lo);
+  TreeOptions t = lc.tree;
+  t.depth = 3;
+  run_session(lc.mesh, build_tree(lc.mesh, t), 120, 29, 10);
+  t.adaptive = true;
+  t.max_triangles = 8;
+  t.max_depth = 4;
+  run_session(lc.mesh, build_tree(lc.mesh, t), 120, 31, 10);
+}
+INSTANTIATE_TEST_SUITE_P(LimitCases, UpdateSlowSessionFamily, ::testing::ValuesIn(limit_case_names()),
+                         [](const auto& info) { return info.param; });
+
 TEST(UpdateCli, UpdatesAModelFileAndEqualsRemeshTree) {
   const std::string dir = test::scratch_dir("update_cli");
   const std::string in = test::repo_mesh_dir() + "/sphere966.off";
