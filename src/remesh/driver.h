@@ -31,10 +31,21 @@ class Driver {
 
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
+  // What an adaptive construction records for run(): every triangle's
+  // pieces at their leaves, one chunk per root (in the order met there;
+  // vertex definitions deferred), and the counts the split would take.
+  struct LeafPieces {
+    std::vector<Chunk<Path>> by_root;
+    std::size_t degenerate = 0;
+    std::uint64_t evals = 0, fallbacks = 0;
+  };
+
   // The phases in order, each timed in the stats: split, number_vertices,
   // exact_offsets (exact output only), t_junctions (adaptive trees),
   // triangulate, coordinates. (build_tree runs before, in remesh.)
-  Model run(const Tree& given) {
+  // With `pieces` (build_adaptive's, for this tree), the split is replaced
+  // by adopting them (adopt).
+  Model run(const Tree& given, LeafPieces* pieces = nullptr) {
     using clock = std::chrono::steady_clock;
     auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
     const auto t0 = clock::now();
@@ -47,11 +58,12 @@ class Driver {
     w.threads = std::max(1, o_.threads);
 
     auto t = clock::now();
-    split(tree, w);
+    if (pieces) adopt(tree, *pieces, w);
+    else split(tree, w);
     st.seconds_split = since(t);
 
     t = clock::now();
-    number_vertices(w);
+    if (!pieces) number_vertices(w);
     for (const auto& ch : w.chunks) {
       for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
       st.degenerate_input_triangles += ch.degenerate;
@@ -95,25 +107,48 @@ class Driver {
   // Adaptive tree (DESIGN §1): subdivide a node while more than
   // max_triangles input triangles have a positive-area piece in it and its
   // depth is below max_depth. One descent: the triangles' pieces in a node
-  // are clipped into its children (Engine::child_pieces), once per node.
-  Tree build_adaptive(const Vec3& apex) {
+  // are clipped into its children (Engine::child_signs), once per node.
+  // Without `keep`, corner pieces are built only for the children that are
+  // subdivided in turn (most children are leaves) and pieces that do not
+  // count are dropped; with it, every piece (touching and lost ones too,
+  // for the case counts) is carried to its leaf and recorded there, which
+  // is the split's work: run(tree, keep) then only numbers the vertices.
+  Tree build_adaptive(const Vec3& apex, LeafPieces* keep = nullptr) {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
     ConeCache cache(roots, 1);
+    std::atomic<std::uint64_t> evals{0}, fallbacks{0};
     // Every triangle's pieces in the roots, in one pass over the triangles.
     std::vector<PolyList<Path>> at_root(n_roots);
+    std::vector<std::size_t> counting_at_root(n_roots, 0);
+    std::size_t degenerate = 0;
     {
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
+      engine.defer_edge_definitions = true;
       Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
-        if (!engine.begin_pieces(t)) continue;
-        for (std::size_t r = 0; r < n_roots; ++r)
-          if (engine.root_piece(static_cast<int>(r), piece)) at_root[r].push(t, piece);
+        if (!engine.begin_pieces(t)) {
+          ++degenerate;
+          continue;
+        }
+        for (std::size_t r = 0; r < n_roots; ++r) {
+          if (!engine.root_piece(static_cast<int>(r), piece)) continue;
+          const bool counts = Engine<Path>::counts(piece);
+          counting_at_root[r] += counts;
+          if (counts || keep) at_root[r].push(t, piece);
+        }
       }
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    }
+    if (keep) {
+      keep->by_root.clear();
+      keep->by_root.resize(n_roots);
+      keep->degenerate = degenerate;
     }
     // Roots are independent subtrees: built in parallel, one engine each.
     std::vector<std::vector<NodeKey>> internal_of(n_roots);
@@ -122,43 +157,66 @@ class Driver {
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
-      std::function<void(NodeKey, const Cone&, PolyList<Path>&)> visit = [&](NodeKey key, const Cone& K,
-                                                                            PolyList<Path>& here) {
-        if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
-        internal_of[r].push_back(key);
-        const std::array<IVec3, 3> split = split_forms(K);
-        // Counts first; corner pieces then only for the children that are
-        // subdivided in turn (most children are leaves).
-        const std::size_t n = here.size();
-        Poly<Path> piece, centre;
-        std::vector<typename Engine<Path>::Signs> signs(n);
-        std::vector<std::array<bool, 4>> has(n);
-        PolyList<Path> centres;
-        std::array<std::size_t, 4> count{};
-        for (std::size_t i = 0; i < n; ++i) {
-          here.get(i, piece);
-          engine.child_counts(here.tri(i), piece, K, split, signs[i], has[i], centre);
-          for (int c = 0; c < 4; ++c) count[c] += has[i][c];
-          if (has[i][3]) centres.push(here.tri(i), centre);
-        }
-        std::array<bool, 4> want;
-        for (int c = 0; c < 4; ++c)
-          want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
-        std::array<PolyList<Path>, 4> below;
-        below[3] = std::move(centres);
-        for (std::size_t i = 0; i < n; ++i)
-          for (int c = 0; c < 3; ++c)
-            if (want[c] && has[i][c]) {
-              here.get(i, piece);
-              engine.corner_piece(here.tri(i), piece, K, split, signs[i], c, centre);
-              below[c].push(here.tri(i), centre);
+      engine.defer_edge_definitions = true;
+      Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
+      std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::size_t)> visit =
+          [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::size_t counting) {
+            Poly<Path> piece, child;
+            if (counting <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) {
+              for (std::size_t i = 0; out && i < here.size(); ++i) {
+                here.get(i, piece);
+                engine.emit_piece(here.tri(i), piece, key, K, *out);
+              }
+              return;
             }
-        here = {};
-        for (int c = 0; c < 4; ++c)
-          if (want[c]) visit(child_key(key, c), child_cone(K, c), below[c]);
-      };
-      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r]);
+            internal_of[r].push_back(key);
+            const std::array<IVec3, 3> split = split_forms(K);
+            std::array<Cone, 4> kids;
+            for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
+            // Counts and centre pieces first; corner pieces then only where
+            // needed.
+            const std::size_t n = here.size();
+            std::vector<typename Engine<Path>::Signs> signs(n);
+            std::vector<std::array<bool, 4>> present(n), has(n);
+            PolyList<Path> centres;
+            std::array<std::size_t, 4> count{};
+            for (std::size_t i = 0; i < n; ++i) {
+              here.get(i, piece);
+              engine.begin(here.tri(i));
+              engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
+              for (int c = 0; c < 4; ++c) count[c] += has[i][c];
+              if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
+            }
+            std::array<bool, 4> want;
+            for (int c = 0; c < 4; ++c)
+              want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
+            std::array<PolyList<Path>, 4> below;
+            for (std::size_t i = 0; i < n; ++i) {
+              bool begun = false;
+              for (int c = 0; c < 3; ++c) {
+                if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
+                if (!begun) {
+                  here.get(i, piece);
+                  engine.begin(here.tri(i));
+                  begun = true;
+                }
+                engine.corner_piece(piece, K, split, signs[i], c, child);
+                if (want[c]) below[c].push(here.tri(i), child);
+                else engine.emit_piece(here.tri(i), child, child_key(key, c), kids[c], *out);
+              }
+            }
+            below[3] = std::move(centres);
+            here = {};
+            for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], want[c] ? count[c] : 0);
+          };
+      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], counting_at_root[r]);
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
     });
+    if (keep) {
+      keep->evals = evals;
+      keep->fallbacks = fallbacks;
+    }
     std::unordered_set<NodeKey> internal;
     for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
     return Tree::from_internal(roots, apex, std::move(internal));
@@ -268,6 +326,91 @@ class Driver {
     run_threads(w.threads, worker);
     w.evals = evals;
     w.fallbacks = fallbacks;
+  }
+
+  // The split's output from an adaptive construction's leaf pieces: the
+  // pieces by triangle, a triangle's by root and depth first (the order of
+  // run_triangle: leaf keys aligned to the deepest level compare so), new
+  // vertices numbered by first appearance in that order (what
+  // number_vertices gives), each edge vertex's definition taken in the
+  // final tree (Engine::edge_definition_of). Cases go to one chunk.
+  void adopt(const Tree& tree, LeafPieces& lp, Work& w) {
+    w.input = fingerprint(mesh_);
+    typename Path::Rounding guard;
+    (void)guard;
+    Path path = make_();
+    Engine<Path> engine(mesh_, tree, path, ConeCache::shared(tree.roots(), 1));
+    const std::size_t nt = mesh_.triangles.size(), nr = lp.by_root.size();
+    struct Slot {
+      NodeKey order;
+      std::uint32_t root, index;
+    };
+    std::vector<std::size_t> at(nt + 1, 0);
+    std::size_t n_refs = 0;
+    for (const auto& ch : lp.by_root) {
+      for (const PieceRef& p : ch.pieces) ++at[p.tri + 1];
+      n_refs += ch.refs.size();
+    }
+    for (std::size_t t = 0; t < nt; ++t) at[t + 1] += at[t];
+    std::vector<Slot> slots(at[nt]);
+    {
+      std::vector<std::size_t> next(at.begin(), at.end() - 1);
+      for (std::uint32_t r = 0; r < nr; ++r)
+        for (std::uint32_t j = 0; j < lp.by_root[r].pieces.size(); ++j) {
+          const NodeKey leaf = lp.by_root[r].pieces[j].leaf;
+          slots[next[lp.by_root[r].pieces[j].tri]++] = {leaf << (2 * (kMaxDepth - key_depth(leaf))), r, j};
+        }
+    }
+    for (std::size_t t = 0; t < nt; ++t)
+      std::sort(slots.begin() + static_cast<std::ptrdiff_t>(at[t]), slots.begin() + static_cast<std::ptrdiff_t>(at[t + 1]),
+                [](const Slot& x, const Slot& y) { return x.order < y.order; });
+    constexpr std::uint32_t kNone = ~std::uint32_t(0);
+    std::vector<std::vector<std::uint32_t>> number(nr);
+    std::size_t n_fresh = 0;
+    for (std::uint32_t r = 0; r < nr; ++r) {
+      number[r].assign(lp.by_root[r].fresh.size(), kNone);
+      n_fresh += lp.by_root[r].fresh.size();
+    }
+    std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
+    index.reserve(n_fresh);
+    w.pieces.resize(slots.size());
+    w.refs.resize(n_refs);
+    w.fresh.clear();
+    w.fresh.reserve(n_fresh);
+    std::size_t ref_at = 0;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const Chunk<Path>& ch = lp.by_root[slots[i].root];
+      PieceRef p = ch.pieces[slots[i].index];
+      const std::uint32_t first = static_cast<std::uint32_t>(ref_at);
+      for (std::uint32_t k = 0; k < p.count; ++k) {
+        const std::uint32_t ref = ch.refs[p.first + k];
+        if (ref < w.n_in) {
+          w.refs[ref_at++] = ref;
+          continue;
+        }
+        std::uint32_t& num = number[slots[i].root][ref - w.n_in];
+        if (num == kNone) {
+          const V<Path>& x = ch.fresh[ref - w.n_in];
+          const auto it = index.emplace(Path::key(x), w.n_in + static_cast<std::uint32_t>(w.fresh.size()));
+          if (it.second) {
+            w.fresh.push_back(x);
+            if (x.sup.kind == Support::edge) w.fresh.back().dir = engine.edge_definition_of(x);
+          }
+          num = it.first->second;
+        }
+        w.refs[ref_at++] = num;
+      }
+      p.first = first;
+      w.pieces[i] = p;
+    }
+    w.chunks.assign(1, Chunk<Path>());
+    for (const auto& ch : lp.by_root)
+      for (int k = 0; k < kCaseCodeCount; ++k) w.chunks[0].cases[k] += ch.cases[k];
+    w.chunks[0].degenerate = lp.degenerate;
+    lp.by_root.clear();
+    w.evals = lp.evals + path.sign_evaluations();
+    w.fallbacks = lp.fallbacks + path.exact_fallbacks();
+    w.path.emplace(std::move(path));
   }
 
   // Vertex numbers by first appearance in chunk order, whatever the thread

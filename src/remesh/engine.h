@@ -136,9 +136,9 @@ struct Poly {
 };
 
 // Many polygons stored back to back (one vertex and edge array for all), with
-// the triangle each came from: what the adaptive tree construction carries
-// from a node to its children, a few hundred bytes per piece instead of a
-// whole Poly.
+// the triangle each came from and its touch/lost flags: what the adaptive
+// tree construction carries from a node to its children, a few hundred bytes
+// per piece instead of a whole Poly.
 template <class Path>
 class PolyList {
  public:
@@ -147,18 +147,21 @@ class PolyList {
   void push(std::uint32_t t, const Poly<Path>& p) {
     tri_.push_back(t);
     first_.push_back(static_cast<std::uint32_t>(v_.size()));
+    flags_.push_back(static_cast<std::uint8_t>(p.touch | p.lost << 1));
     v_.insert(v_.end(), p.v.begin(), p.v.begin() + p.n);
     e_.insert(e_.end(), p.e.begin(), p.e.begin() + p.n);
   }
-  // Polygon i (never touching nor lost: only positive-area pieces are kept).
   void get(std::size_t i, Poly<Path>& p) const {
     const std::size_t lo = first_[i], hi = i + 1 < first_.size() ? first_[i + 1] : v_.size();
     p.reset();
     for (std::size_t k = lo; k < hi; ++k) p.push(v_[k], e_[k]);
+    p.touch = flags_[i] & 1;
+    p.lost = flags_[i] >> 1;
   }
 
  private:
   std::vector<std::uint32_t> tri_, first_;
+  std::vector<std::uint8_t> flags_;
   std::vector<V<Path>> v_;
   std::vector<EdgeSup> e_;
 };
@@ -269,25 +272,32 @@ class Engine {
   // all triangles: each triangle's piece in a node is clipped once into the
   // node's children, as descend() does. A piece counts when it has positive
   // area (not merely touching, nor lost to the tie-break); touching and lost
-  // stay so in every descendant, so such pieces are dropped.
+  // pieces stay so in every descendant (they are carried only for the case
+  // statistics of their leaves).
   //
   // Sets up triangle t (false when zero-area); then root_piece(r) is its
-  // piece in root r, if it counts.
+  // piece in root r (false when empty).
   bool begin_pieces(std::uint32_t t) { return prepare(t); }
-  bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out) && counts(out); }
+  bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out); }
 
-  // The split signs of triangle t's piece `poly` in node (K, its split
-  // forms), s[j][k] for split j and vertex k, and in which of the four
-  // children the piece counts (has[c]); the centre child's piece in
-  // `centre`. A corner child's count follows from the signs alone (what
-  // clip() would decide: some vertex on the positive side, or all in the
-  // plane and the tie-break won), so its piece is built only when asked
-  // for (corner_piece), for the children that are subdivided in turn.
-  using Signs = std::array<std::array<int, kPolyCapacity>, 3>;
-  void child_counts(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
-                    Signs& s, std::array<bool, 4>& has, Poly<Path>& centre) {
+  // Triangle t's state for the cuts of child_signs and corner_piece.
+  void begin(std::uint32_t t) {
     tri_ = t;
     path_.begin_triangle(t);
+  }
+
+  // The split signs of a piece `poly` in node (K, its split forms), s[j][k]
+  // for split j and vertex k; whether each child's piece is non-empty
+  // (present[c]) and counts (has[c]); the centre child's piece in `centre`.
+  // A corner child's piece follows from the signs alone (what clip() would
+  // decide: non-empty when some vertex is not on the negative side; counting
+  // when poly counts and some vertex is on the positive side, or all lie in
+  // the plane and the tie-break is won), so it is built only when asked for
+  // (corner_piece).
+  using Signs = std::array<std::array<int, kPolyCapacity>, 3>;
+  void child_signs(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split, Signs& s,
+                   std::array<bool, 4>& present, std::array<bool, 4>& has, Poly<Path>& centre) {
+    const bool whole = counts(poly);
     for (int j = 0; j < 3; ++j) {
       const Test test = split_test(split, j);
       int pos = 0, neg = 0;
@@ -296,17 +306,33 @@ class Engine {
         pos += s[j][k] > 0;
         neg += s[j][k] < 0;
       }
-      has[j] = pos > 0 || (neg == 0 && lex_positive(test.g));
+      present[j] = neg < poly.n;
+      has[j] = whole && (pos > 0 || (neg == 0 && lex_positive(test.g)));
     }
-    has[3] = clip_to_child(poly, K, split, 3, &s, centre) && counts(centre);
+    present[3] = clip_to_child(poly, K, split, 3, &s, centre);
+    has[3] = present[3] && counts(centre);
   }
-  // Corner child c < 3's piece, from child_counts' signs (has[c] true).
-  void corner_piece(std::uint32_t t, const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split,
-                    const Signs& s, int c, Poly<Path>& out) {
-    tri_ = t;
-    path_.begin_triangle(t);
+  // Corner child c < 3's piece, from child_signs' signs (present[c] true).
+  void corner_piece(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split, const Signs& s, int c,
+                    Poly<Path>& out) {
     clip_to_child(poly, K, split, c, &s, out);
   }
+  // Triangle t's piece `poly` at leaf (key, cone L), recorded in `out` as
+  // run_triangle would (with the edge vertices' definitions deferred, see
+  // defer_edge_definitions).
+  void emit_piece(std::uint32_t t, const Poly<Path>& poly, NodeKey leaf, const Cone& L, Chunk<Path>& out) {
+    tri_ = t;
+    out_ = &out;
+    emit(poly, leaf, L);
+  }
+
+  // When set, cuts leave an edge vertex's definition (edge_definition) at
+  // its cut plane: the tree it depends on is not known yet (the adaptive
+  // construction descends a uniform probe). edge_definition_of gives it
+  // later, in this engine's tree. Only for paths whose points know the tree
+  // line they lie on (Path::line_of ignores its context: the filtered path).
+  bool defer_edge_definitions = false;
+  IVec3 edge_definition_of(const V<Path>& x) { return edge_definition(x.p, x.dir, CutCtx{}, x.sup); }
 
   static bool counts(const Poly<Path>& p) { return p.n >= 3 && !p.touch && !p.lost; }
 
@@ -484,7 +510,7 @@ class Engine {
     // line through O common to the polygon edge's plane and the cut plane.
     const IVec3 dir = sup.kind == Support::edge ? test.g : canonical_direction(tetratree::cross(along.plane, test.g));
     V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
-    if (sup.kind == Support::edge) out.dir = edge_definition(out.p, test.g, ctx, sup);
+    if (sup.kind == Support::edge && !defer_edge_definitions) out.dir = edge_definition(out.p, test.g, ctx, sup);
     return out;
   }
 

@@ -34,6 +34,10 @@ Tree build_tree(const Mesh& mesh, const TreeOptions& options, int threads) {
 Model remesh(const Mesh& mesh, const RemeshOptions& options) {
   if (mesh.points.empty() || mesh.triangles.empty()) throw UsageError("the mesh has no triangles");
   if (options.epsilon < 0) throw UsageError("epsilon must be >= 0");
+  if (!options.given_tree && options.tree.adaptive && options.arithmetic == Arithmetic::filtered) {
+    validate(options.tree);
+    return detail::remesh_filtered_adaptive(mesh, options);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<Tree> built;
   if (!options.given_tree) built = build_tree(mesh, options.tree, options.threads);

@@ -20,6 +20,21 @@ Model remesh_filtered(const Mesh& mesh, const Tree& tree, const RemeshOptions& o
   return m;
 }
 
+Model remesh_filtered_adaptive(const Mesh& mesh, const RemeshOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const Vec3 apex = compute_apex(mesh, options.tree);
+  const FilteredPath::Inputs inputs(mesh, apex, std::max(1, options.threads));
+  Driver<FilteredPath> driver(mesh, options, [&]() { return FilteredPath(mesh, apex, inputs); });
+  Driver<FilteredPath>::LeafPieces pieces;
+  const Tree tree = driver.build_adaptive(apex, &pieces);
+  const double seconds_tree = std::chrono::duration<double>(clock::now() - t0).count();
+  Model m = driver.run(tree, &pieces);
+  m.stats.seconds_tree = seconds_tree;
+  m.stats.seconds_total += seconds_tree;
+  return m;
+}
+
 Tree build_adaptive_tree(const Mesh& mesh, const TreeOptions& options, int threads) {
   const Vec3 apex = compute_apex(mesh, options);
   RemeshOptions ro;

@@ -259,6 +259,58 @@ TEST(Remesh, AdaptiveTreeIsTheOneItsRuleDefines) {
       }
 }
 
+// A filtered adaptive remesh builds the tree and splits in one descent
+// (the build keeps its leaf pieces): the same model, vertex definitions and
+// case counts as the split of the same tree given, on limit cases with
+// touching, lost and through-the-apex pieces, both root families, 1 and 2
+// threads.
+TEST(Remesh, AdaptiveRemeshInOneDescentIsTheSplitOfItsTree) {
+  std::vector<std::pair<std::string, LimitCase>> inputs;
+  LimitCaseOptions lo;
+  lo.triangles = 80;
+  for (const char* name : {"vertices_on_rays", "triangles_in_face_planes", "closed_octahedron_on_rays", "triangles_through_apex"})
+    inputs.push_back({name, limit_case(name, lo)});
+  for (const char* name : {"sphere966.off", "cube-meshed.off"}) {
+    const std::string path = reference_mesh_path(name);
+    if (path.empty()) continue;
+    LimitCase c;
+    c.mesh = read_mesh(path);
+    inputs.push_back({name, c});
+  }
+  ASSERT_GE(inputs.size(), 5u);
+  std::size_t rejected = 0;
+  for (const auto& [name, in] : inputs)
+    for (RootKind roots : {RootKind::cube, RootKind::octahedron})
+      for (std::size_t n : {4u, 40u}) {
+        SCOPED_TRACE(name + " " + root_kind_name(roots) + " N=" + std::to_string(n));
+        RemeshOptions o;
+        o.tree = in.tree;
+        o.tree.roots = roots;
+        o.tree.adaptive = true;
+        o.tree.max_triangles = n;
+        o.tree.max_depth = 5;
+        o.threads = n == 4 ? 2 : 1;
+        const Model fused = remesh(in.mesh, o);
+        RemeshOptions g = o;
+        g.given_tree = build_tree(in.mesh, o.tree);
+        const Model split = remesh(in.mesh, g);
+        EXPECT_EQ(fused.tree.leaves(), split.tree.leaves());
+        EXPECT_EQ(compare_models(fused, split), "");
+        EXPECT_EQ(fused.points, split.points);
+        EXPECT_EQ(fused.stats.degenerate_input_triangles, split.stats.degenerate_input_triangles);
+        ASSERT_EQ(fused.new_vertices.size(), split.new_vertices.size());
+        for (std::size_t i = 0; i < fused.new_vertices.size(); ++i) {
+          const NewVertex &a = fused.new_vertices[i], &b = split.new_vertices[i];
+          ASSERT_TRUE(a.support.kind == b.support.kind && a.support.a == b.support.a && a.support.b == b.support.b &&
+                      a.dir == b.dir)
+              << "new vertex " << i;
+        }
+        rejected += fused.stats.cases[static_cast<int>(Case::rejected_touch)] +
+                    fused.stats.cases[static_cast<int>(Case::rejected_coplanar)];
+      }
+  EXPECT_GT(rejected, 0u);  // the touching and lost pieces' counts were compared
+}
+
 TEST(Remesh, OctahedronRootsAndOtherApexesAreVerified) {
   const Mesh mesh = read_mesh(repo_mesh_dir() + "/mesh_with_border.off");
   TreeOptions t;
