@@ -153,8 +153,10 @@ class PolyList {
   }
   void get(std::size_t i, Poly<Path>& p) const {
     const std::size_t lo = first_[i], hi = i + 1 < first_.size() ? first_[i + 1] : v_.size();
-    p.reset();
-    for (std::size_t k = lo; k < hi; ++k) p.push(v_[k], e_[k]);
+    TETRATREE_CHECK(hi - lo <= kPolyCapacity, "polygon capacity exceeded");
+    std::copy(v_.begin() + static_cast<std::ptrdiff_t>(lo), v_.begin() + static_cast<std::ptrdiff_t>(hi), p.v.begin());
+    std::copy(e_.begin() + static_cast<std::ptrdiff_t>(lo), e_.begin() + static_cast<std::ptrdiff_t>(hi), p.e.begin());
+    p.n = static_cast<int>(hi - lo);
     p.touch = flags_[i] & 1;
     p.lost = flags_[i] >> 1;
   }
@@ -280,10 +282,13 @@ class Engine {
   bool begin_pieces(std::uint32_t t) { return prepare(t); }
   bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out); }
 
-  // Triangle t's state for the cuts of child_signs and corner_piece.
+  // Triangle t for child_signs, corner_piece and emit_piece. The path's
+  // per-triangle state (which only its cuts use) is set up at the first cut:
+  // most pieces lie whole in one child and are never cut there.
   void begin(std::uint32_t t) {
+    if (tri_ == t) return;
     tri_ = t;
-    path_.begin_triangle(t);
+    begun_ = false;
   }
 
   // The split signs of a piece `poly` in node (K, its split forms), s[j][k]
@@ -321,7 +326,7 @@ class Engine {
   // run_triangle would (with the edge vertices' definitions deferred, see
   // defer_edge_definitions).
   void emit_piece(std::uint32_t t, const Poly<Path>& poly, NodeKey leaf, const Cone& L, Chunk<Path>& out) {
-    tri_ = t;
+    begin(t);
     out_ = &out;
     emit(poly, leaf, L);
   }
@@ -349,8 +354,10 @@ class Engine {
   // every root plane. False for a zero-area triangle.
   bool prepare(std::uint32_t t) {
     tri_ = t;
+    begun_ = false;
     if (path_.degenerate(t)) return false;
     path_.begin_triangle(t);
+    begun_ = true;
     const Tri& T = mesh_.triangles[t];
     base_.reset();
     for (int k = 0; k < 3; ++k) {
@@ -509,6 +516,10 @@ class Engine {
     // the point lies on several, edge_definition); for a point inside T the
     // line through O common to the polygon edge's plane and the cut plane.
     const IVec3 dir = sup.kind == Support::edge ? test.g : canonical_direction(tetratree::cross(along.plane, test.g));
+    if (!begun_) {
+      path_.begin_triangle(tri_);
+      begun_ = true;
+    }
     V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
     if (sup.kind == Support::edge && !defer_edge_definitions) out.dir = edge_definition(out.p, test.g, ctx, sup);
     return out;
@@ -700,6 +711,7 @@ class Engine {
   std::vector<std::array<std::pair<int, int>, 3>> face_plane_;
   Chunk<Path>* out_ = nullptr;
   std::uint32_t tri_ = 0;
+  bool begun_ = false;  // path_.begin_triangle(tri_) done
   Poly<Path> base_;
   std::vector<std::array<int, 3>> plane_signs_;
   std::map<IVec3, std::vector<IVec3>> through_;  // planes_through cache
