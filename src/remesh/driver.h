@@ -179,18 +179,24 @@ class Driver {
             std::vector<typename Engine<Path>::Signs> signs(n);
             std::vector<std::array<bool, 4>> present(n), has(n);
             PolyList<Path> centres;
+            centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
             std::array<std::size_t, 4> count{};
+            std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
             for (std::size_t i = 0; i < n; ++i) {
               here.get(i, piece);
               engine.begin(here.tri(i));
               engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
               for (int c = 0; c < 4; ++c) count[c] += has[i][c];
+              for (int c = 0; c < 3; ++c)
+                if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
               if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
             }
             std::array<bool, 4> want;
             for (int c = 0; c < 4; ++c)
               want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
             std::array<PolyList<Path>, 4> below;
+            for (int c = 0; c < 3; ++c)
+              if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
             for (std::size_t i = 0; i < n; ++i) {
               bool begun = false;
               for (int c = 0; c < 3; ++c) {
@@ -569,17 +575,23 @@ class Driver {
   }
 
   // f(path, i) likewise, each thread with its own path, in round-upward
-  // mode (the interval filters of Offsets).
-  template <class F>
-  void parallel_for_paths(int threads, std::size_t n, F&& f) const {
+  // mode (the interval filters of Offsets); with a State, f(path, state, i),
+  // each thread with its own state (scratch space kept from one i to the next).
+  template <class State, class F>
+  void parallel_for_paths_with(int threads, std::size_t n, F&& f) const {
     const std::size_t block = std::max<std::size_t>(1, std::min<std::size_t>(1024, n / (16 * static_cast<std::size_t>(threads)) + 1));
     std::atomic<std::size_t> next{0};
     run_threads(threads, [&]() {
       CGAL::Protect_FPU_rounding<true> upward;
       Path path = make_();
+      State state{};
       for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
-        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(path, i);
+        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(path, state, i);
     });
+  }
+  template <class F>
+  void parallel_for_paths(int threads, std::size_t n, F&& f) const {
+    parallel_for_paths_with<char>(threads, n, [&](Path& path, char&, std::size_t i) { f(path, i); });
   }
 
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller
@@ -596,13 +608,15 @@ class Driver {
     auto& pieces = w.pieces;
     auto& refs = w.refs;
     const std::unordered_map<NodeKey, std::array<IVec3, 3>> faces = leaf_faces(tree);
-    // New vertices on each input edge, from every triangle.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> on_edge;
+    // New vertices on each input edge, from every triangle: (a, b, vertex),
+    // sorted.
+    std::vector<std::array<std::uint32_t, 3>> on_edge;
     for (std::size_t i = 0; i < fresh.size(); ++i)
-      if (fresh[i].sup.kind == Support::edge)
-        on_edge[{fresh[i].sup.a, fresh[i].sup.b}].push_back(n_in + static_cast<std::uint32_t>(i));
+      if (fresh[i].sup.kind == Support::edge) on_edge.push_back({fresh[i].sup.a, fresh[i].sup.b, n_in + static_cast<std::uint32_t>(i)});
+    std::sort(on_edge.begin(), on_edge.end());
     // Triangles are independent: each group of pieces (one input triangle)
-    // is done in parallel into its own output, concatenated in order.
+    // is done in parallel; a group's insertions (piece, edge, order along
+    // it, vertex) are kept only where there are some, and spliced in after.
     std::vector<std::pair<std::size_t, std::size_t>> groups;
     for (std::size_t i = 0; i < pieces.size();) {
       std::size_t j = i;
@@ -610,22 +624,32 @@ class Driver {
       groups.push_back({i, j});
       i = j;
     }
-    std::vector<std::vector<PieceRef>> group_pieces(groups.size());
-    std::vector<std::vector<std::uint32_t>> group_refs(groups.size());
-    parallel_for_paths(w.threads, groups.size(), [&](Path& path, std::size_t g) {
-      const std::size_t i = groups[g].first, j = groups[g].second;
-      std::vector<PieceRef>& out_pieces = group_pieces[g];
-      std::vector<std::uint32_t>& out_refs = group_refs[g];
-      // Candidates: every new vertex of this triangle's pieces and edges.
+    struct Insertion {
+      std::size_t piece, edge;
+      Rational along;
+      std::uint32_t vertex;
+    };
+    struct Scratch {
       std::vector<std::uint32_t> cand;
+      std::vector<IBox> box;                     // the group's piece vertices' boxes
+      std::vector<std::size_t> box_at;           // piece k − i's first box
+      std::vector<std::array<double, 6>> bound;  // piece k − i's bounding box
+    };
+    std::vector<std::vector<Insertion>> inserted(groups.size());
+    parallel_for_paths_with<Scratch>(w.threads, groups.size(), [&](Path& path, Scratch& sc, std::size_t g) {
+      const std::size_t i = groups[g].first, j = groups[g].second;
+      // Candidates: every new vertex of this triangle's pieces and edges.
+      std::vector<std::uint32_t>& cand = sc.cand;
+      cand.clear();
       for (std::size_t k = i; k < j; ++k)
         for (std::uint32_t m = 0; m < pieces[k].count; ++m)
           if (refs[pieces[k].first + m] >= n_in) cand.push_back(refs[pieces[k].first + m]);
       const Tri& T = mesh_.triangles[pieces[i].tri];
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
-        auto it = on_edge.find({a, b});
-        if (it != on_edge.end()) cand.insert(cand.end(), it->second.begin(), it->second.end());
+        for (auto it = std::lower_bound(on_edge.begin(), on_edge.end(), std::array<std::uint32_t, 3>{a, b, 0});
+             it != on_edge.end() && (*it)[0] == a && (*it)[1] == b; ++it)
+          cand.push_back((*it)[2]);
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
@@ -635,19 +659,20 @@ class Driver {
       // T ∩ the closed leaf), so a candidate box off that bounding box rules
       // the pair out (exact paths only: the fast path's pieces are not
       // exactly T ∩ leaf).
-      std::vector<std::vector<IBox>> piece_box(j - i);
-      std::vector<std::array<double, 6>> bound(j - i);
+      sc.box.clear();
+      sc.box_at.clear();
+      sc.bound.clear();
       for (std::size_t k = i; k < j; ++k) {
-        auto& pb = piece_box[k - i];
-        auto& bb = bound[k - i];
-        bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+        sc.box_at.push_back(sc.box.size());
+        std::array<double, 6> bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
         for (std::uint32_t m = 0; m < pieces[k].count; ++m) {
-          pb.push_back(off.box(refs[pieces[k].first + m]));
+          sc.box.push_back(off.box(refs[pieces[k].first + m]));
           for (int d = 0; d < 3; ++d) {
-            bb[d] = std::min(bb[d], pb.back()[d].inf());
-            bb[3 + d] = std::max(bb[3 + d], pb.back()[d].sup());
+            bb[d] = std::min(bb[d], sc.box.back()[d].inf());
+            bb[3 + d] = std::max(bb[3 + d], sc.box.back()[d].sup());
           }
         }
+        sc.bound.push_back(bb);
       }
       // Exact paths: every candidate and piece vertex lies exactly in T's
       // plane; an axis on which T's normal is certainly non-zero.
@@ -657,7 +682,7 @@ class Driver {
         for (int d = 0; d < 3; ++d)
           if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
       }
-      std::vector<std::vector<std::vector<std::pair<Rational, std::uint32_t>>>> extra(j - i);
+      std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
         // Exact sign of g·(x − O): on the box when it decides, else from the
@@ -668,7 +693,7 @@ class Driver {
           return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
         };
         for (std::size_t k = i; k < j; ++k) {
-          const auto& bb = bound[k - i];
+          const auto& bb = sc.bound[k - i];
           if (!Path::kApproximate && (xb[0].sup() < bb[0] || xb[1].sup() < bb[1] || xb[2].sup() < bb[2] ||
                                       xb[0].inf() > bb[3] || xb[1].inf() > bb[4] || xb[2].inf() > bb[5]))
             continue;
@@ -678,47 +703,43 @@ class Driver {
           const std::array<IVec3, 3>& f = faces.at(p.leaf);
           if (sign(f[0]) < 0 || sign(f[1]) < 0 || sign(f[2]) < 0) continue;
           // Leaf p.leaf holds c: on an edge of its piece, or inside it.
-          const auto& pb = piece_box[k - i];
-          if (extra[k - i].empty()) extra[k - i].resize(p.count);
+          const IBox* pb = sc.box.data() + sc.box_at[k - i];
           for (std::size_t s = 0; s < p.count; ++s) {
             const std::size_t s1 = (s + 1) % p.count;
             if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
             Rational along;
             if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, along)) continue;
-            extra[k - i][s].push_back({along, c});
+            out.push_back({k, s, along, c});
             break;
           }
         }
       }
-      for (std::size_t k = i; k < j; ++k) {
-        const PieceRef& p = pieces[k];
-        std::vector<std::uint32_t> poly(refs.begin() + p.first, refs.begin() + p.first + p.count);
-        auto& ex = extra[k - i];
-        const bool any = !ex.empty();
-        PieceRef np = p;
-        np.first = static_cast<std::uint32_t>(out_refs.size());
-        for (std::size_t s = 0; s < poly.size(); ++s) {
-          out_refs.push_back(poly[s]);
-          if (any) {
-            std::sort(ex[s].begin(), ex[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-            for (const auto& e : ex[s]) out_refs.push_back(e.second);
-          }
-        }
-        np.count = static_cast<std::uint32_t>(out_refs.size()) - np.first;
-        np.flats = np.count != p.count;
-        out_pieces.push_back(np);
-      }
+      std::sort(out.begin(), out.end(), [](const Insertion& x, const Insertion& y) {
+        if (x.piece != y.piece || x.edge != y.edge) return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
+        return x.along != y.along ? x.along < y.along : x.vertex < y.vertex;
+      });
     });
-    pieces.clear();
-    refs.clear();
+    std::size_t n_inserted = 0;
+    for (const auto& v : inserted) n_inserted += v.size();
+    if (n_inserted == 0) return;
+    // Splice: each piece's refs, an edge's insertions after its first vertex.
+    UninitVector<std::uint32_t> spliced(refs.size() + n_inserted);
+    std::size_t at = 0;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      const std::uint32_t base = static_cast<std::uint32_t>(refs.size());
-      for (PieceRef p : group_pieces[g]) {
-        p.first += base;
-        pieces.push_back(p);
+      auto ins = inserted[g].begin();
+      for (std::size_t k = groups[g].first; k < groups[g].second; ++k) {
+        PieceRef& p = pieces[k];
+        const std::uint32_t first = static_cast<std::uint32_t>(at);
+        for (std::size_t s = 0; s < p.count; ++s) {
+          spliced[at++] = refs[p.first + s];
+          for (; ins != inserted[g].end() && ins->piece == k && ins->edge == s; ++ins) spliced[at++] = ins->vertex;
+        }
+        p.flats = at - first != p.count;
+        p.first = first;
+        p.count = static_cast<std::uint32_t>(at - first);
       }
-      refs.insert(refs.end(), group_refs[g].begin(), group_refs[g].end());
     }
+    refs = std::move(spliced);
   }
 
   // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and

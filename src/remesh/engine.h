@@ -143,7 +143,17 @@ template <class Path>
 class PolyList {
  public:
   std::size_t size() const { return tri_.size(); }
+  std::size_t vertex_count() const { return v_.size(); }
   std::uint32_t tri(std::size_t i) const { return tri_[i]; }
+  // Room for `pieces` polygons of `vertices` vertices in all (pushes then
+  // copy each polygon once, instead of again at every growth).
+  void reserve(std::size_t pieces, std::size_t vertices) {
+    tri_.reserve(pieces);
+    first_.reserve(pieces);
+    flags_.reserve(pieces);
+    v_.reserve(vertices);
+    e_.reserve(vertices);
+  }
   void push(std::uint32_t t, const Poly<Path>& p) {
     tri_.push_back(t);
     first_.push_back(static_cast<std::uint32_t>(v_.size()));
