@@ -608,12 +608,19 @@ class Driver {
     auto& pieces = w.pieces;
     auto& refs = w.refs;
     const std::unordered_map<NodeKey, std::array<IVec3, 3>> faces = leaf_faces(tree);
-    // New vertices on each input edge, from every triangle: (a, b, vertex),
-    // sorted.
-    std::vector<std::array<std::uint32_t, 3>> on_edge;
-    for (std::size_t i = 0; i < fresh.size(); ++i)
-      if (fresh[i].sup.kind == Support::edge) on_edge.push_back({fresh[i].sup.a, fresh[i].sup.b, n_in + static_cast<std::uint32_t>(i)});
-    std::sort(on_edge.begin(), on_edge.end());
+    // New vertices on each input edge (a, b), from every triangle, bucketed
+    // by a: (b, vertex) at on_edge[edge_at[a] ..].
+    std::vector<std::uint32_t> edge_at(n_in + 1, 0);
+    for (const auto& x : fresh)
+      if (x.sup.kind == Support::edge) ++edge_at[x.sup.a + 1];
+    for (std::uint32_t a = 0; a < n_in; ++a) edge_at[a + 1] += edge_at[a];
+    std::vector<std::array<std::uint32_t, 2>> on_edge(edge_at[n_in]);
+    {
+      std::vector<std::uint32_t> next(edge_at.begin(), edge_at.end() - 1);
+      for (std::size_t i = 0; i < fresh.size(); ++i)
+        if (fresh[i].sup.kind == Support::edge)
+          on_edge[next[fresh[i].sup.a]++] = {fresh[i].sup.b, n_in + static_cast<std::uint32_t>(i)};
+    }
     // Triangles are independent: each group of pieces (one input triangle)
     // is done in parallel; a group's insertions (piece, edge, order along
     // it, vertex) are kept only where there are some, and spliced in after.
@@ -647,9 +654,8 @@ class Driver {
       const Tri& T = mesh_.triangles[pieces[i].tri];
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
-        for (auto it = std::lower_bound(on_edge.begin(), on_edge.end(), std::array<std::uint32_t, 3>{a, b, 0});
-             it != on_edge.end() && (*it)[0] == a && (*it)[1] == b; ++it)
-          cand.push_back((*it)[2]);
+        for (std::uint32_t k = edge_at[a]; k < edge_at[a + 1]; ++k)
+          if (on_edge[k][0] == b) cand.push_back(on_edge[k][1]);
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
