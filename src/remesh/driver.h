@@ -521,7 +521,10 @@ class Driver {
     const std::size_t n = offset.back();
     side_by_side(w.threads, [&] { res.triangles.resize(n); }, [&] { res.node.resize(n); },
                  [&] { res.source.resize(n); }, [&] { res.kase.resize(n); });
-    parallel_for_paths(w.threads, pieces.size(), [&](Path& path, std::size_t i) {
+    // Each thread's Offsets (made at its first piece with flat vertices)
+    // keeps the exact offsets it computed: neighbouring pieces share vertices.
+    parallel_for_paths_with<std::optional<Offsets>>(w.threads, pieces.size(), [&](Path& path, std::optional<Offsets>& off,
+                                                                                 std::size_t i) {
       const PieceRef& p = pieces[i];
       const std::uint32_t* v = w.refs.data() + p.first;
       const std::size_t at = offset[i];
@@ -529,8 +532,8 @@ class Driver {
         for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
       } else {
         std::vector<Tri> tris;
-        Offsets off(mesh_, tree.apex(), w, path);
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), off, tris);
+        if (!off) off.emplace(mesh_, tree.apex(), w, path);
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), *off, tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -800,11 +803,13 @@ class Driver {
       const RVec3 pa = off.exact(poly[a]), pb = off.exact(poly[b]), pc = off.exact(poly[c]);
       return !(vec::cross(vec::sub(pb, pa), vec::sub(pc, pb)) == zero);
     };
+    // Whether each remaining vertex is a corner: decided once, then only for
+    // the two neighbours of each clipped ear (the only ones whose edges change).
+    std::vector<char> is_corner(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) is_corner[k] = corner(k);
     while (idx.size() > 3) {
       const std::size_t n = idx.size();
-      std::vector<bool> is_corner(n);
-      int corners = 0;
-      for (std::size_t k = 0; k < n; ++k) corners += (is_corner[k] = corner(k));
+      const int corners = static_cast<int>(std::count(is_corner.begin(), is_corner.end(), 1));
       std::size_t pick = n;
       for (std::size_t k = 0; k < n && pick == n; ++k) {
         if (!is_corner[k]) continue;
@@ -813,6 +818,10 @@ class Driver {
       TETRATREE_CHECK(pick < n, "no ear in a piece polygon");
       out.push_back({poly[idx[(pick + n - 1) % n]], poly[idx[pick]], poly[idx[(pick + 1) % n]]});
       idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(pick));
+      is_corner.erase(is_corner.begin() + static_cast<std::ptrdiff_t>(pick));
+      const std::size_t m = idx.size(), before = (pick + m - 1) % m, after = pick % m;
+      is_corner[before] = corner(before);
+      is_corner[after] = corner(after);
     }
     out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
   }
