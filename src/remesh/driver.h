@@ -31,10 +31,21 @@ class Driver {
 
   Driver(const Mesh& mesh, const RemeshOptions& o, MakePath make) : mesh_(mesh), o_(o), make_(std::move(make)) {}
 
+  // What an adaptive construction records for run(): every triangle's
+  // pieces at their leaves, one chunk per root (in the order met there;
+  // vertex definitions deferred), and the counts the split would take.
+  struct LeafPieces {
+    std::vector<Chunk<Path>> by_root;
+    std::size_t degenerate = 0;
+    std::uint64_t evals = 0, fallbacks = 0;
+  };
+
   // The phases in order, each timed in the stats: split, number_vertices,
   // exact_offsets (exact output only), t_junctions (adaptive trees),
   // triangulate, coordinates. (build_tree runs before, in remesh.)
-  Model run(const Tree& given) {
+  // With `pieces` (build_adaptive's, for this tree), the split is replaced
+  // by adopting them (adopt).
+  Model run(const Tree& given, LeafPieces* pieces = nullptr) {
     using clock = std::chrono::steady_clock;
     auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
     const auto t0 = clock::now();
@@ -47,11 +58,12 @@ class Driver {
     w.threads = std::max(1, o_.threads);
 
     auto t = clock::now();
-    split(tree, w);
+    if (pieces) adopt(tree, *pieces, w);
+    else split(tree, w);
     st.seconds_split = since(t);
 
     t = clock::now();
-    number_vertices(w);
+    if (!pieces) number_vertices(w);
     for (const auto& ch : w.chunks) {
       for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
       st.degenerate_input_triangles += ch.degenerate;
@@ -95,25 +107,48 @@ class Driver {
   // Adaptive tree (DESIGN §1): subdivide a node while more than
   // max_triangles input triangles have a positive-area piece in it and its
   // depth is below max_depth. One descent: the triangles' pieces in a node
-  // are clipped into its children (Engine::child_pieces), once per node.
-  Tree build_adaptive(const Vec3& apex) {
+  // are clipped into its children (Engine::child_signs), once per node.
+  // Without `keep`, corner pieces are built only for the children that are
+  // subdivided in turn (most children are leaves) and pieces that do not
+  // count are dropped; with it, every piece (touching and lost ones too,
+  // for the case counts) is carried to its leaf and recorded there, which
+  // is the split's work: run(tree, keep) then only numbers the vertices.
+  Tree build_adaptive(const Vec3& apex, LeafPieces* keep = nullptr) {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
     ConeCache cache(roots, 1);
+    std::atomic<std::uint64_t> evals{0}, fallbacks{0};
     // Every triangle's pieces in the roots, in one pass over the triangles.
     std::vector<PolyList<Path>> at_root(n_roots);
+    std::vector<std::size_t> counting_at_root(n_roots, 0);
+    std::size_t degenerate = 0;
     {
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
+      engine.defer_edge_definitions = true;
       Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
-        if (!engine.begin_pieces(t)) continue;
-        for (std::size_t r = 0; r < n_roots; ++r)
-          if (engine.root_piece(static_cast<int>(r), piece)) at_root[r].push(t, piece);
+        if (!engine.begin_pieces(t)) {
+          ++degenerate;
+          continue;
+        }
+        for (std::size_t r = 0; r < n_roots; ++r) {
+          if (!engine.root_piece(static_cast<int>(r), piece)) continue;
+          const bool counts = Engine<Path>::counts(piece);
+          counting_at_root[r] += counts;
+          if (counts || keep) at_root[r].push(t, piece);
+        }
       }
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    }
+    if (keep) {
+      keep->by_root.clear();
+      keep->by_root.resize(n_roots);
+      keep->degenerate = degenerate;
     }
     // Roots are independent subtrees: built in parallel, one engine each.
     std::vector<std::vector<NodeKey>> internal_of(n_roots);
@@ -122,43 +157,72 @@ class Driver {
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
-      std::function<void(NodeKey, const Cone&, PolyList<Path>&)> visit = [&](NodeKey key, const Cone& K,
-                                                                            PolyList<Path>& here) {
-        if (here.size() <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) return;
-        internal_of[r].push_back(key);
-        const std::array<IVec3, 3> split = split_forms(K);
-        // Counts first; corner pieces then only for the children that are
-        // subdivided in turn (most children are leaves).
-        const std::size_t n = here.size();
-        Poly<Path> piece, centre;
-        std::vector<typename Engine<Path>::Signs> signs(n);
-        std::vector<std::array<bool, 4>> has(n);
-        PolyList<Path> centres;
-        std::array<std::size_t, 4> count{};
-        for (std::size_t i = 0; i < n; ++i) {
-          here.get(i, piece);
-          engine.child_counts(here.tri(i), piece, K, split, signs[i], has[i], centre);
-          for (int c = 0; c < 4; ++c) count[c] += has[i][c];
-          if (has[i][3]) centres.push(here.tri(i), centre);
-        }
-        std::array<bool, 4> want;
-        for (int c = 0; c < 4; ++c)
-          want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
-        std::array<PolyList<Path>, 4> below;
-        below[3] = std::move(centres);
-        for (std::size_t i = 0; i < n; ++i)
-          for (int c = 0; c < 3; ++c)
-            if (want[c] && has[i][c]) {
-              here.get(i, piece);
-              engine.corner_piece(here.tri(i), piece, K, split, signs[i], c, centre);
-              below[c].push(here.tri(i), centre);
+      engine.defer_edge_definitions = true;
+      Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
+      std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::size_t)> visit =
+          [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::size_t counting) {
+            Poly<Path> piece, child;
+            if (counting <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) {
+              for (std::size_t i = 0; out && i < here.size(); ++i) {
+                here.get(i, piece);
+                engine.emit_piece(here.tri(i), piece, key, K, *out);
+              }
+              return;
             }
-        here = {};
-        for (int c = 0; c < 4; ++c)
-          if (want[c]) visit(child_key(key, c), child_cone(K, c), below[c]);
-      };
-      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r]);
+            internal_of[r].push_back(key);
+            const std::array<IVec3, 3> split = split_forms(K);
+            std::array<Cone, 4> kids;
+            for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
+            // Counts and centre pieces first; corner pieces then only where
+            // needed.
+            const std::size_t n = here.size();
+            std::vector<typename Engine<Path>::Signs> signs(n);
+            std::vector<std::array<bool, 4>> present(n), has(n);
+            PolyList<Path> centres;
+            centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
+            std::array<std::size_t, 4> count{};
+            std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
+            for (std::size_t i = 0; i < n; ++i) {
+              here.get(i, piece);
+              engine.begin(here.tri(i));
+              engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
+              for (int c = 0; c < 4; ++c) count[c] += has[i][c];
+              for (int c = 0; c < 3; ++c)
+                if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
+              if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
+            }
+            std::array<bool, 4> want;
+            for (int c = 0; c < 4; ++c)
+              want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
+            std::array<PolyList<Path>, 4> below;
+            for (int c = 0; c < 3; ++c)
+              if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
+            for (std::size_t i = 0; i < n; ++i) {
+              bool begun = false;
+              for (int c = 0; c < 3; ++c) {
+                if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
+                if (!begun) {
+                  here.get(i, piece);
+                  engine.begin(here.tri(i));
+                  begun = true;
+                }
+                engine.corner_piece(piece, K, split, signs[i], c, child);
+                if (want[c]) below[c].push(here.tri(i), child);
+                else engine.emit_piece(here.tri(i), child, child_key(key, c), kids[c], *out);
+              }
+            }
+            below[3] = std::move(centres);
+            here = {};
+            for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], want[c] ? count[c] : 0);
+          };
+      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], counting_at_root[r]);
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
     });
+    if (keep) {
+      keep->evals = evals;
+      keep->fallbacks = fallbacks;
+    }
     std::unordered_set<NodeKey> internal;
     for (const auto& list : internal_of) internal.insert(list.begin(), list.end());
     return Tree::from_internal(roots, apex, std::move(internal));
@@ -270,6 +334,91 @@ class Driver {
     w.fallbacks = fallbacks;
   }
 
+  // The split's output from an adaptive construction's leaf pieces: the
+  // pieces by triangle, a triangle's by root and depth first (the order of
+  // run_triangle: leaf keys aligned to the deepest level compare so), new
+  // vertices numbered by first appearance in that order (what
+  // number_vertices gives), each edge vertex's definition taken in the
+  // final tree (Engine::edge_definition_of). Cases go to one chunk.
+  void adopt(const Tree& tree, LeafPieces& lp, Work& w) {
+    w.input = fingerprint(mesh_);
+    typename Path::Rounding guard;
+    (void)guard;
+    Path path = make_();
+    Engine<Path> engine(mesh_, tree, path, ConeCache::shared(tree.roots(), 1));
+    const std::size_t nt = mesh_.triangles.size(), nr = lp.by_root.size();
+    struct Slot {
+      NodeKey order;
+      std::uint32_t root, index;
+    };
+    std::vector<std::size_t> at(nt + 1, 0);
+    std::size_t n_refs = 0;
+    for (const auto& ch : lp.by_root) {
+      for (const PieceRef& p : ch.pieces) ++at[p.tri + 1];
+      n_refs += ch.refs.size();
+    }
+    for (std::size_t t = 0; t < nt; ++t) at[t + 1] += at[t];
+    std::vector<Slot> slots(at[nt]);
+    {
+      std::vector<std::size_t> next(at.begin(), at.end() - 1);
+      for (std::uint32_t r = 0; r < nr; ++r)
+        for (std::uint32_t j = 0; j < lp.by_root[r].pieces.size(); ++j) {
+          const NodeKey leaf = lp.by_root[r].pieces[j].leaf;
+          slots[next[lp.by_root[r].pieces[j].tri]++] = {leaf << (2 * (kMaxDepth - key_depth(leaf))), r, j};
+        }
+    }
+    for (std::size_t t = 0; t < nt; ++t)
+      std::sort(slots.begin() + static_cast<std::ptrdiff_t>(at[t]), slots.begin() + static_cast<std::ptrdiff_t>(at[t + 1]),
+                [](const Slot& x, const Slot& y) { return x.order < y.order; });
+    constexpr std::uint32_t kNone = ~std::uint32_t(0);
+    std::vector<std::vector<std::uint32_t>> number(nr);
+    std::size_t n_fresh = 0;
+    for (std::uint32_t r = 0; r < nr; ++r) {
+      number[r].assign(lp.by_root[r].fresh.size(), kNone);
+      n_fresh += lp.by_root[r].fresh.size();
+    }
+    std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
+    index.reserve(n_fresh);
+    w.pieces.resize(slots.size());
+    w.refs.resize(n_refs);
+    w.fresh.clear();
+    w.fresh.reserve(n_fresh);
+    std::size_t ref_at = 0;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const Chunk<Path>& ch = lp.by_root[slots[i].root];
+      PieceRef p = ch.pieces[slots[i].index];
+      const std::uint32_t first = static_cast<std::uint32_t>(ref_at);
+      for (std::uint32_t k = 0; k < p.count; ++k) {
+        const std::uint32_t ref = ch.refs[p.first + k];
+        if (ref < w.n_in) {
+          w.refs[ref_at++] = ref;
+          continue;
+        }
+        std::uint32_t& num = number[slots[i].root][ref - w.n_in];
+        if (num == kNone) {
+          const V<Path>& x = ch.fresh[ref - w.n_in];
+          const auto it = index.emplace(Path::key(x), w.n_in + static_cast<std::uint32_t>(w.fresh.size()));
+          if (it.second) {
+            w.fresh.push_back(x);
+            if (x.sup.kind == Support::edge) w.fresh.back().dir = engine.edge_definition_of(x);
+          }
+          num = it.first->second;
+        }
+        w.refs[ref_at++] = num;
+      }
+      p.first = first;
+      w.pieces[i] = p;
+    }
+    w.chunks.assign(1, Chunk<Path>());
+    for (const auto& ch : lp.by_root)
+      for (int k = 0; k < kCaseCodeCount; ++k) w.chunks[0].cases[k] += ch.cases[k];
+    w.chunks[0].degenerate = lp.degenerate;
+    lp.by_root.clear();
+    w.evals = lp.evals + path.sign_evaluations();
+    w.fallbacks = lp.fallbacks + path.exact_fallbacks();
+    w.path.emplace(std::move(path));
+  }
+
   // Vertex numbers by first appearance in chunk order, whatever the thread
   // count, computed in parallel: a vertex inside input triangle t is made
   // only by t, in t's chunk, where it is already unique; an edge vertex may
@@ -372,7 +521,10 @@ class Driver {
     const std::size_t n = offset.back();
     side_by_side(w.threads, [&] { res.triangles.resize(n); }, [&] { res.node.resize(n); },
                  [&] { res.source.resize(n); }, [&] { res.kase.resize(n); });
-    parallel_for_paths(w.threads, pieces.size(), [&](Path& path, std::size_t i) {
+    // Each thread's Offsets (made at its first piece with flat vertices)
+    // keeps the exact offsets it computed: neighbouring pieces share vertices.
+    parallel_for_paths_with<std::optional<Offsets>>(w.threads, pieces.size(), [&](Path& path, std::optional<Offsets>& off,
+                                                                                 std::size_t i) {
       const PieceRef& p = pieces[i];
       const std::uint32_t* v = w.refs.data() + p.first;
       const std::size_t at = offset[i];
@@ -380,8 +532,8 @@ class Driver {
         for (std::uint32_t k = 1; k + 1 < p.count; ++k) res.triangles[at + k - 1] = {v[0], v[k], v[k + 1]};
       } else {
         std::vector<Tri> tris;
-        Offsets off(mesh_, tree.apex(), w, path);
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), off, tris);
+        if (!off) off.emplace(mesh_, tree.apex(), w, path);
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), *off, tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -426,17 +578,23 @@ class Driver {
   }
 
   // f(path, i) likewise, each thread with its own path, in round-upward
-  // mode (the interval filters of Offsets).
-  template <class F>
-  void parallel_for_paths(int threads, std::size_t n, F&& f) const {
+  // mode (the interval filters of Offsets); with a State, f(path, state, i),
+  // each thread with its own state (scratch space kept from one i to the next).
+  template <class State, class F>
+  void parallel_for_paths_with(int threads, std::size_t n, F&& f) const {
     const std::size_t block = std::max<std::size_t>(1, std::min<std::size_t>(1024, n / (16 * static_cast<std::size_t>(threads)) + 1));
     std::atomic<std::size_t> next{0};
     run_threads(threads, [&]() {
       CGAL::Protect_FPU_rounding<true> upward;
       Path path = make_();
+      State state{};
       for (std::size_t lo; (lo = next.fetch_add(block)) < n;)
-        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(path, i);
+        for (std::size_t i = lo, hi = std::min(n, lo + block); i < hi; ++i) f(path, state, i);
     });
+  }
+  template <class F>
+  void parallel_for_paths(int threads, std::size_t n, F&& f) const {
+    parallel_for_paths_with<char>(threads, n, [&](Path& path, char&, std::size_t i) { f(path, i); });
   }
 
   // Non-uniform trees: a large leaf's piece gets the vertices that smaller
@@ -453,13 +611,22 @@ class Driver {
     auto& pieces = w.pieces;
     auto& refs = w.refs;
     const std::unordered_map<NodeKey, std::array<IVec3, 3>> faces = leaf_faces(tree);
-    // New vertices on each input edge, from every triangle.
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> on_edge;
-    for (std::size_t i = 0; i < fresh.size(); ++i)
-      if (fresh[i].sup.kind == Support::edge)
-        on_edge[{fresh[i].sup.a, fresh[i].sup.b}].push_back(n_in + static_cast<std::uint32_t>(i));
+    // New vertices on each input edge (a, b), from every triangle, bucketed
+    // by a: (b, vertex) at on_edge[edge_at[a] ..].
+    std::vector<std::uint32_t> edge_at(n_in + 1, 0);
+    for (const auto& x : fresh)
+      if (x.sup.kind == Support::edge) ++edge_at[x.sup.a + 1];
+    for (std::uint32_t a = 0; a < n_in; ++a) edge_at[a + 1] += edge_at[a];
+    std::vector<std::array<std::uint32_t, 2>> on_edge(edge_at[n_in]);
+    {
+      std::vector<std::uint32_t> next(edge_at.begin(), edge_at.end() - 1);
+      for (std::size_t i = 0; i < fresh.size(); ++i)
+        if (fresh[i].sup.kind == Support::edge)
+          on_edge[next[fresh[i].sup.a]++] = {fresh[i].sup.b, n_in + static_cast<std::uint32_t>(i)};
+    }
     // Triangles are independent: each group of pieces (one input triangle)
-    // is done in parallel into its own output, concatenated in order.
+    // is done in parallel; a group's insertions (piece, edge, order along
+    // it, vertex) are kept only where there are some, and spliced in after.
     std::vector<std::pair<std::size_t, std::size_t>> groups;
     for (std::size_t i = 0; i < pieces.size();) {
       std::size_t j = i;
@@ -467,22 +634,31 @@ class Driver {
       groups.push_back({i, j});
       i = j;
     }
-    std::vector<std::vector<PieceRef>> group_pieces(groups.size());
-    std::vector<std::vector<std::uint32_t>> group_refs(groups.size());
-    parallel_for_paths(w.threads, groups.size(), [&](Path& path, std::size_t g) {
-      const std::size_t i = groups[g].first, j = groups[g].second;
-      std::vector<PieceRef>& out_pieces = group_pieces[g];
-      std::vector<std::uint32_t>& out_refs = group_refs[g];
-      // Candidates: every new vertex of this triangle's pieces and edges.
+    struct Insertion {
+      std::size_t piece, edge;
+      Rational along;
+      std::uint32_t vertex;
+    };
+    struct Scratch {
       std::vector<std::uint32_t> cand;
+      std::vector<IBox> box;                     // the group's piece vertices' boxes
+      std::vector<std::size_t> box_at;           // piece k − i's first box
+      std::vector<std::array<double, 6>> bound;  // piece k − i's bounding box
+    };
+    std::vector<std::vector<Insertion>> inserted(groups.size());
+    parallel_for_paths_with<Scratch>(w.threads, groups.size(), [&](Path& path, Scratch& sc, std::size_t g) {
+      const std::size_t i = groups[g].first, j = groups[g].second;
+      // Candidates: every new vertex of this triangle's pieces and edges.
+      std::vector<std::uint32_t>& cand = sc.cand;
+      cand.clear();
       for (std::size_t k = i; k < j; ++k)
         for (std::uint32_t m = 0; m < pieces[k].count; ++m)
           if (refs[pieces[k].first + m] >= n_in) cand.push_back(refs[pieces[k].first + m]);
       const Tri& T = mesh_.triangles[pieces[i].tri];
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
-        auto it = on_edge.find({a, b});
-        if (it != on_edge.end()) cand.insert(cand.end(), it->second.begin(), it->second.end());
+        for (std::uint32_t k = edge_at[a]; k < edge_at[a + 1]; ++k)
+          if (on_edge[k][0] == b) cand.push_back(on_edge[k][1]);
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
@@ -492,19 +668,20 @@ class Driver {
       // T ∩ the closed leaf), so a candidate box off that bounding box rules
       // the pair out (exact paths only: the fast path's pieces are not
       // exactly T ∩ leaf).
-      std::vector<std::vector<IBox>> piece_box(j - i);
-      std::vector<std::array<double, 6>> bound(j - i);
+      sc.box.clear();
+      sc.box_at.clear();
+      sc.bound.clear();
       for (std::size_t k = i; k < j; ++k) {
-        auto& pb = piece_box[k - i];
-        auto& bb = bound[k - i];
-        bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+        sc.box_at.push_back(sc.box.size());
+        std::array<double, 6> bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
         for (std::uint32_t m = 0; m < pieces[k].count; ++m) {
-          pb.push_back(off.box(refs[pieces[k].first + m]));
+          sc.box.push_back(off.box(refs[pieces[k].first + m]));
           for (int d = 0; d < 3; ++d) {
-            bb[d] = std::min(bb[d], pb.back()[d].inf());
-            bb[3 + d] = std::max(bb[3 + d], pb.back()[d].sup());
+            bb[d] = std::min(bb[d], sc.box.back()[d].inf());
+            bb[3 + d] = std::max(bb[3 + d], sc.box.back()[d].sup());
           }
         }
+        sc.bound.push_back(bb);
       }
       // Exact paths: every candidate and piece vertex lies exactly in T's
       // plane; an axis on which T's normal is certainly non-zero.
@@ -514,7 +691,7 @@ class Driver {
         for (int d = 0; d < 3; ++d)
           if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
       }
-      std::vector<std::vector<std::vector<std::pair<Rational, std::uint32_t>>>> extra(j - i);
+      std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
         // Exact sign of g·(x − O): on the box when it decides, else from the
@@ -525,7 +702,7 @@ class Driver {
           return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
         };
         for (std::size_t k = i; k < j; ++k) {
-          const auto& bb = bound[k - i];
+          const auto& bb = sc.bound[k - i];
           if (!Path::kApproximate && (xb[0].sup() < bb[0] || xb[1].sup() < bb[1] || xb[2].sup() < bb[2] ||
                                       xb[0].inf() > bb[3] || xb[1].inf() > bb[4] || xb[2].inf() > bb[5]))
             continue;
@@ -535,47 +712,43 @@ class Driver {
           const std::array<IVec3, 3>& f = faces.at(p.leaf);
           if (sign(f[0]) < 0 || sign(f[1]) < 0 || sign(f[2]) < 0) continue;
           // Leaf p.leaf holds c: on an edge of its piece, or inside it.
-          const auto& pb = piece_box[k - i];
-          if (extra[k - i].empty()) extra[k - i].resize(p.count);
+          const IBox* pb = sc.box.data() + sc.box_at[k - i];
           for (std::size_t s = 0; s < p.count; ++s) {
             const std::size_t s1 = (s + 1) % p.count;
             if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
             Rational along;
             if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, along)) continue;
-            extra[k - i][s].push_back({along, c});
+            out.push_back({k, s, along, c});
             break;
           }
         }
       }
-      for (std::size_t k = i; k < j; ++k) {
-        const PieceRef& p = pieces[k];
-        std::vector<std::uint32_t> poly(refs.begin() + p.first, refs.begin() + p.first + p.count);
-        auto& ex = extra[k - i];
-        const bool any = !ex.empty();
-        PieceRef np = p;
-        np.first = static_cast<std::uint32_t>(out_refs.size());
-        for (std::size_t s = 0; s < poly.size(); ++s) {
-          out_refs.push_back(poly[s]);
-          if (any) {
-            std::sort(ex[s].begin(), ex[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-            for (const auto& e : ex[s]) out_refs.push_back(e.second);
-          }
-        }
-        np.count = static_cast<std::uint32_t>(out_refs.size()) - np.first;
-        np.flats = np.count != p.count;
-        out_pieces.push_back(np);
-      }
+      std::sort(out.begin(), out.end(), [](const Insertion& x, const Insertion& y) {
+        if (x.piece != y.piece || x.edge != y.edge) return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
+        return x.along != y.along ? x.along < y.along : x.vertex < y.vertex;
+      });
     });
-    pieces.clear();
-    refs.clear();
+    std::size_t n_inserted = 0;
+    for (const auto& v : inserted) n_inserted += v.size();
+    if (n_inserted == 0) return;
+    // Splice: each piece's refs, an edge's insertions after its first vertex.
+    UninitVector<std::uint32_t> spliced(refs.size() + n_inserted);
+    std::size_t at = 0;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      const std::uint32_t base = static_cast<std::uint32_t>(refs.size());
-      for (PieceRef p : group_pieces[g]) {
-        p.first += base;
-        pieces.push_back(p);
+      auto ins = inserted[g].begin();
+      for (std::size_t k = groups[g].first; k < groups[g].second; ++k) {
+        PieceRef& p = pieces[k];
+        const std::uint32_t first = static_cast<std::uint32_t>(at);
+        for (std::size_t s = 0; s < p.count; ++s) {
+          spliced[at++] = refs[p.first + s];
+          for (; ins != inserted[g].end() && ins->piece == k && ins->edge == s; ++ins) spliced[at++] = ins->vertex;
+        }
+        p.flats = at - first != p.count;
+        p.first = first;
+        p.count = static_cast<std::uint32_t>(at - first);
       }
-      refs.insert(refs.end(), group_refs[g].begin(), group_refs[g].end());
     }
+    refs = std::move(spliced);
   }
 
   // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and
@@ -630,11 +803,13 @@ class Driver {
       const RVec3 pa = off.exact(poly[a]), pb = off.exact(poly[b]), pc = off.exact(poly[c]);
       return !(vec::cross(vec::sub(pb, pa), vec::sub(pc, pb)) == zero);
     };
+    // Whether each remaining vertex is a corner: decided once, then only for
+    // the two neighbours of each clipped ear (the only ones whose edges change).
+    std::vector<char> is_corner(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) is_corner[k] = corner(k);
     while (idx.size() > 3) {
       const std::size_t n = idx.size();
-      std::vector<bool> is_corner(n);
-      int corners = 0;
-      for (std::size_t k = 0; k < n; ++k) corners += (is_corner[k] = corner(k));
+      const int corners = static_cast<int>(std::count(is_corner.begin(), is_corner.end(), 1));
       std::size_t pick = n;
       for (std::size_t k = 0; k < n && pick == n; ++k) {
         if (!is_corner[k]) continue;
@@ -643,6 +818,10 @@ class Driver {
       TETRATREE_CHECK(pick < n, "no ear in a piece polygon");
       out.push_back({poly[idx[(pick + n - 1) % n]], poly[idx[pick]], poly[idx[(pick + 1) % n]]});
       idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(pick));
+      is_corner.erase(is_corner.begin() + static_cast<std::ptrdiff_t>(pick));
+      const std::size_t m = idx.size(), before = (pick + m - 1) % m, after = pick % m;
+      is_corner[before] = corner(before);
+      is_corner[after] = corner(after);
     }
     out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
   }
