@@ -262,7 +262,13 @@ QueryIndex::QueryIndex(const Model& model) : data_(std::make_unique<IndexData>()
   D.apex_box = to_box(D.apex_exact);
   CGAL::Protect_FPU_rounding<true> guard;
   D.box.reserve(model.exact_points.size());
-  for (const RVec3& p : model.exact_points) D.box.push_back(to_box(p));
+  for (const RVec3& p : model.exact_points) {
+    D.box.push_back(to_box(p));
+    for (int k = 0; k < 3; ++k) {
+      D.bbox[0][k] = std::min(D.bbox[0][k], D.box.back()[k].inf());
+      D.bbox[1][k] = std::max(D.bbox[1][k], D.box.back()[k].sup());
+    }
+  }
   D.terms = apex_terms(D, model.triangles);
   D.fast = fast_terms(D, model.triangles, D.terms);
   // Per-leaf lists (CSR), leaves numbered in the tree's depth-first order.

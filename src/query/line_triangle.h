@@ -82,6 +82,10 @@ struct IndexData {
   bool deformed = false;
   std::vector<std::array<IV3, 3>> leaf_normals;
   std::vector<IV3> box;          // enclosure of each exact point
+  // The box of every point's enclosure (outward): a query point strictly
+  // outside it is outside the closed surface (a ray away from the box meets
+  // nothing).
+  std::array<Vec3, 2> bbox{Vec3{HUGE_VAL, HUGE_VAL, HUGE_VAL}, Vec3{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
   std::vector<ApexTerms> terms;  // per triangle
   std::vector<FastTerms> fast;   // per position in leaf_tris (leaf order)
   std::vector<EdgeTerms> edges;  // per position in leaf_tris
@@ -364,6 +368,12 @@ bool for_point_leaves(const IndexData& D, const std::array<double, 3>& q, const 
     stop = walk_point_leaves(D, static_cast<std::uint32_t>(r), c, tol, visit);
   });
   return stop;
+}
+
+// Whether p lies strictly outside D.bbox (then outside the solid).
+inline bool outside_bbox(const IndexData& D, const Vec3& p) {
+  const auto& b = D.bbox;
+  return p[0] < b[0][0] || p[0] > b[1][0] || p[1] < b[0][1] || p[1] > b[1][1] || p[2] < b[0][2] || p[2] > b[1][2];
 }
 
 // Sign of a fast dot product with its bound: kUnknown when |v| <= bound.

@@ -9,6 +9,7 @@
 
 #include <CGAL/Mpzf.h>
 
+#include "../remesh/expansion.h"
 #include "line_triangle.h"
 #include "tetratree/error.h"
 #include "tetratree/query/holes.h"
@@ -72,6 +73,69 @@ Meet double_corner_meet(const IndexData& D, const Tri& t, const Vec3& p, int sk,
     se[i] = sg(vec::dot(*q, vec::cross(rel(*v[i], D.apex), rel(*v[(i + 1) % 3], D.apex))));
   }
   return classify(sk, snd, sp, se);
+}
+
+// The exact sign of (u × v)·w for u = u1 − u0, v = v1 − v0, w = w1 − w0 (all
+// doubles), or kUnknown: a semi-static filter on the input doubles, for the
+// signs of a line through P against a source near P, whose terms relative to
+// O (FastTerms, intervals) carry errors of the size |P − O| where these carry
+// errors of the size of the source. Each of the six monomials of the
+// determinant, expanded along u, passes 8 roundings (three differences, the
+// minor's product and difference, the outer product, two additions), so under
+// any rounding mode (unit roundoff ε = 2^-52) the computed value is within
+// γ_8 = 8ε/(1 − 8ε) < 1.8e-15 of the permanent (the sum of the monomials'
+// absolute values, computed here from the rounded differences: its own
+// relative error is below γ_8 too; the bound takes 3e-15). When every
+// difference is exact (Sterbenz: |fl(x − y)| < min(|x|, |y|) implies
+// y/2 <= x <= 2y, rounding being monotonic; or a term is 0), 5 roundings
+// remain: γ_5 < 1.12e-15, the bound takes 1.2e-15. Every nonzero difference
+// must lie in [1e-80, 1e80] (no product under- or overflows); else kUnknown.
+// A zero permanent means a zero factor in every monomial: the sign is 0
+// exactly (a rounded difference is 0 only when its terms are equal).
+int det_sign(const Vec3& u1, const Vec3& u0, const Vec3& v1, const Vec3& v0, const Vec3& w1, const Vec3& w0) {
+  const double u[3] = {u1[0] - u0[0], u1[1] - u0[1], u1[2] - u0[2]}, v[3] = {v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]},
+               w[3] = {w1[0] - w0[0], w1[1] - w0[1], w1[2] - w0[2]};
+  const Vec3* terms[3][2] = {{&u1, &u0}, {&v1, &v0}, {&w1, &w0}};
+  const double* diffs[3] = {u, v, w};
+  bool exact = true;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const double a = std::fabs(diffs[j][i]), x = (*terms[j][0])[i], y = (*terms[j][1])[i];
+      if (a != 0 && !(a >= 1e-80 && a <= 1e80)) return kUnknown;
+      exact = exact && (a < std::min(std::fabs(x), std::fabs(y)) || x == 0 || y == 0);
+    }
+  const double m0 = v[1] * w[2] - v[2] * w[1], m1 = v[2] * w[0] - v[0] * w[2], m2 = v[0] * w[1] - v[1] * w[0];
+  const double det = u[0] * m0 + u[1] * m1 + u[2] * m2;
+  const double a0 = std::fabs(v[1] * w[2]) + std::fabs(v[2] * w[1]), a1 = std::fabs(v[2] * w[0]) + std::fabs(v[0] * w[2]),
+               a2 = std::fabs(v[0] * w[1]) + std::fabs(v[1] * w[0]);
+  const double perm = std::fabs(u[0]) * a0 + std::fabs(u[1]) * a1 + std::fabs(u[2]) * a2;
+  if (perm == 0) return 0;
+  const double bound = (exact ? 1.2e-15 : 3e-15) * perm;
+  return det > bound ? 1 : det < -bound ? -1 : kUnknown;
+}
+
+// The same sign decided exactly where det_sign cannot: Shewchuk's
+// expansions (src/remesh/expansion.h) under round-to-nearest, set here and
+// restored. kUnknown when a nonzero term lies outside [1e-60, 1e60] (the
+// expansions' components then stay far from under- and overflow) or an
+// expansion ran out of capacity.
+int det_sign_exact(const Vec3& u1, const Vec3& u0, const Vec3& v1, const Vec3& v0, const Vec3& w1, const Vec3& w0) {
+  for (const Vec3* t : {&u1, &u0, &v1, &v0, &w1, &w0})
+    for (double x : *t)
+      if (x != 0 && !(std::fabs(x) >= 1e-60 && std::fabs(x) <= 1e60)) return kUnknown;
+  CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+  using detail::Expansion;
+  Expansion u[3], v[3], w[3];
+  for (int i = 0; i < 3; ++i) {
+    u[i] = detail::difference(u1[i], u0[i]);
+    v[i] = detail::difference(v1[i], v0[i]);
+    w[i] = detail::difference(w1[i], w0[i]);
+  }
+  using detail::product;
+  Expansion d = product(u[0], detail::difference(product(v[1], w[2]), product(v[2], w[1])));
+  detail::add(d, product(u[1], detail::difference(product(v[2], w[0]), product(v[0], w[2]))));
+  detail::add(d, product(u[2], detail::difference(product(v[0], w[1]), product(v[1], w[0]))));
+  return d.ok ? d.sign() : kUnknown;
 }
 
 // The positions (in list L) of the triangles of `leaves`, each triangle once
@@ -172,7 +236,7 @@ namespace {
 // finite point other than O), then the cell's list, then its first terms.
 Located locate_ahead(const IndexData& D, const Vec3& p) {
   if (D.deformed || !D.apex_double || p == D.apex || !std::isfinite(p[0]) || !std::isfinite(p[1]) ||
-      !std::isfinite(p[2]))
+      !std::isfinite(p[2]) || outside_bbox(D, p))
     return {};
   const Located l = locate(D, {p[0] - D.apex[0], p[1] - D.apex[1], p[2] - D.apex[2]}, D.apex_box, nullptr);
   if (l.nleaves == 1 && D.by_source) __builtin_prefetch(&D.leaf_r2[l.first]);
@@ -226,6 +290,8 @@ void SolidQuery::add(const SolidCounters& n) const {
   inward_ += n.inward;
   fallback_ += n.fallback;
   exact_ += n.exact_tests;
+  near_ += n.near_filter;
+  near_exact_ += n.near_exact;
 }
 
 std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
@@ -270,7 +336,7 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
   return out;
 }
 
-SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_}; }
+SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_, near_, near_exact_}; }
 
 Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located* pre) const {
   const IndexData& D = index_->data();
@@ -278,11 +344,15 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   if (D.apex_double && p == D.apex) return apex_side_;
   for (double x : p)
     if (!std::isfinite(x)) throw UsageError("query point is not finite");
+  if (outside_bbox(D, p)) {
+    ++n_.outward;
+    return Side::outside;
+  }
   const IV3 pbox = to_box(p), &o = D.apex_box;
   const IV3 q = vec::sub(pbox, o);
   std::optional<RVec3> pe, qe;  // exact P and P − O, made on first need
   bool on = false, in_bad = false, out_bad = false, in_odd = false, out_odd = false;
-  std::size_t exact_tests = 0;
+  std::size_t exact_tests = 0, near_tests = 0, near_exact_tests = 0;
   // q in double (rounded; the fast bounds account for it).
   const std::array<double, 3> qd{p[0] - D.apex[0], p[1] - D.apex[1], p[2] - D.apex[2]};
   const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
@@ -292,8 +362,13 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   // Tests the triangle at position i; true when P is on it.
   auto test = [&](std::uint32_t i) {
     const std::uint32_t tri = L.ids[i];
+    // The signs of k (exact, FastTerms), nd, nd − k and the e_i; kUnknown until known exactly.
+    int sk = kUnknown, snd = kUnknown, sp = kUnknown;
+    std::array<int, 3> se{kUnknown, kUnknown, kUnknown};
+    bool near = false;  // stage 1b ran: then intervals (relative to O) would not do better, skip them
     if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
       const FastTerms& F = L.fast[i];
+      sk = F.sk;
       // The edge signs first: two opposite ones mean no meet (most candidates).
       const int e0 = fast_sign(dot(F.m[0]), F.Rm[0] * qs), e1 = fast_sign(dot(F.m[1]), F.Rm[1] * qs);
       if (e0 * e1 == -1) return false;
@@ -301,23 +376,54 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
       if (e2 * e0 == -1 || e2 * e1 == -1) return false;
       const double nd = dot(F.n), bnd = F.Rn * qs;
       const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
-      const Meet m = classify(F.sk, fast_sign(nd, bnd), fast_sign(pv, bp), {e0, e1, e2});
+      snd = fast_sign(nd, bnd), sp = fast_sign(pv, bp);
+      se = {e0, e1, e2};
+      Meet m = classify(sk, snd, sp, se);
       if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
       if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
         (m.t1 < 0 ? in_odd : out_odd) ^= true;
         return false;
       }
+      if (D.by_source) {
+        // Stage 1b: the signs left open, on the input doubles near P: the
+        // filter det_sign, then (for those it leaves open) det_sign_exact.
+        const Vec3* xyz = D.src_points.data();
+        const Tri& t = L.corners[tri];
+        const Vec3 &a = xyz[t[0]], &b = xyz[t[1]], &c = xyz[t[2]];
+        if (p == a || p == b || p == c) {  // P is a corner
+          ++near_tests;
+          return true;
+        }
+        near = true;
+        for (int exact = 0; exact < 2; ++exact) {
+          const auto sign = exact ? det_sign_exact : det_sign;
+          if (sp == kUnknown) sp = sign(b, a, c, a, p, a);  // n·(P − a)
+          if (snd == kUnknown) snd = sign(b, a, c, a, p, D.apex);  // n·(P − O)
+          for (int e = 0; e < 3; ++e)  // (P − O)·(V_e × V_e+1) = ((V_e − P) × (V_e+1 − P))·(P − O)
+            if (se[e] == kUnknown) se[e] = sign(xyz[t[e]], p, xyz[t[(e + 1) % 3]], p, p, D.apex);
+          m = classify(sk, snd, sp, se);
+          if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
+          if ((m.kind == Cross::proper || m.kind == Cross::boundary) && m.t1 != kUnknown) {
+            ++(exact ? near_exact_tests : near_tests);
+            if (m.t1 == 0) return true;  // P is on the plane and on the closed triangle
+            if (m.kind == Cross::proper) (m.t1 < 0 ? in_odd : out_odd) ^= true;
+            else (m.t1 < 0 ? in_bad : out_bad) = true;
+            return false;
+          }
+        }
+      }
     }
-    // Stage 2: intervals.
-    const ApexTerms& T = L.terms[tri];
-    const I nd = vec::dot(T.n, q);
-    const int sk = sign_of(T.k), snd = sign_of(nd), sp = sign_of(nd - T.k);
-    const std::array<int, 3> se{sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))};
-    const Meet m = classify(sk, snd, sp, se);
-    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
-    if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
-      (m.t1 < 0 ? in_odd : out_odd) ^= true;
-      return false;
+    if (!near) {  // Stage 2: intervals.
+      const ApexTerms& T = L.terms[tri];
+      const I nd = vec::dot(T.n, q);
+      sk = sign_of(T.k), snd = sign_of(nd), sp = sign_of(nd - T.k);
+      se = {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))};
+      const Meet m = classify(sk, snd, sp, se);
+      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
+      if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
+        (m.t1 < 0 ? in_odd : out_odd) ^= true;
+        return false;
+      }
     }
     ++exact_tests;
     if (D.by_source && D.apex_double) {  // Stage 3: exact signs on the doubles (corners, O and P are doubles).
@@ -394,6 +500,8 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
     for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
   }
   n_.exact_tests += exact_tests;
+  n_.near_filter += near_tests;
+  n_.near_exact += near_exact_tests;
   if (on) return Side::on_surface;
   if (!out_bad) {
     ++n_.outward;

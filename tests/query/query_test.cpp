@@ -175,9 +175,93 @@ TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
     expect_agreement(m, pts, path + " depth 2");
     for (const Vec3& p : pts) (void)solid.side(p);
     const SolidCounters c = solid.counters();
-    EXPECT_GT(c.exact_tests, 0u) << path;  // the exact stage was reached (points on the surface)
+    EXPECT_GT(c.near_filter + c.near_exact, 0u) << path;  // the stage near P was reached (points on the surface)
     EXPECT_EQ(solid.side(mesh.points[mesh.triangles[0][0]]), Side::on_surface);
   }
+}
+
+// The filter near P and its fallbacks, on a tetrahedron with integer corners
+// (tilted faces) at several scales: points exactly on its faces, on its edges
+// and at its corners (the filter det_sign cannot decide a zero of a tilted
+// plane: the exact expansions must), each moved by one ulp along every axis
+// (signs too small for the filters relative to O, mostly decided by det_sign,
+// some by the expansions), and (scales 2^±210, outside the expansions' range)
+// the same points decided by the Mpzf and rational stages. Plus points on, one
+// ulp outside and one ulp inside the faces of an axis-aligned box (the
+// bounding-box rejection: strictly outside only). All against the brute force.
+TEST(QuerySolid, NearSurfaceFiltersAndTheirFallbacks) {
+  const std::vector<Vec3> corners{{0, 0, 0}, {7, 1, 2}, {2, 6, 1}, {1, 2, 5}};
+  const std::vector<Tri> faces{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::mt19937_64 rng(17);
+  for (int e : {0, -3, 210, -210}) {
+    std::vector<Vec3> c = corners;
+    for (Vec3& v : c)
+      for (double& x : v) x = std::ldexp(x, e);
+    const Mesh mesh = test::make_mesh(c, faces);
+    std::vector<Vec3> pts;
+    auto with_neighbours = [&](const Vec3& p) {
+      pts.push_back(p);
+      for (int k = 0; k < 3; ++k)
+        for (double dir : {HUGE_VAL, -HUGE_VAL}) {
+          if (p[k] == 0) continue;  // a subnormal neighbour: outside the expansions' range
+          Vec3 q = p;
+          q[k] = std::nextafter(p[k], dir);
+          pts.push_back(q);
+        }
+    };
+    for (const Tri& f : faces) {
+      const Vec3 &a = c[f[0]], &b = c[f[1]], &d = c[f[2]];
+      with_neighbours(a);
+      for (int i = 0; i < 6; ++i) {  // exactly on the face: a + s(b − a) + t(d − a), s, t in eighths
+        const double s = static_cast<double>(rng() % 8) / 8, t = static_cast<double>(rng() % (8 - static_cast<int>(8 * s))) / 8;
+        with_neighbours({a[0] + s * (b[0] - a[0]) + t * (d[0] - a[0]), a[1] + s * (b[1] - a[1]) + t * (d[1] - a[1]),
+                         a[2] + s * (b[2] - a[2]) + t * (d[2] - a[2])});
+      }
+      with_neighbours({0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])});  // exact midpoints
+      with_neighbours({(a[0] + b[0] + d[0]) / 3, (a[1] + b[1] + d[1]) / 3, (a[2] + b[2] + d[2]) / 3});
+    }
+    for (int depth : std::abs(e) > 100 ? std::vector<int>{2} : std::vector<int>{1, 3}) {  // (brute force slow far out)
+      const Model m = model_of(mesh, depth);
+      const std::string what = "tetrahedron 2^" + std::to_string(e) + " depth " + std::to_string(depth);
+      expect_agreement(m, pts, what);
+      const QueryIndex index(m);
+      const SolidQuery solid(index);
+      std::size_t on = 0;
+      for (const Vec3& p : pts) on += solid.side(p) == Side::on_surface;
+      EXPECT_GT(on, pts.size() / 8) << what;
+      const SolidCounters n = solid.counters();
+      if (e == 210 || e == -210) {
+        EXPECT_GT(n.exact_tests, 0u) << what;  // beyond the expansions' range: Mpzf and rationals
+        EXPECT_EQ(n.near_exact, 0u) << what;
+      } else {
+        EXPECT_GT(n.near_filter, 0u) << what;
+        EXPECT_GT(n.near_exact, 0u) << what;  // zeros on tilted planes
+        EXPECT_EQ(n.exact_tests, 0u) << what;
+      }
+    }
+  }
+  const Model box = model_of(box_mesh({-1, -0.5, -0.25}, {1.5, 0.75, 2}), 2);
+  const std::array<Vec3, 2> bb{Vec3{-1, -0.5, -0.25}, Vec3{1.5, 0.75, 2}};
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 3; ++k)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < 8; ++i) {
+        Vec3 p;
+        for (int j = 0; j < 3; ++j) p[j] = bb[0][j] + (bb[1][j] - bb[0][j]) * static_cast<double>(rng() % 9) / 8;
+        p[k] = bb[side][k];
+        pts.push_back(p);
+        p[k] = std::nextafter(bb[side][k], side ? HUGE_VAL : -HUGE_VAL);
+        pts.push_back(p);
+        p[k] = std::nextafter(bb[side][k], side ? -HUGE_VAL : HUGE_VAL);
+        pts.push_back(p);
+      }
+  expect_agreement(box, pts, "box faces and one ulp off");
+  const QueryIndex index(box);
+  const SolidQuery solid(index);
+  EXPECT_EQ(solid.side({1.5, 0.75, 2}), Side::on_surface);
+  EXPECT_EQ(solid.side({1.5, 0.75, std::nextafter(2.0, 3.0)}), Side::outside);
+  EXPECT_EQ(solid.side({-1, 0, 1}), Side::on_surface);
+  EXPECT_EQ(solid.side({std::nextafter(-1.0, 0.0), 0, 1}), Side::inside);
 }
 
 // Lines from O through an input vertex and in the plane of input edges: the
