@@ -138,13 +138,23 @@ int det_sign_exact(const Vec3& u1, const Vec3& u0, const Vec3& v1, const Vec3& v
   return d.ok ? d.sign() : kUnknown;
 }
 
-// The positions (in list L) of the triangles of `leaves`, each triangle once
-// (a source may be listed in several of them).
-void gather(const TriList& L, const std::vector<std::uint32_t>& leaves, std::vector<std::uint32_t>& pos) {
+// The positions (in list L) of the triangles of n leaves, each triangle once
+// (a source may be listed in several of them); with `cells` (per leaf, a
+// cell of its grid or Located::kNoCell), only the cell's list of a leaf that
+// has one.
+void gather(const IndexData& D, const TriList& L, const std::uint32_t* leaves, const std::uint32_t* cells, std::size_t n,
+            std::vector<std::uint32_t>& pos) {
+  constexpr std::uint32_t kNoCell = 0xffffffffu;
   pos.clear();
-  for (std::uint32_t leaf : leaves)
-    for (std::uint32_t i = L.begin[leaf]; i < L.begin[leaf + 1]; ++i) pos.push_back(i);
-  if (leaves.size() < 2) return;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (cells && cells[k] != kNoCell) {
+      const IndexData::Cell& c = D.cells[cells[k]];
+      pos.insert(pos.end(), D.cell_pos.begin() + c.begin, D.cell_pos.begin() + c.end);
+      continue;
+    }
+    for (std::uint32_t i = L.begin[leaves[k]]; i < L.begin[leaves[k] + 1]; ++i) pos.push_back(i);
+  }
+  if (n < 2) return;
   std::sort(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] < L.ids[b]; });
   pos.erase(std::unique(pos.begin(), pos.end(), [&](std::uint32_t a, std::uint32_t b) { return L.ids[a] == L.ids[b]; }),
             pos.end());
@@ -166,7 +176,7 @@ std::optional<bool> ray_parity(const IndexData& D, const RVec3& p, const IV3& pb
     leaves.push_back(leaf);
     return false;
   }, from_apex);
-  gather(L, leaves, pos);
+  gather(D, L, leaves.data(), nullptr, leaves.size(), pos);
   bool odd = false;
   for (std::uint32_t i : pos) {
     const Tri& t = L.corners[L.ids[i]];
@@ -199,31 +209,36 @@ namespace query_detail {
 // Where P is (stage one of a query): see locate().
 struct Located {
   static constexpr std::uint32_t kNoCell = 0xffffffffu;
+  static constexpr std::uint32_t kMax = 8;  // leaves kept (P on a tree ray: usually 6)
   bool valid = false;  // computed (else side_protected locates P itself)
   std::uint32_t first = 0, nleaves = 0, cell = kNoCell;
-  Coords<double> fc{0, 0, 0};
-  bool has_fc = false;
+  // The first min(nleaves, kMax) leaves and their cells holding P's direction.
+  std::array<std::uint32_t, kMax> leaf, cells;
 };
 
+// The grid cell of `leaf` holding the direction of cone coordinates c, or kNoCell.
+std::uint32_t cell_of(const IndexData& D, std::uint32_t leaf, const Coords<double>* c) {
+  if (!c || !D.by_source || D.grid_g[leaf] == 0) return Located::kNoCell;
+  const int g = D.grid_g[leaf];
+  const double S = (*c)[0] + (*c)[1] + (*c)[2];  // > 0 for q ≠ 0 (the grid needs it)
+  if (!(S > 0)) return Located::kNoCell;
+  return D.grid_first[leaf] + static_cast<std::uint32_t>(grid_cell((*c)[0] / S, g) * g + grid_cell((*c)[1] / S, g));
+}
+
 // P's leaves, found on the flat tree from q = P − O (q_box its enclosure):
-// the first and their count, the first's cone coordinates, and its grid cell
-// when P has one leaf with a grid. `leaves` (if given) gets every leaf.
+// the first and their count, the first kMax with their grid cells (`cell`:
+// the first's, when P has one leaf). `leaves` (if given) gets every leaf.
 Located locate(const IndexData& D, const std::array<double, 3>& q, const IV3& q_box, std::vector<std::uint32_t>* leaves) {
   Located l;
   l.valid = true;
   if (leaves) leaves->clear();
   for_point_leaves(D, q, q_box, [&](std::uint32_t leaf, const Coords<double>* c) {
-    if (l.nleaves++ == 0) {
-      l.first = leaf;
-      if (c) l.fc = *c, l.has_fc = true;
-    }
+    if (l.nleaves < Located::kMax) l.leaf[l.nleaves] = leaf, l.cells[l.nleaves] = cell_of(D, leaf, c);
+    if (l.nleaves++ == 0) l.first = leaf;
     if (leaves) leaves->push_back(leaf);
     return false;
   });
-  const int g = l.nleaves == 1 && l.has_fc && D.by_source ? D.grid_g[l.first] : 0;
-  const double S = l.fc[0] + l.fc[1] + l.fc[2];  // > 0 for q ≠ 0 (the grid needs it)
-  if (g > 0 && S > 0)
-    l.cell = D.grid_first[l.first] + static_cast<std::uint32_t>(grid_cell(l.fc[0] / S, g) * g + grid_cell(l.fc[1] / S, g));
+  if (l.nleaves == 1) l.cell = l.cells[0];
   return l;
 }
 
@@ -458,16 +473,17 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   // The leaves holding P: usually one; on a tree ray or face several, which
   // may list the same source (then listed in `leaves`).
   thread_local std::vector<std::uint32_t> leaves, pos;
-  const Located loc = pre && pre->valid && pre->nleaves == 1 ? *pre : locate(D, qd, q, &leaves);
+  Located loc = pre && pre->valid ? *pre : locate(D, qd, q, nullptr);
+  if (loc.nleaves > Located::kMax) loc = locate(D, qd, q, &leaves);  // every leaf, whole
   const std::uint32_t first = loc.first, nleaves = loc.nleaves;
+  const std::uint32_t* lv = nleaves <= Located::kMax ? loc.leaf.data() : leaves.data();
   if (nleaves > 0 && D.by_source && D.apex_double) {
     // P beyond every piece of its leaves: nothing beyond P, outside; P nearer
     // than every source plane: nothing on O→P, the status of O. |q|² in
     // double is within a relative 1e-15 of the true one (the bounds allow 1e-10).
     const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
     double lo = D.leaf_r2[first][0], hi = D.leaf_r2[first][1];
-    if (nleaves > 1)
-      for (std::uint32_t leaf : leaves) lo = std::min(lo, D.leaf_r2[leaf][0]), hi = std::max(hi, D.leaf_r2[leaf][1]);
+    for (std::uint32_t k = 1; k < nleaves; ++k) lo = std::min(lo, D.leaf_r2[lv[k]][0]), hi = std::max(hi, D.leaf_r2[lv[k]][1]);
     if (qq > hi) {
       ++n_.outward;
       return Side::outside;
@@ -496,7 +512,26 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   } else if (nleaves == 1) {
     for (std::uint32_t i = L.begin[first]; i < L.begin[first + 1] && !on; ++i) on = test(i);
   } else if (nleaves > 1) {
-    gather(L, leaves, pos);
+    // P on a face or ray of the tree: in each leaf, the cell holding P's
+    // direction (the line O P has one direction), each source once.
+    const bool cells = nleaves <= Located::kMax;
+    if (cells && D.by_source && D.apex_double) {  // the radial bounds over those cells (and whole leaves)
+      const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+      double lo = HUGE_VAL, hi = 0;
+      for (std::uint32_t k = 0; k < nleaves; ++k) {
+        const double* r = loc.cells[k] != Located::kNoCell ? D.cells[loc.cells[k]].r2 : D.leaf_r2[lv[k]].data();
+        lo = std::min(lo, r[0]), hi = std::max(hi, r[1]);
+      }
+      if (qq > hi) {
+        ++n_.outward;
+        return Side::outside;
+      }
+      if (qq < lo && apex_side_ != Side::on_surface) {
+        ++n_.inward;
+        return apex_side_;
+      }
+    }
+    gather(D, L, lv, cells ? loc.cells.data() : nullptr, nleaves, pos);
     for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
   }
   n_.exact_tests += exact_tests;

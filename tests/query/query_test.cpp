@@ -139,7 +139,8 @@ TEST(QuerySolid, AgreesWithBruteForceOnLimitCaseFamilies) {
 // Points exactly on and next to the surface on models whose leaves hold many
 // input triangles (depth 2: per-leaf grids, radial bounds, the exact stage on
 // the input doubles): input vertices, edge midpoints and centroids, each also
-// moved by one ulp along every axis; plus points near O and far out.
+// moved by one ulp along every axis; points on tree rays and faces from O
+// out through the surface; plus points near O and far out.
 TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
   std::vector<std::string> meshes{test::repo_mesh_dir() + "/sphere966.off"};
   if (!test::shared_mesh_dir().empty()) meshes.push_back(test::shared_mesh_dir() + "/elephant.off");
@@ -165,6 +166,21 @@ TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
       nudged({(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3});
     }
     const Vec3& o = m.tree.apex();
+    // Along tree rays and faces (P in several leaves: each leaf's cell),
+    // through the surface: dyadic steps from O out to beyond the mesh.
+    const auto lv = m.tree.leaves();
+    const std::array<Vec3, 2> bb = bounding_box(m);
+    const double far = std::max({bb[1][0] - bb[0][0], bb[1][1] - bb[0][1], bb[1][2] - bb[0][2]});
+    for (int i = 0; i < 10; ++i) {
+      const Cone c = m.tree.cone(lv[rng() % lv.size()]);
+      const std::size_t i0 = rng() % 3, i1 = (i0 + 1 + rng() % 2) % 3;
+      const Vec3 &r = c.ray[i0], &r2 = c.ray[i1];
+      const Vec3 d = i % 2 ? r : Vec3{r[0] + r2[0], r[1] + r2[1], r[2] + r2[2]};
+      for (int k = 1; k <= 24; ++k) {
+        const double s = std::ldexp(far, -5) * k;
+        pts.push_back({o[0] + s * d[0], o[1] + s * d[1], o[2] + s * d[2]});
+      }
+    }
     std::uniform_real_distribution<double> u(-1, 1);
     for (double s : {1e-6, 1e-3, 1e3}) {
       const Vec3 d{u(rng), u(rng), u(rng)};
