@@ -9,7 +9,6 @@
 
 #include <CGAL/Mpzf.h>
 
-#include "../remesh/expansion.h"
 #include "line_triangle.h"
 #include "tetratree/error.h"
 #include "tetratree/query/holes.h"
@@ -112,30 +111,6 @@ int det_sign(const Vec3& u1, const Vec3& u0, const Vec3& v1, const Vec3& v0, con
   if (perm == 0) return 0;
   const double bound = (exact ? 1.2e-15 : 3e-15) * perm;
   return det > bound ? 1 : det < -bound ? -1 : kUnknown;
-}
-
-// The same sign decided exactly where det_sign cannot: Shewchuk's
-// expansions (src/remesh/expansion.h) under round-to-nearest, set here and
-// restored. kUnknown when a nonzero term lies outside [1e-60, 1e60] (the
-// expansions' components then stay far from under- and overflow) or an
-// expansion ran out of capacity.
-int det_sign_exact(const Vec3& u1, const Vec3& u0, const Vec3& v1, const Vec3& v0, const Vec3& w1, const Vec3& w0) {
-  for (const Vec3* t : {&u1, &u0, &v1, &v0, &w1, &w0})
-    for (double x : *t)
-      if (x != 0 && !(std::fabs(x) >= 1e-60 && std::fabs(x) <= 1e60)) return kUnknown;
-  CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
-  using detail::Expansion;
-  Expansion u[3], v[3], w[3];
-  for (int i = 0; i < 3; ++i) {
-    u[i] = detail::difference(u1[i], u0[i]);
-    v[i] = detail::difference(v1[i], v0[i]);
-    w[i] = detail::difference(w1[i], w0[i]);
-  }
-  using detail::product;
-  Expansion d = product(u[0], detail::difference(product(v[1], w[2]), product(v[2], w[1])));
-  detail::add(d, product(u[1], detail::difference(product(v[2], w[0]), product(v[0], w[2]))));
-  detail::add(d, product(u[2], detail::difference(product(v[0], w[1]), product(v[1], w[0]))));
-  return d.ok ? d.sign() : kUnknown;
 }
 
 // The positions (in list L) of the triangles of n leaves, each triangle once
@@ -306,7 +281,6 @@ void SolidQuery::add(const SolidCounters& n) const {
   fallback_ += n.fallback;
   exact_ += n.exact_tests;
   near_ += n.near_filter;
-  near_exact_ += n.near_exact;
 }
 
 std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads) const {
@@ -351,7 +325,7 @@ std::vector<Side> SolidQuery::sides(const std::vector<Vec3>& points, int threads
   return out;
 }
 
-SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_, near_, near_exact_}; }
+SolidCounters SolidQuery::counters() const { return {queries_, outward_, inward_, fallback_, exact_, near_}; }
 
 Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located* pre) const {
   const IndexData& D = index_->data();
@@ -367,23 +341,33 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   const IV3 q = vec::sub(pbox, o);
   std::optional<RVec3> pe, qe;  // exact P and P − O, made on first need
   bool on = false, in_bad = false, out_bad = false, in_odd = false, out_odd = false;
-  std::size_t exact_tests = 0, near_tests = 0, near_exact_tests = 0;
+  std::size_t exact_tests = 0, near_tests = 0;
   // q in double (rounded; the fast bounds account for it).
   const std::array<double, 3> qd{p[0] - D.apex[0], p[1] - D.apex[1], p[2] - D.apex[2]};
   const double qs = std::fabs(qd[0]) + std::fabs(qd[1]) + std::fabs(qd[2]);
   const double u16 = 16 * std::ldexp(1.0, -53);
   auto dot = [&](const double* c) { return c[0] * qd[0] + c[1] * qd[1] + c[2] * qd[2]; };
   const TriList L = solid_list(D);
+  // Exact signs met: 1 P is on the triangle, 0 it is not (the parities and
+  // flags updated), -1 undecided (a sign still open, or the line in its plane).
+  auto settle = [&](const Meet& m) {
+    if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return 0;
+    if ((m.kind != Cross::proper && m.kind != Cross::boundary) || m.t1 == kUnknown) return -1;
+    if (m.t1 == 0) return 1;  // P in the plane, on the closed triangle
+    if (m.kind == Cross::proper) (m.t1 < 0 ? in_odd : out_odd) ^= true;
+    else (m.t1 < 0 ? in_bad : out_bad) = true;
+    return 0;
+  };
   // Tests the triangle at position i; true when P is on it.
   auto test = [&](std::uint32_t i) {
     const std::uint32_t tri = L.ids[i];
-    // The signs of k (exact, FastTerms), nd, nd − k and the e_i; kUnknown until known exactly.
+    // The signs of k, nd, nd − k and the e_i; kUnknown until known exactly.
     int sk = kUnknown, snd = kUnknown, sp = kUnknown;
     std::array<int, 3> se{kUnknown, kUnknown, kUnknown};
-    bool near = false;  // stage 1b ran: then intervals (relative to O) would not do better, skip them
+    const bool doubles = D.by_source && D.apex_double;  // corners, O and P are doubles
     if (D.apex_double) {  // Stage 1: doubles with static-style bounds (q̂ = fl(p − O) needs O a double).
       const FastTerms& F = L.fast[i];
-      sk = F.sk;
+      sk = F.sk;  // exact
       // The edge signs first: two opposite ones mean no meet (most candidates).
       const int e0 = fast_sign(dot(F.m[0]), F.Rm[0] * qs), e1 = fast_sign(dot(F.m[1]), F.Rm[1] * qs);
       if (e0 * e1 == -1) return false;
@@ -393,65 +377,50 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
       const double pv = nd - F.k, bp = 1.01 * (bnd + F.Rk) + u16 * std::fabs(nd);
       snd = fast_sign(nd, bnd), sp = fast_sign(pv, bp);
       se = {e0, e1, e2};
-      Meet m = classify(sk, snd, sp, se);
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
-      if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
-        (m.t1 < 0 ? in_odd : out_odd) ^= true;
-        return false;
-      }
-      if (D.by_source) {
-        // Stage 1b: the signs left open, on the input doubles near P: the
-        // filter det_sign, then (for those it leaves open) det_sign_exact.
-        const Vec3* xyz = D.src_points.data();
+      const int r = settle(classify(sk, snd, sp, se));
+      if (r >= 0) return r == 1;
+      if (doubles) {
         const Tri& t = L.corners[tri];
-        const Vec3 &a = xyz[t[0]], &b = xyz[t[1]], &c = xyz[t[2]];
-        if (p == a || p == b || p == c) {  // P is a corner
+        if (p == D.src_points[t[0]] || p == D.src_points[t[1]] || p == D.src_points[t[2]]) {  // P is a corner
           ++near_tests;
           return true;
         }
-        near = true;
-        for (int exact = 0; exact < 2; ++exact) {
-          const auto sign = exact ? det_sign_exact : det_sign;
-          if (sp == kUnknown) sp = sign(b, a, c, a, p, a);  // n·(P − a)
-          if (snd == kUnknown) snd = sign(b, a, c, a, p, D.apex);  // n·(P − O)
-          for (int e = 0; e < 3; ++e)  // (P − O)·(V_e × V_e+1) = ((V_e − P) × (V_e+1 − P))·(P − O)
-            if (se[e] == kUnknown) se[e] = sign(xyz[t[e]], p, xyz[t[(e + 1) % 3]], p, p, D.apex);
-          m = classify(sk, snd, sp, se);
-          if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
-          if ((m.kind == Cross::proper || m.kind == Cross::boundary) && m.t1 != kUnknown) {
-            ++(exact ? near_exact_tests : near_tests);
-            if (m.t1 == 0) return true;  // P is on the plane and on the closed triangle
-            if (m.kind == Cross::proper) (m.t1 < 0 ? in_odd : out_odd) ^= true;
-            else (m.t1 < 0 ? in_bad : out_bad) = true;
-            return false;
-          }
-        }
       }
     }
-    if (!near) {  // Stage 2: intervals.
+    {  // Stage 2: intervals, for the signs still open.
       const ApexTerms& T = L.terms[tri];
-      const I nd = vec::dot(T.n, q);
-      sk = sign_of(T.k), snd = sign_of(nd), sp = sign_of(nd - T.k);
-      se = {sign_of(vec::dot(q, T.m[0])), sign_of(vec::dot(q, T.m[1])), sign_of(vec::dot(q, T.m[2]))};
-      const Meet m = classify(sk, snd, sp, se);
-      if (m.kind == Cross::none || (m.t0 != kUnknown && m.t0 <= 0)) return false;
-      if (m.kind == Cross::proper && m.t0 == 1 && m.t1 != kUnknown && m.t1 != 0) {
-        (m.t1 < 0 ? in_odd : out_odd) ^= true;
-        return false;
+      if (sk == kUnknown) sk = sign_of(T.k);
+      if (snd == kUnknown || sp == kUnknown) {
+        const I nd = vec::dot(T.n, q);
+        if (snd == kUnknown) snd = sign_of(nd);
+        if (sp == kUnknown) sp = sign_of(nd - T.k);
       }
+      for (int e = 0; e < 3; ++e)
+        if (se[e] == kUnknown) se[e] = sign_of(vec::dot(q, T.m[e]));
+      const int r = settle(classify(sk, snd, sp, se));
+      if (r >= 0) return r == 1;
     }
-    ++exact_tests;
-    if (D.by_source && D.apex_double) {  // Stage 3: exact signs on the doubles (corners, O and P are doubles).
-      for (std::uint32_t v : L.corners[tri])
-        if (D.src_points[v] == p) return true;  // P is a corner
-      const Meet x = double_corner_meet(D, L.corners[tri], p, L.fast[i].sk, snd, sp, se);
-      if (x.kind != Cross::coplanar) {
-        if (x.kind == Cross::none || x.t0 <= 0) return false;
-        if (x.t1 == 0) return true;
-        if (x.kind == Cross::proper) (x.t1 < 0 ? in_odd : out_odd) ^= true;
-        else (x.t1 < 0 ? in_bad : out_bad) = true;
-        return false;
+    if (doubles) {
+      // Stage 2b: the signs still open, on the input doubles near P
+      // (det_sign: errors of the size of the source, not of |P − O|).
+      const Vec3* xyz = D.src_points.data();
+      const Tri& t = L.corners[tri];
+      const Vec3 &a = xyz[t[0]], &b = xyz[t[1]], &c = xyz[t[2]];
+      if (sp == kUnknown) sp = det_sign(b, a, c, a, p, a);  // n·(P − a)
+      if (snd == kUnknown) snd = det_sign(b, a, c, a, p, D.apex);  // n·(P − O)
+      for (int e = 0; e < 3; ++e)  // (P − O)·(V_e × V_e+1) = ((V_e − P) × (V_e+1 − P))·(P − O)
+        if (se[e] == kUnknown) se[e] = det_sign(xyz[t[e]], p, xyz[t[(e + 1) % 3]], p, p, D.apex);
+      int r = settle(classify(sk, snd, sp, se));
+      if (r >= 0) {
+        ++near_tests;
+        return r == 1;
       }
+      // Stage 3: exact signs on the doubles (Mpzf), for those still open.
+      ++exact_tests;
+      r = settle(double_corner_meet(D, t, p, sk, snd, sp, se));
+      if (r >= 0) return r == 1;
+    } else {
+      ++exact_tests;
     }
     if (!pe) {
       pe = to_rational(p);
@@ -536,7 +505,6 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   }
   n_.exact_tests += exact_tests;
   n_.near_filter += near_tests;
-  n_.near_exact += near_exact_tests;
   if (on) return Side::on_surface;
   if (!out_bad) {
     ++n_.outward;

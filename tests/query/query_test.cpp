@@ -191,18 +191,17 @@ TEST(QuerySolid, OnAndNextToTheSurfaceWithLeafGrids) {
     expect_agreement(m, pts, path + " depth 2");
     for (const Vec3& p : pts) (void)solid.side(p);
     const SolidCounters c = solid.counters();
-    EXPECT_GT(c.near_filter + c.near_exact, 0u) << path;  // the stage near P was reached (points on the surface)
+    EXPECT_GT(c.near_filter, 0u) << path;  // the stage near P was reached (points on the surface)
     EXPECT_EQ(solid.side(mesh.points[mesh.triangles[0][0]]), Side::on_surface);
   }
 }
 
-// The filter near P and its fallbacks, on a tetrahedron with integer corners
-// (tilted faces) at several scales: points exactly on its faces, on its edges
-// and at its corners (the filter det_sign cannot decide a zero of a tilted
-// plane: the exact expansions must), each moved by one ulp along every axis
-// (signs too small for the filters relative to O, mostly decided by det_sign,
-// some by the expansions), and (scales 2^±210, outside the expansions' range)
-// the same points decided by the Mpzf and rational stages. Plus points on, one
+// The filter near P and its fallback, on a tetrahedron with integer corners
+// (tilted faces) at several scales (2^±210: beyond the filter's range for
+// some terms): points exactly on its faces, on its edges and at its corners
+// (the filter det_sign cannot decide a zero of a tilted plane: the exact
+// stage must), each moved by one ulp along every axis (signs too small for
+// the filter relative to O, mostly decided by det_sign). Plus points on, one
 // ulp outside and one ulp inside the faces of an axis-aligned box (the
 // bounding-box rejection: strictly outside only). All against the brute force.
 TEST(QuerySolid, NearSurfaceFiltersAndTheirFallbacks) {
@@ -219,7 +218,7 @@ TEST(QuerySolid, NearSurfaceFiltersAndTheirFallbacks) {
       pts.push_back(p);
       for (int k = 0; k < 3; ++k)
         for (double dir : {HUGE_VAL, -HUGE_VAL}) {
-          if (p[k] == 0) continue;  // a subnormal neighbour: outside the expansions' range
+          if (p[k] == 0) continue;  // (a subnormal neighbour)
           Vec3 q = p;
           q[k] = std::nextafter(p[k], dir);
           pts.push_back(q);
@@ -246,14 +245,8 @@ TEST(QuerySolid, NearSurfaceFiltersAndTheirFallbacks) {
       for (const Vec3& p : pts) on += solid.side(p) == Side::on_surface;
       EXPECT_GT(on, pts.size() / 8) << what;
       const SolidCounters n = solid.counters();
-      if (e == 210 || e == -210) {
-        EXPECT_GT(n.exact_tests, 0u) << what;  // beyond the expansions' range: Mpzf and rationals
-        EXPECT_EQ(n.near_exact, 0u) << what;
-      } else {
-        EXPECT_GT(n.near_filter, 0u) << what;
-        EXPECT_GT(n.near_exact, 0u) << what;  // zeros on tilted planes
-        EXPECT_EQ(n.exact_tests, 0u) << what;
-      }
+      EXPECT_GT(n.near_filter, 0u) << what;
+      EXPECT_GT(n.exact_tests, 0u) << what;  // zeros on tilted planes
     }
   }
   const Model box = model_of(box_mesh({-1, -0.5, -0.25}, {1.5, 0.75, 2}), 2);

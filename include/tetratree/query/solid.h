@@ -33,13 +33,12 @@ enum class Side { inside, outside, on_surface };
 const char* side_name(Side s);
 
 // How queries were decided (counts, for the benchmarks and tests).
-// Triangle tests the filter relative to O left open, on an undeformed exact
-// model: near_filter, decided by the filter on the input doubles near P (or
-// P a corner); near_exact, by the exact expansions after it; exact_tests,
-// those that went on to Mpzf or rationals (every test past the first filter
-// on other models).
+// Triangle tests the filter relative to O left open: near_filter, decided by
+// the filter on the input doubles near P, or P a corner (undeformed exact
+// models); exact_tests, those that went on to exact arithmetic (Mpzf on the
+// input doubles, or rationals; other models: after intervals).
 struct SolidCounters {
-  std::size_t queries = 0, outward = 0, inward = 0, fallback = 0, exact_tests = 0, near_filter = 0, near_exact = 0;
+  std::size_t queries = 0, outward = 0, inward = 0, fallback = 0, exact_tests = 0, near_filter = 0;
 };
 
 class SolidQuery {
@@ -57,7 +56,7 @@ class SolidQuery {
  private:
   const QueryIndex* index_;
   Side apex_side_ = Side::outside;
-  mutable std::atomic<std::size_t> queries_{0}, outward_{0}, inward_{0}, fallback_{0}, exact_{0}, near_{0}, near_exact_{0};
+  mutable std::atomic<std::size_t> queries_{0}, outward_{0}, inward_{0}, fallback_{0}, exact_{0}, near_{0};
   // pre: P's location, found ahead by sides() (or nothing).
   Side side_protected(const Vec3& p, SolidCounters& n, const query_detail::Located* pre = nullptr) const;
   void add(const SolidCounters& n) const;
