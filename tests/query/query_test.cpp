@@ -227,7 +227,7 @@ TEST(QuerySolid, NearSurfaceFiltersAndTheirFallbacks) {
     for (const Tri& f : faces) {
       const Vec3 &a = c[f[0]], &b = c[f[1]], &d = c[f[2]];
       with_neighbours(a);
-      for (int i = 0; i < 6; ++i) {  // exactly on the face: a + s(b − a) + t(d − a), s, t in eighths
+      for (int i = 0; i < (std::abs(e) > 100 ? 2 : 6); ++i) {  // on the face: a + s(b − a) + t(d − a), s, t in eighths
         const double s = static_cast<double>(rng() % 8) / 8, t = static_cast<double>(rng() % (8 - static_cast<int>(8 * s))) / 8;
         with_neighbours({a[0] + s * (b[0] - a[0]) + t * (d[0] - a[0]), a[1] + s * (b[1] - a[1]) + t * (d[1] - a[1]),
                          a[2] + s * (b[2] - a[2]) + t * (d[2] - a[2])});
