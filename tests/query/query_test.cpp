@@ -367,6 +367,36 @@ TEST(QuerySolid, SegmentThroughSurfaceEdge) {
   EXPECT_EQ(solid.side({1, 0.5, 0.5}), Side::on_surface);
 }
 
+// P on a leaf face, on a source that has a piece in only one of P's leaves:
+// two tetrahedra, each touching the root face x = y (O = 0) along one edge
+// from its own side (x > y for the first, y > x for the second), each leaf
+// with a grid. A point of such an edge is on the surface, which only the
+// cell of the leaf holding that tetrahedron can tell (whichever leaf is found
+// first, one of the two edges is in the other one).
+TEST(QuerySolid, SourceOnOneSideOfALeafFace) {
+  const Mesh mesh = test::make_mesh({{1, 1, 0.5}, {2, 2, 0.5}, {2, 1, 0.5}, {1.75, 1.25, 1},
+                                     {1, 1, -0.5}, {2, 2, -0.5}, {1, 2, -0.5}, {1.25, 1.75, -1}},
+                                    {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {4, 6, 5}, {4, 5, 7}, {5, 6, 7}, {6, 4, 7}});
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  for (int depth : {1, 2}) {
+    const Model m = model_of(mesh, depth, t);
+    const QueryIndex index(m);
+    const SolidQuery solid(index);
+    std::vector<Vec3> pts;
+    for (double z : {0.5, -0.5}) {
+      for (double s : {1.0, 1.25, 1.5, 2.0}) {
+        EXPECT_EQ(solid.side({s, s, z}), Side::on_surface) << s << "," << s << "," << z << " depth " << depth;
+        pts.push_back({s, s, z});
+      }
+      for (double s : {0.5, 2.5}) EXPECT_EQ(solid.side({s, s, z}), Side::outside) << s << " depth " << depth;
+      pts.push_back({3, 3, 2 * z});   // O→P through the touching edge
+      pts.push_back({1.5, 1.5, 0.75 * z});
+    }
+    expect_agreement(m, pts, "tetrahedra touching x = y, depth " + std::to_string(depth));
+  }
+}
+
 // A triangle's plane holds O: the line O→P lies in it.
 TEST(QuerySolid, SegmentInTrianglePlane) {
   // The box [0,2]x[-1,1]x[-1,1] with O = (0,0,0) on its face x = 0.
