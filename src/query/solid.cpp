@@ -446,33 +446,33 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
   if (loc.nleaves > Located::kMax) loc = locate(D, qd, q, &leaves);  // every leaf, whole
   const std::uint32_t first = loc.first, nleaves = loc.nleaves;
   const std::uint32_t* lv = nleaves <= Located::kMax ? loc.leaf.data() : leaves.data();
-  if (nleaves > 0 && D.by_source && D.apex_double) {
-    // P beyond every piece of its leaves: nothing beyond P, outside; P nearer
-    // than every source plane: nothing on O→P, the status of O. |q|² in
-    // double is within a relative 1e-15 of the true one (the bounds allow 1e-10).
-    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
-    double lo = D.leaf_r2[first][0], hi = D.leaf_r2[first][1];
-    for (std::uint32_t k = 1; k < nleaves; ++k) lo = std::min(lo, D.leaf_r2[lv[k]][0]), hi = std::max(hi, D.leaf_r2[lv[k]][1]);
+  // Radial bounds [lo, hi] of |X − O|² over the pieces that may hold P: P
+  // beyond all of them, nothing beyond P: outside; P nearer than all, nothing
+  // on O→P: the status of O. |q|² in double is within a relative 1e-15 of the
+  // true one (the bounds allow 1e-10).
+  const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
+  Side decided = Side::outside;
+  auto radial = [&](double lo, double hi) {
     if (qq > hi) {
       ++n_.outward;
-      return Side::outside;
+      decided = Side::outside;
+      return true;
     }
     if (qq < lo && apex_side_ != Side::on_surface) {
       ++n_.inward;
-      return apex_side_;
+      decided = apex_side_;
+      return true;
     }
+    return false;
+  };
+  if (nleaves > 0 && D.by_source && D.apex_double) {  // over every piece of P's leaves
+    double lo = D.leaf_r2[first][0], hi = D.leaf_r2[first][1];
+    for (std::uint32_t k = 1; k < nleaves; ++k) lo = std::min(lo, D.leaf_r2[lv[k]][0]), hi = std::max(hi, D.leaf_r2[lv[k]][1]);
+    if (radial(lo, hi)) return decided;
   }
   if (loc.cell != Located::kNoCell) {  // the sources whose shadow box may hold P's direction
-    const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
     const IndexData::Cell& cell = D.cells[loc.cell];
-    if (qq > cell.r2[1]) {  // as above, over the sources whose shadow may hold P's direction
-      ++n_.outward;
-      return Side::outside;
-    }
-    if (qq < cell.r2[0] && apex_side_ != Side::on_surface) {
-      ++n_.inward;
-      return apex_side_;
-    }
+    if (radial(cell.r2[0], cell.r2[1])) return decided;
     // By decreasing distance: once the entries are nearer than P, the ray
     // beyond P is complete; unless it met the surface degenerately (then O→P
     // decides, and needs every entry).
@@ -485,20 +485,12 @@ Side SolidQuery::side_protected(const Vec3& p, SolidCounters& n_, const Located*
     // direction (the line O P has one direction), each source once.
     const bool cells = nleaves <= Located::kMax;
     if (cells && D.by_source && D.apex_double) {  // the radial bounds over those cells (and whole leaves)
-      const double qq = qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2];
       double lo = HUGE_VAL, hi = 0;
       for (std::uint32_t k = 0; k < nleaves; ++k) {
         const double* r = loc.cells[k] != Located::kNoCell ? D.cells[loc.cells[k]].r2 : D.leaf_r2[lv[k]].data();
         lo = std::min(lo, r[0]), hi = std::max(hi, r[1]);
       }
-      if (qq > hi) {
-        ++n_.outward;
-        return Side::outside;
-      }
-      if (qq < lo && apex_side_ != Side::on_surface) {
-        ++n_.inward;
-        return apex_side_;
-      }
+      if (radial(lo, hi)) return decided;
     }
     gather(D, L, lv, cells ? loc.cells.data() : nullptr, nleaves, pos);
     for (std::size_t j = 0; j < pos.size() && !on; ++j) on = test(pos[j]);
