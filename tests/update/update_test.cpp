@@ -452,7 +452,8 @@ TEST(UpdateSession, RefusedEditsLeaveTheSessionUnchanged) {
       {"f 3 3 3\n", "e: line 1: a triangle needs corners that are not all one vertex"},
   };
   for (const auto& [text, message] : bad) {
-    EXPECT_EQ(error_of([&] { s.update(parse_edits(text, "e")); }), message) << text;
+    const std::string& edits = text;  // (a structured binding cannot be captured in C++17)
+    EXPECT_EQ(error_of([&] { s.update(parse_edits(edits, "e")); }), message) << text;
     EXPECT_EQ(s.mesh().points, before.points) << text;
     EXPECT_EQ(s.mesh().triangles, before.triangles) << text;
     EXPECT_EQ(s.mesh().source_face, before.source_face) << text;
