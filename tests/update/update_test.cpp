@@ -416,19 +416,25 @@ TEST(UpdateSession, RandomSequencesOnASharedMeshEqualRebuild) {
   }
 }
 
+// A limit case's session in its own tree at depth 3, then in an adaptive
+// tree (8 triangles per leaf, depth 4), each with its own seed.
+void run_session_uniform_and_adaptive(const LimitCase& lc, std::size_t steps, std::uint64_t seed_uniform,
+                                      std::uint64_t seed_adaptive) {
+  TreeOptions t = lc.tree;
+  t.depth = 3;
+  run_session(lc.mesh, build_tree(lc.mesh, t), steps, seed_uniform, 10);
+  t.adaptive = true;
+  t.max_triangles = 8;
+  t.max_depth = 4;
+  run_session(lc.mesh, build_tree(lc.mesh, t), steps, seed_adaptive, 10);
+}
+
 TEST(UpdateSession, RandomSequencesOnLimitCasesEqualRebuild) {
   LimitCaseOptions lo;
   lo.triangles = 40;
   for (const char* name : {"vertices_on_rays", "triangles_in_face_planes"}) {
     SCOPED_TRACE(name);
-    const LimitCase lc = limit_case(name, lo);
-    TreeOptions t = lc.tree;
-    t.depth = 3;
-    run_session(lc.mesh, build_tree(lc.mesh, t), 110, 19, 10);
-    t.adaptive = true;
-    t.max_triangles = 8;
-    t.max_depth = 4;
-    run_session(lc.mesh, build_tree(lc.mesh, t), 110, 23, 10);
+    run_session_uniform_and_adaptive(limit_case(name, lo), 110, 19, 23);
   }
 }
 
@@ -476,14 +482,7 @@ class UpdateSlowSessionFamily : public ::testing::TestWithParam<std::string> {};
 TEST_P(UpdateSlowSessionFamily, RandomSequencesEqualRebuild) {
   LimitCaseOptions lo;
   lo.triangles = 120;
-  const LimitCase lc = limit_case(GetParam(), lo);
-  TreeOptions t = lc.tree;
-  t.depth = 3;
-  run_session(lc.mesh, build_tree(lc.mesh, t), 120, 29, 10);
-  t.adaptive = true;
-  t.max_triangles = 8;
-  t.max_depth = 4;
-  run_session(lc.mesh, build_tree(lc.mesh, t), 120, 31, 10);
+  run_session_uniform_and_adaptive(limit_case(GetParam(), lo), 120, 29, 31);
 }
 INSTANTIATE_TEST_SUITE_P(LimitCases, UpdateSlowSessionFamily, ::testing::ValuesIn(limit_case_names()),
                          [](const auto& info) { return info.param; });
