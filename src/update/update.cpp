@@ -194,12 +194,9 @@ struct Selection {
   std::size_t neighbours = 0;
 };
 
-// Sorted distinct edge keys.
-void sort_unique(std::vector<std::uint64_t>& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-}
-void sort_unique(std::vector<std::uint32_t>& v) {
+// Sorted, distinct.
+template <class T>
+void sort_unique(std::vector<T>& v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
@@ -396,8 +393,7 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   SubRun r;
   if (faces.empty()) return r;
   for (std::uint32_t f : faces) r.vertex.insert(r.vertex.end(), mesh.triangles[f].begin(), mesh.triangles[f].end());
-  std::sort(r.vertex.begin(), r.vertex.end());
-  r.vertex.erase(std::unique(r.vertex.begin(), r.vertex.end()), r.vertex.end());
+  sort_unique(r.vertex);
   Mesh& sub = r.mesh;
   sub.points.reserve(r.vertex.size());
   for (std::uint32_t v : r.vertex) sub.points.push_back(mesh.points[v]);
@@ -502,10 +498,8 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
   for (const auto& [src, k] : found)
     for (std::uint32_t v : m.triangles[k])
       if (v >= nv_old) (want[src] == 1 ? cand : kept_near).push_back(v - nv_old);
-  for (auto* list : {&cand, &kept_near}) {
-    std::sort(list->begin(), list->end());
-    list->erase(std::unique(list->begin(), list->end()), list->end());
-  }
+  sort_unique(cand);
+  sort_unique(kept_near);
   std::vector<std::uint32_t> holes;  // dropped old new vertices, ascending
   std::set_difference(cand.begin(), cand.end(), kept_near.begin(), kept_near.end(), std::back_inserter(holes));
   st.dropped_new_vertices = holes.size();
