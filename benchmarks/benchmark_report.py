@@ -9,7 +9,8 @@ path) and the stats JSON files, and writes into --out:
   raw/runs.csv (the runs with their counts).
 Times called "in-process" are the tools' own timings (tetratree: stats
 timings.total; baselines: their "seconds"), which exclude reading the mesh;
-"wall" is /usr/bin/time's elapsed time of the whole process.
+"wall" is the elapsed time of the whole process (scripts/measure_run.py, a
+nanosecond clock around spawn and reap); both are best of the repetitions.
 """
 import argparse
 import csv
@@ -57,9 +58,14 @@ def load_runs(path):
 
 
 def best(runs):
-    """The successful run with the least in-process time (None if none)."""
+    """The successful run with the least in-process time (None if none), its
+    wall time the least wall time of those runs (each figure best of the
+    repetitions, as the in-process one)."""
     ok = [r for r in runs if r["ok"] and r["seconds"] is not None]
-    return min(ok, key=lambda r: r["seconds"]) if ok else None
+    if not ok:
+        return None
+    walls = [r["wall_s"] for r in ok if not math.isnan(r["wall_s"])]
+    return dict(min(ok, key=lambda r: r["seconds"]), wall_s=min(walls) if walls else float("nan"))
 
 
 def ratio(a, b):
@@ -242,7 +248,7 @@ def endtoend(runs, out, machine):
         f.write(machine_block(machine))
         f.write("Times are in-process (the tools' own timers, mesh reading excluded), best of the repetitions "
                 "for fast and filtered, one run otherwise; MB is peak resident memory of the whole process "
-                "(/usr/bin/time %M). Wall times, point counts and filter statistics are in endtoend.csv. "
+                "(GNU time's %M). Wall times (best of the repetitions, nanosecond clock), point counts and filter statistics are in endtoend.csv. "
                 "Final triangles / points are filtered's (= exact's). Baseline (a): all-Epeck level-by-level "
                 "clipping, same exact model (✓ = same triangle and point counts as ours). Baseline (b): "
                 "PMP::clip of a Surface_mesh copy per leaf cone (not conforming across leaves, vertices "
@@ -367,7 +373,7 @@ def parallel(runs, out, machine):
                 "\"split\" is the parallel phase (timings.split: for adaptive trees it includes building the "
                 "tree); \"rest\" = assemble + coordinates (vertex numbering, T-junction pass, triangulation: in "
                 "parallel too). CPU % is "
-                "/usr/bin/time's %P of the whole process (a 2-thread run far below 200% in its split phase "
+                "the CPU time (user + system) of the whole process over its wall time (a 2-thread run far below 200% in its split phase "
                 "means serial work or another process on the other core).\n\n")
         f.write("| mesh | setting | input tris | 1 thread s | 2 threads s | speedup | 1 thread wall s | "
                 "2 threads wall s | wall speedup | split s (speedup) | rest s | peak MB 1 / 2 | CPU % 1 / 2 | "

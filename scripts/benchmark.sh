@@ -12,7 +12,8 @@
 #             camel subdivided once at depth 4), baseline (a)
 #             tetratree_baseline_epeck and baseline (b) tetratree_baseline_pmp
 #             (small meshes only), the bare double kernel tetratree_floor
-#             (uniform depths), wall time and peak memory by /usr/bin/time
+#             (uniform depths), wall time (ns clock) and peak memory (wait4) by
+#             scripts/measure_run.py
 #   scaling   fandisk subdivided 1-to-4 up to 3.3M triangles, depths 2, 4, 6
 #             (and tetratree_floor on each)
 #   parallel  --threads 1 vs 2 on the largest meshes
@@ -96,14 +97,6 @@ has() { case ",$SECTIONS," in *",$1,"*) return 0 ;; *) return 1 ;; esac; }
 log() { echo "[benchmark $(date +%H:%M:%S)] $*" >&2; }
 
 # --- tools -------------------------------------------------------------------
-if [ ! -x /usr/bin/time ]; then
-  log "installing GNU time (package time)"
-  if [ "$(id -u)" = 0 ]; then
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq time >/dev/null
-  else
-    sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq time >/dev/null
-  fi
-fi
 command -v python3 >/dev/null || { echo "benchmark.sh: python3 is required" >&2; exit 1; }
 
 if [ -z "$BUILD" ]; then
@@ -148,11 +141,14 @@ echo "section,mesh,setting,tool,arith,threads,rep,status,wall_s,maxrss_kb,cpu_pc
   echo "source: $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$ROOT" diff --quiet -- src include CMakeLists.txt 2>/dev/null || echo ' (with uncommitted changes in src/, include/ or CMakeLists.txt)') at build time"
   echo "build: $BUILD ($(grep -m1 CMAKE_BUILD_TYPE: "$BUILD/CMakeCache.txt" | cut -d= -f2))"
   echo "command: scripts/benchmark.sh $([ $QUICK = 1 ] && echo --quick) (sections $SECTIONS, reps $REPS)"
+  # What the harness adds to every wall time: starting a process under it.
+  h=$(for _ in 1 2 3 4 5; do python3 "$ROOT/scripts/measure_run.py" "$WORK/h.txt" 10 true && cut -d' ' -f1 "$WORK/h.txt"; done | sort -g | head -1)
+  echo "harness: \`true\` under scripts/measure_run.py takes $(awk -v h="$h" 'BEGIN {printf "%.1f", h * 1000}') ms wall (best of 5), in every wall time below"
 } > "$WORK/machine.txt"
 
 # measure SECTION MESH SETTING TOOL ARITH THREADS REP TIMEOUT -- COMMAND...
 # Runs COMMAND (which gets "--stats FILE" appended, except for TOOL verify,
-# whose time is the wall time of the whole command) under /usr/bin/time and
+# whose time is the wall time of the whole command) under scripts/measure_run.py and
 # appends one line to runs.csv (with the CPU share of the run and the 1-minute
 # load average before it, to spot runs disturbed by other work on the machine).
 # Never fails the script.
@@ -166,10 +162,11 @@ measure() {
   load1=$(cut -d' ' -f1 /proc/loadavg)
   local extra=(--stats "$stats")
   [ "$tool" = verify ] && extra=()
-  /usr/bin/time -f "%e %M %P" -o "$tf" timeout "$limit" "$@" "${extra[@]}" > "$WORK/log/$tag.log" 2>&1 || status=$?
-  local wall mem cpu
-  read -r wall mem cpu < <(tail -1 "$tf")
-  echo "$section,$mesh,$setting,$tool,$arith,$threads,$rep,$status,$wall,$mem,${cpu%\%},$load1,$stats" >> "$RUNS"
+  python3 "$ROOT/scripts/measure_run.py" "$tf" "$limit" "$@" "${extra[@]}" > "$WORK/log/$tag.log" 2>&1 || status=$?
+  local wall="" mem="" cpu=""
+  [ -s "$tf" ] && read -r wall mem cpu < "$tf"
+  rm -f "$tf"
+  echo "$section,$mesh,$setting,$tool,$arith,$threads,$rep,$status,$wall,$mem,$cpu,$load1,$stats" >> "$RUNS"
   echo "$wall"
 }
 setting_args() {
@@ -219,7 +216,7 @@ if has endtoend; then
         done
       done
       # verify beside remesh: once, on the filtered output's exact model.
-      measure endtoend "$name" "$s" tetratree_out filtered 1 1 600 -- "$TT" remesh "$m" $args --arith filtered \
+      measure endtoend "$name" "$s" tetratree_ttx filtered 1 1 600 -- "$TT" remesh "$m" $args --arith filtered \
         --exact-out "$WORK/out.ttx" >/dev/null
       measure endtoend "$name" "$s" verify filtered 1 1 900 -- "$TT" verify "$WORK/out.ttx" --input "$m" >/dev/null
       [ $NO_EXACT = 1 ] || measure endtoend "$name" "$s" tetratree exact 1 1 900 -- "$TT" remesh "$m" $args --arith exact >/dev/null
