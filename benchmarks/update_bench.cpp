@@ -2,6 +2,7 @@
 //
 //   tetratree_update_bench MESH [--depths 4,6] [--fractions 0.001,0.01,0.1]
 //                          [--drags 1000] [--reps 1] [--check] [--csv FILE]
+//                          [--updates-only]
 //
 // For each depth (uniform tree, default apex): the exact model of MESH
 // (exact coordinates, as --exact-out writes it); then for each fraction f and
@@ -17,7 +18,8 @@
 // step a session update, model() taken once at the end. --check compares the
 // session's model with the rebuild (same_model). Prints a markdown table and,
 // per depth, the session's construction time and index size; --csv writes
-// the rows.
+// the rows. --updates-only runs the session updates without the rebuild and
+// the one-shot (speed-up not measured): for profilers (perf, callgrind).
 //
 // Times are the process's CPU time (single-threaded runs), so that a loaded
 // machine slows both sides alike; the phases of an update (UpdateStats, wall
@@ -105,12 +107,12 @@ Edits moves(const Mesh& m, const std::vector<std::uint32_t>& which, double step,
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: tetratree_update_bench MESH [--depths 4,6] [--fractions 0.001,0.01,0.1] [--drags 1000] "
-                 "[--reps 1] [--check] [--csv FILE]\n";
+                 "[--reps 1] [--check] [--csv FILE] [--updates-only]\n";
     return 2;
   }
   std::string mesh_path = argv[1], depths = "4,6", fractions = "0.001,0.01,0.1", csv;
   int drags = 1000, reps = 1;
-  bool check = false;
+  bool check = false, updates_only = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
     else if (a == "--drags") drags = std::atoi(value().c_str());
     else if (a == "--reps") reps = std::max(1, std::atoi(value().c_str()));
     else if (a == "--check") check = true;
+    else if (a == "--updates-only") updates_only = true;
     else if (a == "--csv") csv = value();
     else {
       std::cerr << "tetratree_update_bench: unknown option " << a << "\n";
@@ -197,11 +200,13 @@ int main(int argc, char** argv) {
               const Model& u = s.model();
               best_model = std::min(best_model, since(t));
               if (up < best_up) best_up = up, best_st = st;
+              if (updates_only) continue;
               t = cpu_now();
               const Model full = rebuild(s.mesh(), tree);
               best_rb = std::min(best_rb, since(t));
               if (check && r == 0) same = same_model(u, full).empty() ? "yes" : "NO";
             }
+            if (updates_only) continue;
             Model one = model;
             reserve_for_updates(one);
             const auto t = cpu_now();

@@ -148,98 +148,122 @@ class Scaled {
   int e_;
 };
 
-struct Z {
-  mpz_t v;
-  Z() { mpz_init(v); }
-  ~Z() { mpz_clear(v); }
-  Z(const Z&) = delete;
-  Z& operator=(const Z&) = delete;
+// GMP integers kept per thread, so that a point costs no allocation but its
+// result's (the few limbs they need stay allocated from one call to the next).
+struct Scratch {
+  mpz_t a[3], b[3], o[3], u[3], w[3], n[3], num[3], fa, fb, fo, den;
+  Scratch() {
+    each([](mpz_ptr z) { mpz_init2(z, 256); });
+  }
+  ~Scratch() {
+    each([](mpz_ptr z) { mpz_clear(z); });
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+
+ private:
+  template <class F>
+  void each(F f) {
+    for (mpz_t* v : {a, b, o, u, w, n, num})
+      for (int i = 0; i < 3; ++i) f(v[0] + i);
+    for (mpz_ptr z : {fa, fb, fo, den}) f(z);
+  }
 };
 
-void add_form(mpz_t out, const IVec3& n, const Z (&q)[3]) {  // out = n · q
-  mpz_set_ui(out, 0);
-  for (int i = 0; i < 3; ++i)
-    if (n[i] >= 0) mpz_addmul_ui(out, q[i].v, static_cast<unsigned long>(n[i]));
-    else mpz_submul_ui(out, q[i].v, static_cast<unsigned long>(-n[i]));
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
 }
 
-// out_i = ((offset ? 0 : O_i · den) + num_i) · 2^e / den, reduced.
-void finish(const Z (&num)[3], const Z& den, const Z (&o)[3], bool offset, int e, RVec3& out) {
-  Z t;
+void form(mpz_t out, const IVec3& n, const mpz_t (&q)[3]) {  // out = n · q
+  mpz_set_ui(out, 0);
+  for (int i = 0; i < 3; ++i)
+    if (n[i] >= 0) mpz_addmul_ui(out, q[i], static_cast<unsigned long>(n[i]));
+    else mpz_submul_ui(out, q[i], static_cast<unsigned long>(-n[i]));
+}
+
+// out_i = num_i · 2^e / den, reduced, built in place in fresh rationals.
+void finish(const mpz_t (&num)[3], const mpz_t den, int e, RVec3& out) {
+  RVec3 r;  // fresh, unshared: written through mpq()
   for (int i = 0; i < 3; ++i) {
-    Rational r;
-    mpq_ptr q = r.mpq();
-    if (offset) mpz_set(t.v, num[i].v);
-    else {
-      mpz_mul(t.v, o[i].v, den.v);
-      mpz_add(t.v, t.v, num[i].v);
+    mpq_ptr q = r[i].mpq();
+    if (e >= 0) {
+      mpz_mul_2exp(mpq_numref(q), num[i], static_cast<mp_bitcnt_t>(e));
+      mpz_set(mpq_denref(q), den);
+    } else {
+      mpz_set(mpq_numref(q), num[i]);
+      mpz_mul_2exp(mpq_denref(q), den, static_cast<mp_bitcnt_t>(-e));
     }
-    mpz_set(mpq_numref(q), t.v);
-    mpz_set(mpq_denref(q), den.v);
-    if (e >= 0) mpz_mul_2exp(mpq_numref(q), mpq_numref(q), static_cast<mp_bitcnt_t>(e));
-    else mpz_mul_2exp(mpq_denref(q), mpq_denref(q), static_cast<mp_bitcnt_t>(-e));
     mpq_canonicalize(q);
-    out[i] = r;
   }
+  out = std::move(r);
 }
 
 }  // namespace
 
 bool edge_plane_point(const Vec3& a, const Vec3& b, const Vec3& o, const IVec3& n, bool offset, RVec3& out) {
   const Scaled s({&a, &b, &o});
-  Z qa[3], qb[3], oi[3], fa, fb, den, num[3];
+  Scratch& z = scratch();
   for (int i = 0; i < 3; ++i) {
-    s.set(oi[i].v, o[i]);
-    s.set(qa[i].v, a[i]);
-    s.set(qb[i].v, b[i]);
-    mpz_sub(qa[i].v, qa[i].v, oi[i].v);
-    mpz_sub(qb[i].v, qb[i].v, oi[i].v);
+    s.set(z.o[i], o[i]);
+    s.set(z.a[i], a[i]);
+    s.set(z.b[i], b[i]);
+    if (offset) {  // then a and b are taken from o
+      mpz_sub(z.a[i], z.a[i], z.o[i]);
+      mpz_sub(z.b[i], z.b[i], z.o[i]);
+    }
   }
-  add_form(fa.v, n, qa);
-  add_form(fb.v, n, qb);
-  mpz_sub(den.v, fb.v, fa.v);
-  if (mpz_sgn(den.v) == 0) return false;
-  // P − O = (fb·qa − fa·qb) / (fb − fa)
+  // fa = n·(a − o), fb = n·(b − o)
+  form(z.fa, n, z.a);
+  form(z.fb, n, z.b);
+  if (!offset) {
+    form(z.fo, n, z.o);
+    mpz_sub(z.fa, z.fa, z.fo);
+    mpz_sub(z.fb, z.fb, z.fo);
+  }
+  mpz_sub(z.den, z.fb, z.fa);
+  if (mpz_sgn(z.den) == 0) return false;
+  // P = (fb·a − fa·b) / (fb − fa), with or without o taken from a and b.
   for (int i = 0; i < 3; ++i) {
-    mpz_mul(num[i].v, qa[i].v, fb.v);
-    mpz_submul(num[i].v, qb[i].v, fa.v);
+    mpz_mul(z.num[i], z.a[i], z.fb);
+    mpz_submul(z.num[i], z.b[i], z.fa);
   }
-  finish(num, den, oi, offset, s.exponent(), out);
+  finish(z.num, z.den, s.exponent(), out);
   return true;
 }
 
 bool line_plane_point(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& o, const IVec3& d, bool offset,
                       RVec3& out) {
   const Scaled s({&a, &b, &c, &o});
-  Z qa[3], u[3], w[3], oi[3], nv[3], na, nd, num[3], t;
+  Scratch& z = scratch();
   for (int i = 0; i < 3; ++i) {
-    s.set(oi[i].v, o[i]);
-    s.set(qa[i].v, a[i]);
-    s.set(u[i].v, b[i]);
-    s.set(w[i].v, c[i]);
-    mpz_sub(u[i].v, u[i].v, qa[i].v);  // b − a
-    mpz_sub(w[i].v, w[i].v, qa[i].v);  // c − a
-    mpz_sub(qa[i].v, qa[i].v, oi[i].v);
+    s.set(z.o[i], o[i]);
+    s.set(z.a[i], a[i]);
+    s.set(z.u[i], b[i]);
+    s.set(z.w[i], c[i]);
+    mpz_sub(z.u[i], z.u[i], z.a[i]);  // b − a
+    mpz_sub(z.w[i], z.w[i], z.a[i]);  // c − a
+    mpz_sub(z.a[i], z.a[i], z.o[i]);  // a − o
   }
   for (int i = 0; i < 3; ++i) {  // n = (b − a) × (c − a)
     const int j = (i + 1) % 3, k = (i + 2) % 3;
-    mpz_mul(nv[i].v, u[j].v, w[k].v);
-    mpz_submul(nv[i].v, u[k].v, w[j].v);
+    mpz_mul(z.n[i], z.u[j], z.w[k]);
+    mpz_submul(z.n[i], z.u[k], z.w[j]);
   }
-  mpz_set_ui(na.v, 0);
-  for (int i = 0; i < 3; ++i) mpz_addmul(na.v, nv[i].v, qa[i].v);
-  if (mpz_sgn(na.v) == 0) {  // the plane holds O
+  mpz_set_ui(z.fa, 0);
+  for (int i = 0; i < 3; ++i) mpz_addmul(z.fa, z.n[i], z.a[i]);
+  if (mpz_sgn(z.fa) == 0) {  // the plane holds O
     for (int i = 0; i < 3; ++i) out[i] = offset ? Rational(0) : Rational(o[i]);
     return true;
   }
-  add_form(nd.v, d, nv);
-  if (mpz_sgn(nd.v) == 0) return false;
-  // P − O = (n·qa / n·d) · d
+  form(z.den, d, z.n);
+  if (mpz_sgn(z.den) == 0) return false;
+  // P − O = (n·(a − o) / n·d) · d; P = (o·(n·d) + n·(a − o)·d) / n·d
   for (int i = 0; i < 3; ++i) {
-    mpz_set_si(t.v, static_cast<long>(d[i]));
-    mpz_mul(num[i].v, na.v, t.v);
+    mpz_mul_si(z.num[i], z.fa, static_cast<long>(d[i]));
+    if (!offset) mpz_addmul(z.num[i], z.o[i], z.den);
   }
-  finish(num, nd, oi, offset, s.exponent(), out);
+  finish(z.num, z.den, s.exponent(), out);
   return true;
 }
 

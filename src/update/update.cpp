@@ -61,9 +61,12 @@ class Flags {
 // triangles are dropped; 2: a kept old source near the edit).
 struct Scratch {
   Flags moved, corner, near, resplit, want;
+  // Vertex -> its number in the engine's sub-mesh (kNone outside run_engine).
+  std::vector<std::uint32_t> local;
   void grow(std::size_t nv, std::size_t nf) {
     for (Flags* f : {&moved, &corner, &near}) f->grow(nv);
     for (Flags* f : {&resplit, &want}) f->grow(nf);
+    if (local.size() < nv) local.resize(nv, kNone);
   }
   void clear() {
     for (Flags* f : {&moved, &corner, &near, &resplit, &want}) f->clear();
@@ -367,15 +370,20 @@ void mark_near(const Mesh& mesh, const Change& ch, const Selection& sel, Scratch
 std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted_pieces(const Model& m, const Scratch& sc,
                                                                   const Pieces* pieces) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
-  if (pieces) {
-    for (std::uint32_t f : sc.want.entries())
+  if (pieces) {  // the sources sorted, then each (short) list sorted
+    std::vector<std::uint32_t> sources = sc.want.entries();
+    std::sort(sources.begin(), sources.end());
+    for (std::uint32_t f : sources) {
+      const std::size_t lo = found.size();
       for (std::uint32_t k = pieces->head[f]; k != kNone; k = pieces->next[k]) found.push_back({f, k});
-  } else {
-    const std::uint8_t* want = sc.want.data();
-    const std::uint32_t* source = m.source.data();
-    for (std::size_t k = 0, n = m.source.size(); k < n; ++k)
-      if (want[source[k]]) found.push_back({source[k], static_cast<std::uint32_t>(k)});
+      std::sort(found.begin() + static_cast<std::ptrdiff_t>(lo), found.end());
+    }
+    return found;
   }
+  const std::uint8_t* want = sc.want.data();
+  const std::uint32_t* source = m.source.data();
+  for (std::size_t k = 0, n = m.source.size(); k < n; ++k)
+    if (want[source[k]]) found.push_back({source[k], static_cast<std::uint32_t>(k)});
   std::sort(found.begin(), found.end());
   return found;
 }
@@ -389,22 +397,30 @@ struct SubRun {
   Model model;
 };
 
-SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, const Model& model) {
+// `local` (kNone over the mesh's vertices) numbers the corners; left as it was.
+SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, const Model& model,
+                  std::vector<std::uint32_t>& local) {
   SubRun r;
   if (faces.empty()) return r;
-  for (std::uint32_t f : faces) r.vertex.insert(r.vertex.end(), mesh.triangles[f].begin(), mesh.triangles[f].end());
-  sort_unique(r.vertex);
+  for (std::uint32_t f : faces)
+    for (std::uint32_t v : mesh.triangles[f])
+      if (local[v] == kNone) {
+        local[v] = 0;
+        r.vertex.push_back(v);
+      }
+  std::sort(r.vertex.begin(), r.vertex.end());
   Mesh& sub = r.mesh;
-  sub.points.reserve(r.vertex.size());
-  for (std::uint32_t v : r.vertex) sub.points.push_back(mesh.points[v]);
-  sub.triangles.reserve(faces.size());
-  auto local = [&](std::uint32_t v) {
-    return static_cast<std::uint32_t>(std::lower_bound(r.vertex.begin(), r.vertex.end(), v) - r.vertex.begin());
-  };
-  for (std::uint32_t f : faces) {
-    const Tri& t = mesh.triangles[f];
-    sub.triangles.push_back({local(t[0]), local(t[1]), local(t[2])});
+  sub.points.resize(r.vertex.size());
+  for (std::uint32_t i = 0; i < r.vertex.size(); ++i) {
+    local[r.vertex[i]] = i;
+    sub.points[i] = mesh.points[r.vertex[i]];
   }
+  sub.triangles.resize(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const Tri& t = mesh.triangles[faces[i]];
+    sub.triangles[i] = {local[t[0]], local[t[1]], local[t[2]]};
+  }
+  for (std::uint32_t v : r.vertex) local[v] = kNone;
   sub.source_face.resize(faces.size());
   std::iota(sub.source_face.begin(), sub.source_face.end(), 0u);
   sub.file_faces = faces.size();
@@ -745,7 +761,7 @@ void update_in_place(Model& m, const Mesh& old_mesh, const Edits& edits, UpdateS
   sc.grow(mesh.points.size(), mesh.triangles.size());
   const Selection sel = select_by_scan(mesh, ch, m.tree, sc, st);
   const auto t3 = Clock::now();
-  const SubRun sub = run_engine(mesh, sel.engine, m);
+  const SubRun sub = run_engine(mesh, sel.engine, m, sc.local);
   const auto t4 = Clock::now();
   mark_near(mesh, ch, sel, sc, nullptr);
   const double renumber = splice(m, mesh, ch, sel, sc, sub, wanted_pieces(m, sc, nullptr), st, nullptr);
@@ -796,7 +812,7 @@ Model UpdateSession::release() && {
 std::size_t UpdateSession::index_bytes() const {
   const Scratch& sc = index_->scratch;
   return index_->adjacency.bytes() + index_->pieces.bytes() + sc.moved.bytes() + sc.corner.bytes() + sc.near.bytes() +
-         sc.resplit.bytes() + sc.want.bytes();
+         sc.resplit.bytes() + sc.want.bytes() + 4 * sc.local.capacity();
 }
 
 void UpdateSession::update(const Edits& edits, UpdateStats* stats_out) {
@@ -819,7 +835,7 @@ void UpdateSession::update(const Edits& edits, UpdateStats* stats_out) {
 
   const Selection sel = select_by_adjacency(mesh_, ix.adjacency, ch, m.tree, sc, st);
   const auto t3 = Clock::now();
-  const SubRun sub = run_engine(mesh_, sel.engine, m);
+  const SubRun sub = run_engine(mesh_, sel.engine, m, sc.local);
   const auto t4 = Clock::now();
   mark_near(mesh_, ch, sel, sc, &ix.adjacency);
   Placement placed;

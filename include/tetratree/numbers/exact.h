@@ -30,7 +30,8 @@ bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c);
 // The exact points that define new vertices (model.h NewVertex), computed on
 // integers (the doubles over their least common power of two) with one
 // reduction per coordinate, several times faster than step by step in
-// Rational. `offset`: P − O instead of P.
+// Rational; the integers are kept per thread, so that a point allocates only
+// its result. `offset`: P − O instead of P.
 //   edge_plane_point: segment ab ∩ {n·(P − o) = 0}; false if ab is parallel
 //                     to the plane (n·(b − a) = 0).
 //   line_plane_point: the line {o + s·d} ∩ plane(abc); o itself when that

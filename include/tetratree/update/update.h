@@ -120,7 +120,8 @@ void update_in_place(Model& model, const Mesh& old_mesh, const Edits& edits, Upd
 // of updates) to bring model.input up to date. mesh() and update() never hash.
 // Memory on top of the model and mesh: 4 bytes per triangle corner and per
 // vertex (adjacency), 4 per input triangle and per output triangle (lists),
-// 3 bytes per vertex and 2 per triangle (flags); index_bytes() reports it.
+// 3 bytes per vertex and 2 per triangle (flags), 4 per vertex (the engine
+// sub-mesh's numbering); index_bytes() reports it.
 //
 // Results are update_in_place's: after every update, model() is the model
 // update_in_place would make (same places), equal to the rebuild of mesh()
