@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iterator>
 #include <numeric>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -22,6 +23,25 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | b;
+}
+
+// Ascending, in linear time (least significant 11-bit digit first, as many
+// digits as the largest entry has): the lists of vertices and triangles an
+// update sorts run to 10^5 entries, where std::sort's n log n dominated.
+void sort_indices(std::vector<std::uint32_t>& v) {
+  if (v.size() < 2048) {
+    std::sort(v.begin(), v.end());
+    return;
+  }
+  const std::uint32_t top = *std::max_element(v.begin(), v.end());
+  std::vector<std::uint32_t> tmp(v.size());
+  for (unsigned shift = 0; shift < 32 && (top >> shift) != 0; shift += 11) {
+    std::uint32_t at[2049] = {};
+    for (std::uint32_t x : v) ++at[((x >> shift) & 2047u) + 1];
+    for (int d = 0; d < 2048; ++d) at[d + 1] += at[d];
+    for (std::uint32_t x : v) tmp[at[(x >> shift) & 2047u]++] = x;
+    v.swap(tmp);
+  }
 }
 
 }  // namespace
@@ -136,7 +156,11 @@ class Adjacency {
 // source (head per source, next per output triangle, kNone ends it).
 struct Pieces {
   std::vector<std::uint32_t> head, next;
+  // With an eighth more room (as reserve_for_updates gives the model), so
+  // that an update adding triangles does not reallocate them (O(model)).
   void build(const Model& m, std::size_t sources) {
+    head.reserve(sources + std::max<std::size_t>(1024, sources / 8));
+    next.reserve(m.source.size() + std::max<std::size_t>(1024, m.source.size() / 8));
     head.assign(sources, kNone);
     next.assign(m.source.size(), kNone);
     for (std::size_t k = m.source.size(); k-- > 0;) {
@@ -157,7 +181,7 @@ using update_detail::Scratch;
 namespace {
 
 // What a batch of edits changes, read before it is applied: the old sizes,
-// the vertices moved (move_vertex indices, in edit order) and the old
+// the vertices moved (move_vertex indices, ascending) and the old
 // triangles an `r` or set_face edit changes, with their corners before
 // (sorted by triangle, distinct).
 struct Change {
@@ -180,6 +204,9 @@ Change change_of(const Mesh& old_mesh, const Edits& edits) {
     if ((e.kind == Edit::Kind::remove_face || e.kind == Edit::Kind::set_face) && e.index < ch.nf_old)
       ch.old_faces.push_back({e.index, old_mesh.triangles[e.index]});
   }
+  // Ascending: every pass over the moved vertices and what they touch then
+  // runs through the mesh and model arrays in order (far fewer cache misses).
+  sort_indices(ch.moved);
   std::stable_sort(ch.old_faces.begin(), ch.old_faces.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   ch.old_faces.erase(std::unique(ch.old_faces.begin(), ch.old_faces.end(),
@@ -200,7 +227,8 @@ struct Selection {
 // Sorted, distinct.
 template <class T>
 void sort_unique(std::vector<T>& v) {
-  std::sort(v.begin(), v.end());
+  if constexpr (std::is_same_v<T, std::uint32_t>) sort_indices(v);
+  else std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
@@ -285,13 +313,13 @@ void finish_selection(const Mesh& mesh, const Change& ch, const Tree& tree, Scra
     s.neighbours = extra.size();
     for (std::uint32_t f : extra) sc.resplit.set(f);
     s.resplit.insert(s.resplit.end(), extra.begin(), extra.end());
-    std::sort(s.resplit.begin(), s.resplit.end());
+    sort_indices(s.resplit);
     // Their own edge neighbours go through the engine for their vertices.
     sc.corner.clear();
     const auto ring = neighbours(collect_edges(s.resplit, mesh, nullptr, sc.corner));
     s.engine = s.resplit;
     s.engine.insert(s.engine.end(), ring.begin(), ring.end());
-    std::sort(s.engine.begin(), s.engine.end());
+    sort_indices(s.engine);
   } else {
     for (std::uint32_t f : s.resplit)
       for (std::uint32_t v : mesh.triangles[f]) sc.corner.set(v);
@@ -329,7 +357,7 @@ Selection select_by_adjacency(const Mesh& mesh, const Adjacency& adj, const Chan
     adj.for_faces(v, mesh, [&](std::uint32_t f) { sc.resplit.set(f); });
   Selection s;
   s.resplit = sc.resplit.entries();
-  std::sort(s.resplit.begin(), s.resplit.end());
+  sort_indices(s.resplit);
   finish_selection(mesh, ch, tree, sc, s,
                    [&](const std::vector<std::uint64_t>& edges) { return edge_neighbours(mesh, adj, sc.resplit, edges); },
                    st);
@@ -372,7 +400,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted_pieces(const Model& 
   std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
   if (pieces) {  // the sources sorted, then each (short) list sorted
     std::vector<std::uint32_t> sources = sc.want.entries();
-    std::sort(sources.begin(), sources.end());
+    sort_indices(sources);
     for (std::uint32_t f : sources) {
       const std::size_t lo = found.size();
       for (std::uint32_t k = pieces->head[f]; k != kNone; k = pieces->next[k]) found.push_back({f, k});
@@ -408,7 +436,7 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
         local[v] = 0;
         r.vertex.push_back(v);
       }
-  std::sort(r.vertex.begin(), r.vertex.end());
+  sort_indices(r.vertex);
   Mesh& sub = r.mesh;
   sub.points.resize(r.vertex.size());
   for (std::uint32_t i = 0; i < r.vertex.size(); ++i) {
@@ -689,7 +717,7 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
     }
     for (; at < dropped_at[r].second; ++at) open.push_back(found[at].second);
   }
-  std::sort(open.begin(), open.end());
+  sort_indices(open);
   const std::size_t n_tri = n_tri_old - st.dropped_output_triangles + st.new_output_triangles;
   for (std::size_t i = 0; i < extra.size() && i < open.size(); ++i) put(extra[i].first, open[i], extra[i].second);
   if (extra.size() > open.size()) {
