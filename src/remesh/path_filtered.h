@@ -26,6 +26,7 @@
 #include "engine.h"
 #include "expansion.h"
 #include "parallel.h"
+#include "rounding.h"
 #include "uninitialized.h"
 #include "tetratree/numbers/exact.h"
 #include "tetratree/numbers/vec.h"
@@ -288,12 +289,13 @@ class FilteredPath {
   }
 
   // P in double, each coordinate the double nearest to the exact one: from
-  // the definition by exact expansions (round_point), or, when that cannot
-  // decide, by rounding the exact rational (counted in `fallbacks`).
+  // the definition in extended precision with an error bound (rounding.h),
+  // else by exact expansions (round_point), or, when that cannot decide, by
+  // rounding the exact rational (counted in `fallbacks`).
   Vec3 double_point(const Point& x, std::uint64_t& fallbacks) const {
     CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
     Vec3 r;
-    if (round_point(x, r)) return r;
+    if (round_point_filtered(x, r) || round_point(x, r)) return r;
     ++fallbacks;
     const RVec3 q = exact_offset(x);
     return to_double(RVec3{q[0] + apex_q_[0], q[1] + apex_q_[1], q[2] + apex_q_[2]});
@@ -421,6 +423,23 @@ class FilteredPath {
       }
     }
     return false;
+  }
+  // The filter stage of round_point, under the same magnitude guards.
+  bool round_point_filtered(const Point& x, Vec3& out) const {
+    switch (x.def) {
+      case Def::edge_plane: {
+        const Vec3 &pu = mesh_.points[x.u], &pv = mesh_.points[x.v];
+        return safe(pu) && safe(pv) && safe(apex_) && small(x.f) &&
+               round_edge_plane(pu.data(), pv.data(), apex_.data(), x.f, out.data());
+      }
+      case Def::line: {
+        const Tri& T = mesh_.triangles[x.u];
+        const Vec3 &a = mesh_.points[T[0]], &b = mesh_.points[T[1]], &c = mesh_.points[T[2]];
+        return safe(a) && safe(b) && safe(c) && safe(apex_) && small(x.f) &&
+               round_line_plane(a.data(), b.data(), c.data(), apex_.data(), x.f, out.data());
+      }
+      default: return false;
+    }
   }
   static bool safe(const Vec3& p) {
     return in_safe_range(p[0], 100, 100) && in_safe_range(p[1], 100, 100) && in_safe_range(p[2], 100, 100);

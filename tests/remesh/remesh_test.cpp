@@ -3,8 +3,10 @@
 // filtered path identical to the exact oracle.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 #include <tuple>
 
@@ -14,6 +16,9 @@
 #include "tetratree/mesh/topology.h"
 #include "tetratree/study/limit_cases.h"
 #include "tetratree/tree/locate.h"
+#include "tetratree/numbers/exact.h"
+#include "tetratree/numbers/vec.h"
+#include "../../src/remesh/rounding.h"
 
 using namespace tetratree;
 using namespace tetratree::test;
@@ -386,4 +391,109 @@ TEST(Remesh, CliRemeshThenVerifySucceeds) {
   EXPECT_EQ(p.status, 0) << p.out;
   EXPECT_NE(p.out.find("rounding: tolerance"), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("all properties hold"), std::string::npos) << p.out;
+}
+
+// Bit for bit (−0.0 is not +0.0 in the files).
+std::string bits(const Vec3& p) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a %a %a", p[0], p[1], p[2]);
+  return b;
+}
+
+// The extended-precision stage of the output coordinates (src/remesh/
+// rounding.h) on forced near ties: the exact coordinate is a rounding
+// boundary (a midpoint between two doubles) moved by 2^-k of an ulp,
+// k = 2..50, or exactly on it. The stage must decline or give the nearest
+// double; with an error bound too small it would accept near ties whose
+// extended value lies on the wrong side of the boundary. Far from the
+// boundary (k <= 4) it must decide. Both definitions (edge ∩ plane, line ∩
+// triangle plane), several magnitudes and apexes.
+TEST(Remesh, ExtendedPrecisionRoundingDeclinesOrIsNearestOnNearTies) {
+  std::size_t decided = 0, declined = 0;
+  for (const double a : {1.0, 3.7, -1234.5678, 0x1.fffffffffffffp-3, 7.0e-20, 5.0e15}) {
+    const double b = std::nextafter(a, INFINITY);
+    for (const Vec3 o : {Vec3{0, 0, 0}, Vec3{0, 0.3, 0}, Vec3{-0.1, 0, 2.5}}) {
+      for (int k = 2; k <= 51; ++k) {
+        for (const double sign : {1.0, -1.0}) {
+          // t = (1 + δ)/(2 + δ): offset from the midpoint ≈ δ/4 ulp.
+          const double delta = k == 51 ? 0.0 : sign * std::ldexp(4.0, -k);
+          const Vec3 pu{a, o[1] + 1 + delta, 0.25}, pv{b, o[1] - 1, 0.25};
+          const IVec3 f{0, 1, 0};
+          RVec3 q;
+          ASSERT_TRUE(edge_plane_point(pu, pv, o, f, false, q));
+          const Vec3 want = to_double(q);
+          Vec3 got;
+          if (detail::round_edge_plane(pu.data(), pv.data(), o.data(), f, got.data())) {
+            EXPECT_EQ(bits(got), bits(want)) << "edge, a " << a << " k " << k;
+            ++decided;
+          } else {
+            EXPECT_GE(k, 5) << "edge, a " << a << " k " << k << ": declined far from the boundary";
+            ++declined;
+          }
+          // The plane of (pu, pv, pu + e_z) meets the line through o along
+          // x at the same point.
+          const Vec3 pc{pu[0], pu[1], pu[2] + 1};
+          const IVec3 d{1, 0, 0};
+          const Vec3 lo{0, o[1], 0.25};
+          ASSERT_TRUE(line_plane_point(pu, pv, pc, lo, d, false, q));
+          const Vec3 want_line = to_double(q);
+          if (detail::round_line_plane(pu.data(), pv.data(), pc.data(), lo.data(), d, got.data())) {
+            EXPECT_EQ(bits(got), bits(want_line)) << "line, a " << a << " k " << k;
+            ++decided;
+          } else {
+            EXPECT_GE(k, 5) << "line, a " << a << " k " << k << ": declined far from the boundary";
+            ++declined;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(decided, 0u);
+  EXPECT_GT(declined, 0u);  // the exact ties at least
+  // Coordinates known without arithmetic (edge in a coordinate plane, plane
+  // or line along an axis) that are −0.0 in the input: +0.0, as rounded.
+  const Vec3 pu{-0.0, 1.5, 0.25}, pv{0.0, -0.5, 0.75}, o{0.0, -0.0, 0.0};
+  RVec3 q;
+  Vec3 got;
+  ASSERT_TRUE(edge_plane_point(pu, pv, o, IVec3{0, 1, 0}, false, q));
+  ASSERT_TRUE(detail::round_edge_plane(pu.data(), pv.data(), o.data(), IVec3{0, 1, 0}, got.data()));
+  EXPECT_EQ(bits(got), bits(to_double(q)));
+  const Vec3 pc{1.0, 1.5, 3.0};
+  ASSERT_TRUE(line_plane_point(pu, pv, pc, o, IVec3{1, 0, 0}, false, q));
+  ASSERT_TRUE(detail::round_line_plane(pu.data(), pv.data(), pc.data(), o.data(), IVec3{1, 0, 0}, got.data()));
+  EXPECT_EQ(bits(got), bits(to_double(q)));
+}
+
+// Random edges across planes, random triangles and lines: where the
+// extended stage decides, it gives the nearest double, and it decides
+// most of the time (random triangles and lines are often ill-conditioned).
+TEST(Remesh, ExtendedPrecisionRoundingIsNearestOnRandomPoints) {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> coord(-3, 3);
+  std::uniform_int_distribution<std::int64_t> form(-40, 40);
+  std::size_t tried = 0, decided = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Vec3 o{coord(rng) * 0.1, coord(rng) * 0.1, coord(rng) * 0.1};
+    const Vec3 pu{coord(rng), coord(rng), coord(rng)}, pv{coord(rng), coord(rng), coord(rng)}, pc{coord(rng), coord(rng), coord(rng)};
+    const IVec3 f{form(rng), form(rng), form(rng)};
+    RVec3 q;
+    Vec3 got;
+    const double fu = vec::dot(pu, f) - vec::dot(o, f), fv = vec::dot(pv, f) - vec::dot(o, f);  // selection only: edges across the plane
+    if ((fu > 0) != (fv > 0) && edge_plane_point(pu, pv, o, f, false, q)) {
+      ++tried;
+      if (detail::round_edge_plane(pu.data(), pv.data(), o.data(), f, got.data())) {
+        ++decided;
+        EXPECT_EQ(bits(got), bits(to_double(q))) << "edge " << n;
+      }
+    }
+    if (line_plane_point(pu, pv, pc, o, f, false, q)) {
+      ++tried;
+      if (detail::round_line_plane(pu.data(), pv.data(), pc.data(), o.data(), f, got.data())) {
+        ++decided;
+        EXPECT_EQ(bits(got), bits(to_double(q))) << "line " << n;
+      }
+    }
+  }
+  EXPECT_GT(tried, 4000u);
+  EXPECT_GT(decided * 100, tried * 80);
 }
