@@ -1,6 +1,7 @@
 // The tetratree command line: subcommands over the library. Every library
 // error becomes one line "tetratree: FILE: problem" on stderr and exit status
 // 1; bad usage exits with status 2 (CLI11's convention kept).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -129,6 +130,12 @@ void check_limits(const RemeshEstimate& e, double output_bytes, bool force, cons
 int main(int argc, char** argv) {
   using namespace tetratree;
   using namespace tetratree::cli;
+  // A short-lived process: large blocks stay in the heap once freed (glibc
+  // otherwise maps each one and unmaps it on free, and every phase's arrays
+  // fault their pages in again), and the heap grows in 64 MiB steps.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
   CLI::App app{"tetratree: exact hierarchical geometric models of triangle meshes (tetra-trees + exact remeshing)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tetratree 0.1.0");

@@ -892,5 +892,20 @@ TEST(Hostile, OffFastAndGeneralPathsAgree) {
   EXPECT_EQ(f.triangles, (std::vector<Tri>{{0, 1, 2}, {3, 4, 1}}));
 }
 
+// Face records: the digit loop reads what from_chars reads (18 digits at
+// most; a '+', 19 digits, an overflow or a letter go to the general path).
+TEST(Hostile, OffFaceIndicesFastAndGeneralPathsAgree) {
+  const Mesh m = read_mesh(scratch("ints.off",
+                                   "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"
+                                   "3 000000000000000003 +1 0000000000000000002\n 3\t-0 3 1 7 7 7\n"));
+  EXPECT_EQ(m.triangles, (std::vector<Tri>{{0, 1, 2}, {3, 1, 2}, {0, 3, 1}}));
+  EXPECT_READ_FAILS(scratch("big.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99999999999999999999\n"),
+                    "face 0: bad vertex index '99999999999999999999'");
+  EXPECT_READ_FAILS(scratch("neg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -000000000000000002\n"),
+                    "face 0: vertex index -2 is out of range");
+  EXPECT_READ_FAILS(scratch("letter.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2x\n"),
+                    "face 0: bad vertex index '2x'");
+}
+
 }  // namespace
 }  // namespace tetratree
