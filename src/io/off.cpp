@@ -96,23 +96,6 @@ bool fast_number(const char*& p, const char* end, Number& out) {
   return true;
 }
 
-// Integers (face records) by a digit loop: an optional '-' and 1 to 18
-// digits (no overflow), what from_chars reads the same; anything else goes
-// to the general path.
-bool fast_number(const char*& p, const char* end, std::int64_t& out) {
-  while (p != end && is_blank(*p)) ++p;
-  const char* q = p;
-  const bool negative = q != end && *q == '-';
-  q += negative;
-  const char* const digits = q;
-  std::int64_t v = 0;
-  while (q != end && static_cast<unsigned char>(*q - '0') < 10 && q - digits < 18) v = 10 * v + (*q++ - '0');
-  if (q == digits || (q != end && !is_blank(*q))) return false;
-  out = negative ? -v : v;
-  p = q;
-  return true;
-}
-
 Fast fast_vertex(std::string_view line, Vec3& v) {
   const char* p = line.data();
   const char* const end = p + line.size();

@@ -420,73 +420,122 @@ class Driver {
   }
 
   // Vertex numbers by first appearance in chunk order, whatever the thread
-  // count, computed in parallel: a vertex inside input triangle t is made
-  // only by t, in t's chunk, where it is already unique; an edge vertex may
-  // be made in several chunks, and its first occurrence owns it. Owners are
-  // found per hash bucket (each bucket visits its occurrences in chunk
-  // order), numbers by per-chunk counts of owned vertices and a prefix sum,
-  // then the pieces are renumbered, each chunk at its offset.
+  // count, computed in parallel on flat arrays: a vertex inside input
+  // triangle t is made only by t, in t's chunk, where it is already unique;
+  // an edge vertex may be made in several chunks, and its first occurrence
+  // owns it. Occurrences are numbered g = base[c] + i over the chunks; edge
+  // vertices are placed by a counting sort into buckets (top bits of their
+  // key hash), in g order, and each bucket finds its owners with an
+  // open-addressing table (first occurrence kept). Numbers then come from
+  // per-chunk counts of owned vertices and a prefix sum, and the pieces are
+  // renumbered, each chunk at its offset.
   void number_vertices(Work& w) {
     const std::size_t nc = w.chunks.size();
-    constexpr std::size_t kBuckets = 64;
-    constexpr std::uint64_t kOwner = ~std::uint64_t(0);
+    constexpr int kBucketBits = 6;
+    constexpr std::size_t kBuckets = std::size_t(1) << kBucketBits;
+    constexpr std::uint32_t kOwner = ~std::uint32_t(0);
     typename Path::KeyHash hash;
-    // Edge-vertex occurrences of each chunk, by bucket.
-    std::vector<std::array<std::vector<std::uint32_t>, kBuckets>> by_bucket(nc);
-    std::vector<std::vector<std::uint64_t>> owner(nc);  // (chunk << 32 | index) of the owner, or kOwner
+    std::vector<std::size_t> base(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) base[c + 1] = base[c] + w.chunks[c].fresh.size();
+    const std::size_t n_occ = base[nc];
+    TETRATREE_CHECK(n_occ < kOwner, "too many new vertices");
+    UninitVector<std::uint32_t> owner(n_occ);  // g of the owner, or kOwner
+    UninitVector<std::uint64_t> hashes(n_occ);  // edge vertices only
+    std::vector<std::array<std::uint32_t, kBuckets>> in_bucket(nc);  // per chunk, then its first slot in `order`
     parallel_for(w.threads, nc, [&](std::size_t c) {
       const auto& fresh = w.chunks[c].fresh;
-      owner[c].assign(fresh.size(), kOwner);
-      for (std::size_t i = 0; i < fresh.size(); ++i)
-        if (fresh[i].sup.kind == Support::edge)
-          by_bucket[c][hash(Path::key(fresh[i])) % kBuckets].push_back(static_cast<std::uint32_t>(i));
+      in_bucket[c].fill(0);
+      for (std::size_t i = 0, g = base[c]; i < fresh.size(); ++i, ++g) {
+        owner[g] = kOwner;
+        if (fresh[i].sup.kind != Support::edge) continue;
+        std::uint64_t h = static_cast<std::uint64_t>(hash(Path::key(fresh[i])));
+        h *= 0x9E3779B97F4A7C15ull;  // spread the bits: the top ones pick the bucket
+        hashes[g] = h;
+        ++in_bucket[c][h >> (64 - kBucketBits)];
+      }
     });
-    parallel_for(w.threads, kBuckets, [&](std::size_t b) {
-      std::size_t n = 0;
-      for (std::size_t c = 0; c < nc; ++c) n += by_bucket[c][b].size();
-      std::unordered_map<typename Path::Key, std::uint64_t, typename Path::KeyHash> first;
-      first.reserve(n / 2 + 1);  // most edge vertices are made twice
-      for (std::size_t c = 0; c < nc; ++c)
-        for (std::uint32_t i : by_bucket[c][b]) {
-          const std::uint64_t here = static_cast<std::uint64_t>(c) << 32 | i;
-          const auto it = first.emplace(Path::key(w.chunks[c].fresh[i]), here).first;
-          if (it->second != here) owner[c][i] = it->second;
+    std::array<std::uint32_t, kBuckets + 1> bucket_at{};
+    {
+      std::uint32_t at = 0;
+      for (std::size_t b = 0; b < kBuckets; ++b) {
+        bucket_at[b] = at;
+        for (std::size_t c = 0; c < nc; ++c) {
+          const std::uint32_t n = in_bucket[c][b];
+          in_bucket[c][b] = at;
+          at += n;
         }
+      }
+      bucket_at[kBuckets] = at;
+    }
+    UninitVector<std::uint32_t> order(bucket_at[kBuckets]);  // edge occurrences (g), by bucket, in g order
+    parallel_for(w.threads, nc, [&](std::size_t c) {
+      const auto& fresh = w.chunks[c].fresh;
+      for (std::size_t i = 0, g = base[c]; i < fresh.size(); ++i, ++g)
+        if (fresh[i].sup.kind == Support::edge)
+          order[in_bucket[c][hashes[g] >> (64 - kBucketBits)]++] = static_cast<std::uint32_t>(g);
+    });
+    auto vertex = [&](std::uint32_t g) -> const V<Path>& {
+      const std::size_t c = static_cast<std::size_t>(std::upper_bound(base.begin(), base.end(), g) - base.begin()) - 1;
+      return w.chunks[c].fresh[g - base[c]];
+    };
+    parallel_for(w.threads, kBuckets, [&](std::size_t b) {
+      const std::uint32_t lo = bucket_at[b], n = bucket_at[b + 1] - lo;
+      if (n == 0) return;
+      std::size_t size = 16;
+      while (size < 2 * static_cast<std::size_t>(n)) size *= 2;
+      const std::size_t mask = size - 1;
+      std::vector<std::uint32_t> table(size, kOwner);  // g of a first occurrence
+      for (std::uint32_t k = lo; k < lo + n; ++k) {
+        const std::uint32_t g = order[k];
+        const std::uint64_t h = hashes[g];
+        for (std::size_t slot = static_cast<std::size_t>(h) & mask;; slot = (slot + 1) & mask) {
+          const std::uint32_t t = table[slot];
+          if (t == kOwner) {
+            table[slot] = g;
+            break;
+          }
+          if (hashes[t] == h && Path::key(vertex(t)) == Path::key(vertex(g))) {
+            owner[g] = t;
+            break;
+          }
+        }
+      }
     });
     // Per-chunk counts of owned vertices, prefix sum, numbers.
     std::vector<std::size_t> fresh_at(nc + 1, 0), piece_at(nc + 1, 0), ref_at(nc + 1, 0);
     for (std::size_t c = 0; c < nc; ++c) {
-      fresh_at[c + 1] = fresh_at[c] + static_cast<std::size_t>(std::count(owner[c].begin(), owner[c].end(), kOwner));
+      fresh_at[c + 1] = fresh_at[c] + static_cast<std::size_t>(std::count(owner.begin() + static_cast<std::ptrdiff_t>(base[c]),
+                                                                           owner.begin() + static_cast<std::ptrdiff_t>(base[c + 1]), kOwner));
       piece_at[c + 1] = piece_at[c] + w.chunks[c].pieces.size();
       ref_at[c + 1] = ref_at[c] + w.chunks[c].refs.size();
     }
     w.fresh.resize(fresh_at.back());
-    std::vector<std::vector<std::uint32_t>> number(nc);
+    UninitVector<std::uint32_t> number(n_occ);
     parallel_for(w.threads, nc, [&](std::size_t c) {
       const auto& fresh = w.chunks[c].fresh;
-      number[c].resize(fresh.size());
       std::size_t at = fresh_at[c];
-      for (std::size_t i = 0; i < fresh.size(); ++i)
-        if (owner[c][i] == kOwner) {
-          number[c][i] = w.n_in + static_cast<std::uint32_t>(at);
+      for (std::size_t i = 0, g = base[c]; i < fresh.size(); ++i, ++g)
+        if (owner[g] == kOwner) {
+          number[g] = w.n_in + static_cast<std::uint32_t>(at);
           w.fresh[at++] = fresh[i];
         }
     });
     parallel_for(w.threads, nc, [&](std::size_t c) {
-      for (std::size_t i = 0; i < owner[c].size(); ++i)
-        if (owner[c][i] != kOwner) number[c][i] = number[owner[c][i] >> 32][owner[c][i] & 0xffffffffu];
+      for (std::size_t g = base[c]; g < base[c + 1]; ++g)
+        if (owner[g] != kOwner) number[g] = number[owner[g]];
     });
     w.pieces.resize(piece_at.back());
     w.refs.resize(ref_at.back());
     parallel_for(w.threads, nc, [&](std::size_t c) {
       Chunk<Path>& ch = w.chunks[c];
+      const std::size_t g0 = base[c];
       std::size_t at = ref_at[c];
       for (std::size_t j = 0; j < ch.pieces.size(); ++j) {
         PieceRef p = ch.pieces[j];
         const std::uint32_t first = static_cast<std::uint32_t>(at);
         for (std::uint32_t k = 0; k < p.count; ++k) {
           const std::uint32_t r = ch.refs[p.first + k];
-          w.refs[at++] = r < w.n_in ? r : number[c][r - w.n_in];
+          w.refs[at++] = r < w.n_in ? r : number[g0 + r - w.n_in];
         }
         p.first = first;
         w.pieces[piece_at[c] + j] = p;
