@@ -20,6 +20,8 @@
 // extended precision's exponent range is far wider than a double's.
 #pragma once
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace tetratree::detail {
 
@@ -80,9 +82,17 @@ inline bool nearest(const Approx& x, double& out) {
   if (!(e < std::fabs(x.v))) return false;  // also NaN
   const double d = static_cast<double>(x.v);
   if (!std::isnormal(d)) return false;
-  const long double up = std::nextafter(d, INFINITY), down = std::nextafter(d, -INFINITY);
-  if (!std::isfinite(up) || !std::isfinite(down)) return false;
-  const long double hi = (static_cast<long double>(d) + up) * 0.5L, lo = (static_cast<long double>(d) + down) * 0.5L;
+  // d's neighbours, one larger and one smaller in magnitude (d normal: its
+  // bits ± 1, no libm call).
+  std::uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  const std::uint64_t larger_bits = bits + 1, smaller_bits = bits - 1;
+  double larger, smaller;
+  std::memcpy(&larger, &larger_bits, sizeof larger);
+  std::memcpy(&smaller, &smaller_bits, sizeof smaller);
+  if (!std::isfinite(larger)) return false;
+  const long double m1 = (static_cast<long double>(d) + larger) * 0.5L, m2 = (static_cast<long double>(d) + smaller) * 0.5L;
+  const long double lo = d > 0 ? m2 : m1, hi = d > 0 ? m1 : m2;
   if (!(x.v - lo > e && hi - x.v > e)) return false;
   out = d;
   return true;
