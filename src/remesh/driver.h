@@ -67,6 +67,7 @@ class Driver {
     for (const auto& ch : w.chunks) {
       for (int k = 0; k < kCaseCodeCount; ++k) st.cases[k] += ch.cases[k];
       st.degenerate_input_triangles += ch.degenerate;
+      st.located_triangles += ch.located;
     }
     w.chunks.clear();
     st.seconds_number = since(t);
@@ -305,6 +306,13 @@ class Driver {
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
     std::atomic<bool> fingerprint_taken{false};
     std::mutex mutex;  // progress, w.path
+    // Vertex locations (Engine::locate), in blocks, before any triangle.
+    const std::size_t nv = mesh_.points.size();
+    constexpr std::size_t kVertexBlock = 2048;
+    const std::size_t n_vertex_blocks = o_.locate_vertices ? (nv + kVertexBlock - 1) / kVertexBlock : 0;
+    UninitVector<VertexLoc> locs(o_.locate_vertices ? nv : 0);
+    std::atomic<std::size_t> next_block{0}, located_blocks{0};
+    std::atomic<bool> locating_failed{false};
     auto worker = [&]() {
       if (!fingerprint_taken.exchange(true)) w.input = fingerprint(mesh_);
       const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
@@ -312,6 +320,23 @@ class Driver {
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, tree, path, cache);
+      if (o_.locate_vertices) {
+        std::size_t mine = 0;
+        try {
+          for (std::size_t b; (b = next_block.fetch_add(1)) < n_vertex_blocks; ++mine)
+            for (std::size_t v = b * kVertexBlock; v < std::min(nv, (b + 1) * kVertexBlock); ++v)
+              locs[v] = engine.locate(static_cast<std::uint32_t>(v));
+        } catch (...) {
+          locating_failed = true;
+          throw;
+        }
+        // Every block done (by any thread) before the triangles use them.
+        located_blocks += mine;
+        while (located_blocks.load() < n_vertex_blocks)
+          if (locating_failed) return;
+          else std::this_thread::yield();
+        engine.use_locations(locs.data());
+      }
       for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
         const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
         for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), w.chunks[c]);

@@ -180,6 +180,28 @@ class PolyList {
 
 enum class ClipResult { whole, cut, touch, empty, lost };
 
+// Where an input vertex lies (the split's vertex pre-pass, Engine::locate):
+// its sign for every root plane j (bit j of neg or pos; neither: zero), and
+// the deepest node whose open cone holds it by the very signs the descent
+// takes there (the vertex's strict node; 0 when on a face of every root
+// holding it). Cones are convex: a triangle whose three vertices have strict
+// nodes below one node N lies in N's open cone, and its piece there is the
+// whole triangle (see Engine::run_triangle).
+struct VertexLoc {
+  std::uint32_t neg, pos;
+  NodeKey strict;
+};
+
+// The deepest node holding keys a and b (nodes of one root), 0 if none.
+inline NodeKey common_node(NodeKey a, NodeKey b) {
+  if (a == 0 || b == 0) return 0;
+  int da = key_depth(a), db = key_depth(b);
+  if (da > db) a >>= 2 * (da - db);
+  else b >>= 2 * (db - da);
+  while (a != b && a >= 64) a >>= 2, b >>= 2;  // keys below 64 are roots
+  return a == b ? a : 0;
+}
+
 // One piece at its leaf, with its vertices (input vertex index or new-vertex
 // local index, see Chunk) in T's orientation.
 struct PieceRef {
@@ -202,6 +224,7 @@ struct alignas(64) Chunk {
   std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
   std::array<std::uint64_t, kCaseCodeCount> cases{};
   std::size_t degenerate = 0;
+  std::size_t located = 0;  // triangles descended from their vertices' common strict node
 };
 
 // Cached cones of a uniform-indexed tree up to a depth (keys are dense per depth).
@@ -250,6 +273,7 @@ class Engine {
   Engine(const Mesh& mesh, const Tree& tree, Path& path, const ConeCache& cache)
       : mesh_(mesh), tree_(tree), path_(path), cache_(cache), roots_(root_cones(tree.roots())),
         planes_(root_planes(tree.roots())) {
+    TETRATREE_CHECK(planes_.size() <= 32, "more root planes than a sign mask holds");
     // Each root face lies in a root plane: remember which and with which sign,
     // so the root prefilter evaluates each plane once per vertex.
     for (const Cone& r : roots_) {
@@ -266,14 +290,92 @@ class Engine {
     }
   }
 
+  // Vertex locations (locate) for run_triangle, indexed by input vertex;
+  // null: every triangle takes its signs itself.
+  void use_locations(const VertexLoc* locs) { locs_ = locs; }
+
+  // Input vertex v's location: its root-plane signs, then its descent from
+  // the first root whose three faces it lies strictly inside, child by child
+  // while its three split signs put it strictly inside one child (one
+  // positive and two negative: that corner; three negative: the centre),
+  // on the point and by the signs run_triangle's descent would use (the
+  // fast path's cone coordinates entered and descended the same way).
+  VertexLoc locate(std::uint32_t v) {
+    VertexLoc loc{0, 0, 0};
+    typename Path::Point p = path_.input(v);
+    for (std::size_t j = 0; j < planes_.size(); ++j) {
+      Test test;
+      test.g = planes_[j];
+      const int s = path_.sign(p, test);
+      loc.neg |= static_cast<std::uint32_t>(s < 0) << j;
+      loc.pos |= static_cast<std::uint32_t>(s > 0) << j;
+    }
+    std::size_t r = 0;
+    while (r < roots_.size() && !inside_root(loc.neg, loc.pos, r)) ++r;
+    if (r == roots_.size()) return loc;
+    NodeKey key = root_key(static_cast<int>(r));
+    Cone K = roots_[r];
+    path_.enter_root(p, K);
+    while (!tree_.is_leaf(key)) {
+      const ConeCache::Entry& E = entry(key, K);
+      int pos = 0, neg = 0, c = 3;
+      for (int j = 0; j < 3; ++j) {
+        const int s = path_.sign(p, split_test(E.split, j));
+        pos += s > 0;
+        neg += s < 0;
+        if (s > 0) c = j;
+      }
+      if (pos + neg < 3 || pos > 1) break;
+      path_.descend(p, c);
+      K = child_cone_of(key, E.cone, c);
+      key = child_key(key, c);
+    }
+    loc.strict = key;
+    return loc;
+  }
+
   // Clips triangle t through the tree and appends its pieces to `out`.
+  // With vertex locations: a root whose face has all three vertices on its
+  // negative side is skipped (clip_to_root's prefilter, on the cached
+  // signs); in the root holding the three vertices' common strict node N
+  // the triangle's piece at every node above N is the whole triangle in
+  // exactly one child (its vertices' split signs rule the other children
+  // out, as clip_to_child would), so its descent starts at N, and at a leaf
+  // N it is emitted whole with no polygon and no sign.
   void run_triangle(std::uint32_t t, Chunk<Path>& out) {
     out_ = &out;
-    if (!prepare(t)) {
+    if (!locs_) {
+      if (!prepare(t)) {
+        ++out.degenerate;
+        return;
+      }
+      for (std::size_t r = 0; r < roots_.size(); ++r) {
+        Poly<Path> cur;
+        if (!clip_to_root(static_cast<int>(r), cur)) continue;
+        descend(cur, root_key(static_cast<int>(r)), roots_[r]);
+      }
+      return;
+    }
+    tri_ = t;
+    begun_ = false;
+    if (path_.degenerate(t)) {
       ++out.degenerate;
       return;
     }
+    const Tri& T = mesh_.triangles[t];
+    const VertexLoc &a = locs_[T[0]], &b = locs_[T[1]], &c = locs_[T[2]];
+    const std::uint32_t all_neg = a.neg & b.neg & c.neg, all_pos = a.pos & b.pos & c.pos;
+    const NodeKey common = common_node(common_node(a.strict, b.strict), c.strict);
+    const int common_root = common ? key_root(common) : -1;
+    bool prepared = false;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
+      if (outside_root(all_neg, all_pos, r)) continue;
+      if (static_cast<int>(r) == common_root) {
+        ++out.located;
+        descend_from(common);
+        continue;
+      }
+      if (!prepared) setup(t), prepared = true;
       Poly<Path> cur;
       if (!clip_to_root(static_cast<int>(r), cur)) continue;
       descend(cur, root_key(static_cast<int>(r)), roots_[r]);
@@ -366,6 +468,12 @@ class Engine {
     tri_ = t;
     begun_ = false;
     if (path_.degenerate(t)) return false;
+    setup(t);
+    return true;
+  }
+  // prepare for a triangle of positive area (root-plane signs from the
+  // vertex locations when there are some).
+  void setup(std::uint32_t t) {
     path_.begin_triangle(t);
     begun_ = true;
     const Tri& T = mesh_.triangles[t];
@@ -378,9 +486,60 @@ class Engine {
     for (std::size_t j = 0; j < planes_.size(); ++j) {
       Test test;
       test.g = planes_[j];
-      for (int k = 0; k < 3; ++k) plane_signs_[j][k] = path_.sign(base_.v[k].p, test);
+      for (int k = 0; k < 3; ++k) {
+        if (locs_) {
+          const VertexLoc& l = locs_[T[k]];
+          plane_signs_[j][k] = (l.pos >> j & 1) ? 1 : ((l.neg >> j & 1) ? -1 : 0);
+        } else {
+          plane_signs_[j][k] = path_.sign(base_.v[k].p, test);
+        }
+      }
     }
+  }
+
+  // Whether root r's three faces have a sign mask's points strictly inside
+  // (outside_root: on the negative side of one face), from root-plane sign
+  // masks (VertexLoc; bit j: plane j).
+  bool inside_root(std::uint32_t neg, std::uint32_t pos, std::size_t r) const {
+    for (const auto& [j, o] : face_plane_[r])
+      if (!((o > 0 ? pos : neg) >> j & 1)) return false;
     return true;
+  }
+  bool outside_root(std::uint32_t neg, std::uint32_t pos, std::size_t r) const {
+    for (const auto& [j, o] : face_plane_[r])
+      if ((o > 0 ? neg : pos) >> j & 1) return true;
+    return false;
+  }
+
+  // Triangle tri_ (positive area) from node N, which holds it whole: at a
+  // leaf, its piece is recorded whole (what emit and classify record for a
+  // triangle with its three input vertices and no cut); else its polygon,
+  // with coordinates entered and descended to N, descends from N.
+  void descend_from(NodeKey N) {
+    const Tri& T = mesh_.triangles[tri_];
+    if (tree_.is_leaf(N)) {
+      Chunk<Path>& out = *out_;
+      ++out.cases[static_cast<int>(Case::whole)];
+      out.pieces.push_back({tri_, N, Case::whole, static_cast<std::uint32_t>(out.refs.size()), 3, false});
+      out.refs.insert(out.refs.end(), T.begin(), T.end());
+      return;
+    }
+    const int depth = key_depth(N), r = key_root(N);
+    Poly<Path> poly;
+    for (int k = 0; k < 3; ++k) {
+      V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k]), {0, 0, 0}};
+      path_.enter_root(x.p, roots_[static_cast<std::size_t>(r)]);
+      poly.push(x, EdgeSup{static_cast<std::int8_t>(k), {0, 0, 0}});
+    }
+    NodeKey key = root_key(r);
+    Cone K = roots_[static_cast<std::size_t>(r)];
+    for (int d = 1; d < depth; ++d) {
+      const int c = static_cast<int>((N >> (2 * (depth - 1 - d))) & 3);
+      for (int k = 0; k < 3; ++k) path_.descend(poly.v[k].p, c);
+      K = child_cone_of(key, entry(key, K).cone, c);
+      key = child_key(key, c);
+    }
+    descend(poly, N, K);
   }
 
   // T ∩ root r (possibly a touch or a lost coplanar piece). False if empty.
@@ -720,6 +879,7 @@ class Engine {
   const std::vector<IVec3>& planes_;
   std::vector<std::array<std::pair<int, int>, 3>> face_plane_;
   Chunk<Path>* out_ = nullptr;
+  const VertexLoc* locs_ = nullptr;
   std::uint32_t tri_ = 0;
   bool begun_ = false;  // path_.begin_triangle(tri_) done
   Poly<Path> base_;

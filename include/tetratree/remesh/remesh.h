@@ -33,6 +33,11 @@ struct RemeshOptions {
   bool coordinates = true;        // build output coordinates (false: counts and stats only)
   bool exact_coordinates = true;  // also rational coordinates (exact/filtered; fast: its doubles)
   int threads = 1;                // worker threads (output identical for any count)
+  // Locate every input vertex once before splitting, and start each
+  // triangle's descent at the deepest node whose open cone holds its three
+  // vertices (README "How it works"). The model is the same either way;
+  // false (every triangle descends from the roots) is for tests.
+  bool locate_vertices = true;
   // Remesh in this tree (its apex and leaves, e.g. another model's) instead of
   // building one from `tree`; `tree` is then ignored.
   std::optional<Tree> given_tree;

@@ -20,6 +20,9 @@ struct RemeshStats {
   std::uint64_t nodes = 0, leaves = 0;
   int depth = 0;                                // deepest leaf
   std::size_t pieces = 0;                       // (triangle, leaf) pieces emitted
+  // Triangles whose descent started below the roots, at the deepest node
+  // holding their three located vertices (RemeshOptions::locate_vertices).
+  std::size_t located_triangles = 0;
   std::array<std::uint64_t, kCaseCodeCount> cases{};  // pairs per case code
   // Filter statistics (filtered path): sign evaluations and exact fallbacks.
   std::uint64_t sign_evaluations = 0, exact_fallbacks = 0;
