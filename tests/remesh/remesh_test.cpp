@@ -13,7 +13,9 @@
 #include "tetratree/remesh/remesh.h"
 #include "tetratree/mesh/topology.h"
 #include "tetratree/study/limit_cases.h"
+#include "tetratree/tree/cone.h"
 #include "tetratree/tree/locate.h"
+#include "tetratree/verify/verify.h"
 
 using namespace tetratree;
 using namespace tetratree::test;
@@ -386,4 +388,107 @@ TEST(Remesh, CliRemeshThenVerifySucceeds) {
   EXPECT_EQ(p.status, 0) << p.out;
   EXPECT_NE(p.out.find("rounding: tolerance"), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("all properties hold"), std::string::npos) << p.out;
+}
+
+// Vertex locations (RemeshOptions::locate_vertices): the model with them is
+// the model of every triangle descending from the roots, on the limit-case
+// families (vertices on faces, on rays, at the apex, ulps off...), in
+// uniform and adaptive trees, cube and octahedron roots, all three paths.
+TEST(Remesh, LocatedVerticesGiveTheModelOfTheFullDescent) {
+  std::size_t located = 0, triangles = 0;
+  for (RootKind roots : {RootKind::cube, RootKind::octahedron}) {
+    LimitCaseOptions lo;
+    lo.roots = roots;
+    lo.triangles = 60;
+    for (const LimitCase& c : limit_cases(lo)) {
+      for (Arithmetic a : {Arithmetic::fast, Arithmetic::filtered, Arithmetic::exact}) {
+        for (bool adaptive : {false, true}) {
+          if (adaptive && a == Arithmetic::exact) continue;  // slow; the filtered path is its equal
+          RemeshOptions o;
+          o.tree = c.tree;
+          o.tree.depth = 3;
+          o.tree.adaptive = adaptive;
+          o.tree.max_triangles = 8;
+          o.tree.max_depth = 5;
+          o.arithmetic = a;
+          o.exact_coordinates = a != Arithmetic::fast;
+          const std::string what = c.name + " " + arithmetic_name(a) + (adaptive ? " adaptive" : " uniform") +
+                                   (roots == RootKind::cube ? " cube" : " octahedron");
+          // (The fast path's inconsistent signs may make a piece that the
+          // T-junction pass cannot triangulate: then with and without alike.)
+          auto run_or_error = [&](Model& m) {
+            try {
+              m = remesh(c.mesh, o);
+              return std::string();
+            } catch (const std::exception& e) {
+              return std::string(e.what());
+            }
+          };
+          Model with, without;
+          const std::string error = run_or_error(with);
+          o.locate_vertices = false;
+          EXPECT_EQ(error, run_or_error(without)) << what;
+          if (!error.empty()) {
+            EXPECT_EQ(a, Arithmetic::fast) << what << ": " << error;
+            continue;
+          }
+          EXPECT_EQ(compare_models(with, without), "") << what;
+          EXPECT_EQ(with.points, without.points) << what;
+          EXPECT_EQ(with.stats.pieces, without.stats.pieces) << what;
+          EXPECT_EQ(without.stats.located_triangles, 0u) << what;
+          located += with.stats.located_triangles;
+          triangles += c.mesh.triangles.size();
+        }
+      }
+    }
+  }
+  // The shortcut is taken, and not by every triangle (these families put
+  // vertices on tree planes on purpose).
+  EXPECT_GT(located, 0u);
+  EXPECT_LT(located, triangles);
+}
+
+// A triangle whose vertices lie strictly inside one leaf is emitted whole
+// from their locations; with one vertex exactly on a face of that leaf (a
+// split plane of its parent) it is not whole there, and the located descent
+// classifies it as the full one does.
+TEST(Remesh, TriangleIsEmittedWholeOnlyWhenItsVerticesAreStrictlyInsideOneLeaf) {
+  const NodeKey leaf = child_key(child_key(root_key(5), 1), 2);
+  const Cone L = child_cone(child_cone(root_cones(RootKind::cube)[5], 1), 2);
+  auto at = [&](double wa, double wb, double wc) {  // dyadic: exact in double
+    Vec3 p;
+    for (int i = 0; i < 3; ++i) p[i] = (wa * L.ray[0][i] + wb * L.ray[1][i] + wc * L.ray[2][i]) / 8;
+    return p;
+  };
+  RemeshOptions o;
+  o.tree.apex_mode = ApexMode::point;
+  o.tree.depth = 3;
+  for (Arithmetic a : {Arithmetic::fast, Arithmetic::filtered, Arithmetic::exact}) {
+    o.arithmetic = a;
+    o.exact_coordinates = a != Arithmetic::fast;
+    o.locate_vertices = true;
+    Mesh inside;
+    inside.points = {at(6, 1, 1), at(1, 6, 1), at(1, 1, 6)};
+    inside.triangles = {{0, 1, 2}};
+    const Model m = remesh(inside, o);
+    EXPECT_EQ(m.stats.located_triangles, 1u) << arithmetic_name(a);
+    ASSERT_EQ(m.triangles.size(), 1u) << arithmetic_name(a);
+    EXPECT_EQ(m.node[0], leaf);
+    EXPECT_EQ(m.kase[0], static_cast<std::int32_t>(Case::whole));
+    if (a != Arithmetic::fast) EXPECT_TRUE(verify(m, inside).ok());
+
+    Mesh on_face = inside;
+    on_face.points[2] = at(4, 4, 0);  // on the face opposite ray c
+    const Model f = remesh(on_face, o);
+    o.locate_vertices = false;
+    EXPECT_EQ(compare_models(f, remesh(on_face, o)), "") << arithmetic_name(a);
+    ASSERT_EQ(f.triangles.size(), 1u) << arithmetic_name(a);
+    EXPECT_EQ(f.node[0], leaf);
+    // Whole in L (its three input vertices, uncut), and touching the leaf
+    // across that face: the piece a shortcut taking the vertex as strictly
+    // inside would miss.
+    EXPECT_EQ(f.kase[0], static_cast<std::int32_t>(Case::whole)) << arithmetic_name(a);
+    EXPECT_EQ(f.stats.cases[static_cast<int>(Case::rejected_touch)], 1u) << arithmetic_name(a);
+    if (a != Arithmetic::fast) EXPECT_TRUE(verify(f, on_face).ok());
+  }
 }
