@@ -118,10 +118,30 @@ class Driver {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
-    ConeCache cache(roots, 1);
+    // (Cones cached to depth 4 at most: the deeper levels cost more to
+    // build than small meshes take to split; engines fill them on demand.)
+    const ConeCache& cache = ConeCache::shared(roots, std::min(o_.tree.max_depth, 4));
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
+    // Every input vertex located (Engine::locate) down to max_depth, in
+    // parallel: a triangle whose three vertices lie strictly inside one
+    // node N is carried as its index (`whole` lists) down to N, where it
+    // becomes a polygon (or to its leaf, where it is recorded whole).
+    const std::size_t nv = mesh_.points.size();
+    constexpr std::size_t kVertexBlock = 2048;
+    UninitVector<VertexLoc> locs(nv);
+    parallel_for(std::max(1, o_.threads), (nv + kVertexBlock - 1) / kVertexBlock, [&](std::size_t b) {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, probe, path, cache);
+      for (std::size_t v = b * kVertexBlock; v < std::min(nv, (b + 1) * kVertexBlock); ++v)
+        locs[v] = engine.locate(static_cast<std::uint32_t>(v), o_.tree.max_depth);
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    });
     // Every triangle's pieces in the roots, in one pass over the triangles.
     std::vector<PolyList<Path>> at_root(n_roots);
+    std::vector<std::vector<std::uint32_t>> whole_at_root(n_roots);
     std::vector<std::size_t> counting_at_root(n_roots, 0);
     std::size_t degenerate = 0;
     {
@@ -130,13 +150,24 @@ class Driver {
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
       engine.defer_edge_definitions = true;
+      engine.use_locations(locs.data());
       Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
-        if (!engine.begin_pieces(t)) {
+        if (path.degenerate(t)) {
           ++degenerate;
           continue;
         }
+        const NodeKey common = engine.located_node(t);
+        const std::size_t common_root = common ? static_cast<std::size_t>(key_root(common)) : n_roots;
+        bool begun = false;
         for (std::size_t r = 0; r < n_roots; ++r) {
+          if (engine.skips_root(t, r)) continue;
+          if (r == common_root) {
+            whole_at_root[r].push_back(t);
+            ++counting_at_root[r];
+            continue;
+          }
+          if (!begun) engine.begin_pieces_of_positive_area(t), begun = true;
           if (!engine.root_piece(static_cast<int>(r), piece)) continue;
           const bool counts = Engine<Path>::counts(piece);
           counting_at_root[r] += counts;
@@ -159,18 +190,48 @@ class Driver {
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
       engine.defer_edge_definitions = true;
+      engine.use_locations(locs.data());
       Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
-      std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::size_t)> visit =
-          [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::size_t counting) {
+      // Node `key`: the pieces there (`here`) and the triangles whole there
+      // (`whole`), each list by triangle index.
+      std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::vector<std::uint32_t>&, std::size_t)> visit =
+          [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::vector<std::uint32_t>& whole, std::size_t counting) {
             Poly<Path> piece, child;
-            if (counting <= o_.tree.max_triangles || key_depth(key) >= o_.tree.max_depth) {
+            const int depth = key_depth(key);
+            if (counting <= o_.tree.max_triangles || depth >= o_.tree.max_depth) {
               for (std::size_t i = 0; out && i < here.size(); ++i) {
                 here.get(i, piece);
                 engine.emit_piece(here.tri(i), piece, key, K, *out);
               }
+              for (std::size_t i = 0; out && i < whole.size(); ++i) engine.emit_whole(whole[i], key, *out);
               return;
             }
             internal_of[r].push_back(key);
+            // Whole triangles: into the child holding their vertices, or,
+            // when this is the deepest node holding them, polygons merged
+            // into `here` in triangle order (the order of a descent without
+            // locations).
+            std::array<std::vector<std::uint32_t>, 4> whole_below;
+            std::vector<std::uint32_t> converted;
+            for (std::uint32_t t : whole) {
+              const NodeKey common = engine.located_node(t);
+              if (common == key) converted.push_back(t);
+              else whole_below[(common >> (2 * (key_depth(common) - depth - 1))) & 3].push_back(t);
+            }
+            whole = {};
+            if (!converted.empty()) {
+              PolyList<Path> merged;
+              merged.reserve(here.size() + converted.size(), here.vertex_count() + 3 * converted.size());
+              Cone ignored;
+              std::size_t i = 0;
+              for (std::uint32_t t : converted) {
+                for (; i < here.size() && here.tri(i) < t; ++i) here.get(i, piece), merged.push(here.tri(i), piece);
+                engine.whole_piece(t, key, piece, ignored);
+                merged.push(t, piece);
+              }
+              for (; i < here.size(); ++i) here.get(i, piece), merged.push(here.tri(i), piece);
+              here = std::move(merged);
+            }
             const std::array<IVec3, 3> split = split_forms(K);
             std::array<Cone, 4> kids;
             for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
@@ -182,6 +243,7 @@ class Driver {
             PolyList<Path> centres;
             centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
             std::array<std::size_t, 4> count{};
+            for (int c = 0; c < 4; ++c) count[c] = whole_below[c].size();
             std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
             for (std::size_t i = 0; i < n; ++i) {
               here.get(i, piece);
@@ -214,9 +276,9 @@ class Driver {
             }
             below[3] = std::move(centres);
             here = {};
-            for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], want[c] ? count[c] : 0);
+            for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
           };
-      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], counting_at_root[r]);
+      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], whole_at_root[r], counting_at_root[r]);
       evals += path.sign_evaluations();
       fallbacks += path.exact_fallbacks();
     });

@@ -300,7 +300,7 @@ class Engine {
   // positive and two negative: that corner; three negative: the centre),
   // on the point and by the signs run_triangle's descent would use (the
   // fast path's cone coordinates entered and descended the same way).
-  VertexLoc locate(std::uint32_t v) {
+  VertexLoc locate(std::uint32_t v, int max_depth = kMaxDepth) {
     VertexLoc loc{0, 0, 0};
     typename Path::Point p = path_.input(v);
     for (std::size_t j = 0; j < planes_.size(); ++j) {
@@ -316,7 +316,7 @@ class Engine {
     NodeKey key = root_key(static_cast<int>(r));
     Cone K = roots_[r];
     path_.enter_root(p, K);
-    while (!tree_.is_leaf(key)) {
+    while (!tree_.is_leaf(key) && key_depth(key) < max_depth) {
       const ConeCache::Entry& E = entry(key, K);
       int pos = 0, neg = 0, c = 3;
       for (int j = 0; j < 3; ++j) {
@@ -362,14 +362,11 @@ class Engine {
       ++out.degenerate;
       return;
     }
-    const Tri& T = mesh_.triangles[t];
-    const VertexLoc &a = locs_[T[0]], &b = locs_[T[1]], &c = locs_[T[2]];
-    const std::uint32_t all_neg = a.neg & b.neg & c.neg, all_pos = a.pos & b.pos & c.pos;
-    const NodeKey common = common_node(common_node(a.strict, b.strict), c.strict);
+    const NodeKey common = located_node(t);
     const int common_root = common ? key_root(common) : -1;
     bool prepared = false;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
-      if (outside_root(all_neg, all_pos, r)) continue;
+      if (skips_root(t, r)) continue;
       if (static_cast<int>(r) == common_root) {
         ++out.located;
         descend_from(common);
@@ -392,6 +389,12 @@ class Engine {
   // Sets up triangle t (false when zero-area); then root_piece(r) is its
   // piece in root r (false when empty).
   bool begin_pieces(std::uint32_t t) { return prepare(t); }
+  // The same for a triangle known to have positive area (path degenerate()).
+  void begin_pieces_of_positive_area(std::uint32_t t) {
+    tri_ = t;
+    begun_ = false;
+    setup(t);
+  }
   bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out); }
 
   // Triangle t for child_signs, corner_piece and emit_piece. The path's
@@ -497,6 +500,19 @@ class Engine {
     }
   }
 
+  // With vertex locations: the deepest node holding triangle t's three
+  // vertices strictly (0: none), and whether root r has them on the
+  // negative side of one of its faces (then t does not meet it).
+  NodeKey located_node(std::uint32_t t) const {
+    const Tri& T = mesh_.triangles[t];
+    return common_node(common_node(locs_[T[0]].strict, locs_[T[1]].strict), locs_[T[2]].strict);
+  }
+  bool skips_root(std::uint32_t t, std::size_t r) const {
+    const Tri& T = mesh_.triangles[t];
+    const VertexLoc &a = locs_[T[0]], &b = locs_[T[1]], &c = locs_[T[2]];
+    return outside_root(a.neg & b.neg & c.neg, a.pos & b.pos & c.pos, r);
+  }
+
   // Whether root r's three faces have a sign mask's points strictly inside
   // (outside_root: on the negative side of one face), from root-plane sign
   // masks (VertexLoc; bit j: plane j).
@@ -516,30 +532,43 @@ class Engine {
   // triangle with its three input vertices and no cut); else its polygon,
   // with coordinates entered and descended to N, descends from N.
   void descend_from(NodeKey N) {
-    const Tri& T = mesh_.triangles[tri_];
     if (tree_.is_leaf(N)) {
-      Chunk<Path>& out = *out_;
-      ++out.cases[static_cast<int>(Case::whole)];
-      out.pieces.push_back({tri_, N, Case::whole, static_cast<std::uint32_t>(out.refs.size()), 3, false});
-      out.refs.insert(out.refs.end(), T.begin(), T.end());
+      emit_whole(tri_, N, *out_);
       return;
     }
-    const int depth = key_depth(N), r = key_root(N);
     Poly<Path> poly;
+    Cone K;
+    whole_piece(tri_, N, poly, K);
+    descend(poly, N, K);
+  }
+  // Triangle t whole at leaf `leaf`: what emit and classify record for a
+  // piece of three input vertices and no cut.
+  static void emit_whole(std::uint32_t t, NodeKey leaf, Chunk<Path>& out, const Mesh& mesh) {
+    const Tri& T = mesh.triangles[t];
+    ++out.cases[static_cast<int>(Case::whole)];
+    out.pieces.push_back({t, leaf, Case::whole, static_cast<std::uint32_t>(out.refs.size()), 3, false});
+    out.refs.insert(out.refs.end(), T.begin(), T.end());
+  }
+  void emit_whole(std::uint32_t t, NodeKey leaf, Chunk<Path>& out) const { emit_whole(t, leaf, out, mesh_); }
+  // Triangle t as its piece in node N (which holds it whole), coordinates
+  // entered and descended to N, and N's cone.
+  void whole_piece(std::uint32_t t, NodeKey N, Poly<Path>& poly, Cone& K) {
+    const Tri& T = mesh_.triangles[t];
+    const int depth = key_depth(N), r = key_root(N);
+    poly.reset();
     for (int k = 0; k < 3; ++k) {
       V<Path> x{{Support::vertex, T[k], 0}, path_.input(T[k]), {0, 0, 0}};
       path_.enter_root(x.p, roots_[static_cast<std::size_t>(r)]);
       poly.push(x, EdgeSup{static_cast<std::int8_t>(k), {0, 0, 0}});
     }
     NodeKey key = root_key(r);
-    Cone K = roots_[static_cast<std::size_t>(r)];
+    K = roots_[static_cast<std::size_t>(r)];
     for (int d = 1; d < depth; ++d) {
       const int c = static_cast<int>((N >> (2 * (depth - 1 - d))) & 3);
       for (int k = 0; k < 3; ++k) path_.descend(poly.v[k].p, c);
       K = child_cone_of(key, entry(key, K).cone, c);
       key = child_key(key, c);
     }
-    descend(poly, N, K);
   }
 
   // T ∩ root r (possibly a touch or a lost coplanar piece). False if empty.
