@@ -610,16 +610,23 @@ class Engine {
       if (r == ClipResult::empty) return false;
       if (r == ClipResult::whole) out = poly;
     } else {
-      out = poly;
+      // Clipped by the three negated splits in turn; while every clip so far
+      // kept it whole, the piece is still `poly` and its signs are s's.
+      const Poly<Path>* cur = &poly;
       for (int j = 0; j < 3; ++j) {
         std::array<int, kPolyCapacity> ns;
-        if (j == 0 && s)
-          for (int k = 0; k < poly.n; ++k) ns[k] = -(*s)[0][k];
+        const bool known = s && cur == &poly;
+        if (known)
+          for (int k = 0; k < poly.n; ++k) ns[k] = -(*s)[j][k];
         Poly<Path> next;
-        const ClipResult r = clip(out, (j == 0 && s) ? ns.data() : nullptr, negated(split_test(split_g, j)), next, ctx);
+        const ClipResult r = clip(*cur, known ? ns.data() : nullptr, negated(split_test(split_g, j)), next, ctx);
         if (r == ClipResult::empty) return false;
-        if (r != ClipResult::whole) out = next;
+        if (r != ClipResult::whole) {
+          out = next;
+          cur = &out;
+        }
       }
+      if (cur == &poly) out = poly;
     }
     for (int k = 0; k < out.n; ++k) path_.descend(out.v[k].p, c);
     return true;
