@@ -314,21 +314,20 @@ class Engine {
     while (r < roots_.size() && !inside_root(loc.neg, loc.pos, r)) ++r;
     if (r == roots_.size()) return loc;
     NodeKey key = root_key(static_cast<int>(r));
-    Cone K = roots_[r];
-    path_.enter_root(p, K);
-    while (!tree_.is_leaf(key) && key_depth(key) < max_depth) {
-      const ConeCache::Entry& E = entry(key, K);
+    path_.enter_root(p, roots_[r]);
+    for (const ConeCache::Entry* E = &entry(key, roots_[r]); !tree_.is_leaf(key) && key_depth(key) < max_depth;) {
       int pos = 0, neg = 0, c = 3;
       for (int j = 0; j < 3; ++j) {
-        const int s = path_.sign(p, split_test(E.split, j));
+        const int s = path_.sign(p, split_test(E->split, j));
         pos += s > 0;
         neg += s < 0;
         if (s > 0) c = j;
       }
       if (pos + neg < 3 || pos > 1) break;
       path_.descend(p, c);
-      K = child_cone_of(key, E.cone, c);
-      key = child_key(key, c);
+      const NodeKey k = child_key(key, c);
+      E = &child_entry(k, *E, c);
+      key = k;
     }
     loc.strict = key;
     return loc;
@@ -798,6 +797,15 @@ class Engine {
       it = deep_.emplace(key, x).first;
     }
     return it->second;
+  }
+
+  // entry() of child c (key k) of a node (entry E), its cone made only if
+  // neither cache has it.
+  const ConeCache::Entry& child_entry(NodeKey k, const ConeCache::Entry& E, int c) {
+    const ConeCache::Entry* e = cache_.find(k);
+    if (e && e->ready) return *e;
+    const auto it = deep_.find(k);
+    return it != deep_.end() ? it->second : entry(k, child_cone(E.cone, c));
   }
 
   void descend(Poly<Path>& poly, NodeKey key, const Cone& cone_in) {
