@@ -128,8 +128,9 @@ class Driver {
     // becomes a polygon (or to its leaf, where it is recorded whole).
     const std::size_t nv = mesh_.points.size();
     constexpr std::size_t kVertexBlock = 2048;
-    UninitVector<VertexLoc> locs(nv);
-    parallel_for(std::max(1, o_.threads), (nv + kVertexBlock - 1) / kVertexBlock, [&](std::size_t b) {
+    const bool located = o_.locate_vertices;
+    UninitVector<VertexLoc> locs(located ? nv : 0);
+    parallel_for(std::max(1, o_.threads), located ? (nv + kVertexBlock - 1) / kVertexBlock : 0, [&](std::size_t b) {
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
@@ -150,18 +151,18 @@ class Driver {
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
       engine.defer_edge_definitions = true;
-      engine.use_locations(locs.data());
+      if (located) engine.use_locations(locs.data());
       Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
         if (path.degenerate(t)) {
           ++degenerate;
           continue;
         }
-        const NodeKey common = engine.located_node(t);
+        const NodeKey common = located ? engine.located_node(t) : 0;
         const std::size_t common_root = common ? static_cast<std::size_t>(key_root(common)) : n_roots;
         bool begun = false;
         for (std::size_t r = 0; r < n_roots; ++r) {
-          if (engine.skips_root(t, r)) continue;
+          if (located && engine.skips_root(t, r)) continue;
           if (r == common_root) {
             whole_at_root[r].push_back(t);
             ++counting_at_root[r];
@@ -190,7 +191,7 @@ class Driver {
       Path path = make_();
       Engine<Path> engine(mesh_, probe, path, cache);
       engine.defer_edge_definitions = true;
-      engine.use_locations(locs.data());
+      if (located) engine.use_locations(locs.data());
       Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
       // Node `key`: the pieces there (`here`) and the triangles whole there
       // (`whole`), each list by triangle index.

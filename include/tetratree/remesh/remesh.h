@@ -35,8 +35,9 @@ struct RemeshOptions {
   int threads = 1;                // worker threads (output identical for any count)
   // Locate every input vertex once before splitting, and start each
   // triangle's descent at the deepest node whose open cone holds its three
-  // vertices (README "How it works"). The model is the same either way;
-  // false (every triangle descends from the roots) is for tests.
+  // vertices (README "The exact model"), in the split and in the adaptive
+  // construction. The model is the same either way; false (every triangle
+  // descends from the roots) is for tests.
   bool locate_vertices = true;
   // Remesh in this tree (its apex and leaves, e.g. another model's) instead of
   // building one from `tree`; `tree` is then ignored.

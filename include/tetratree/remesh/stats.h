@@ -21,7 +21,8 @@ struct RemeshStats {
   int depth = 0;                                // deepest leaf
   std::size_t pieces = 0;                       // (triangle, leaf) pieces emitted
   // Triangles whose descent started below the roots, at the deepest node
-  // holding their three located vertices (RemeshOptions::locate_vertices).
+  // holding their three located vertices (RemeshOptions::locate_vertices;
+  // counted by the split, not by the adaptive one-descent construction).
   std::size_t located_triangles = 0;
   std::array<std::uint64_t, kCaseCodeCount> cases{};  // pairs per case code
   // Filter statistics (filtered path): sign evaluations and exact fallbacks.
