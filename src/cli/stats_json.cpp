@@ -32,6 +32,7 @@ nlohmann::json stats_to_json(const Model& r) {
       {"leaves", s.leaves},
       {"depth", s.depth},
       {"pieces", s.pieces},
+      {"located_triangles", s.located_triangles},
       {"tree", r.tree.describe()},
       {"roots", root_kind_name(r.tree.roots())},
       {"apex", {r.tree.apex()[0], r.tree.apex()[1], r.tree.apex()[2]}},

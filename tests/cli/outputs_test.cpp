@@ -54,6 +54,10 @@ TEST(Outputs, StatsJsonMatchesTheModel) {
   EXPECT_EQ(j.at("depth"), 3);
   EXPECT_EQ(j.at("arithmetic"), "filtered");
   EXPECT_EQ(j.at("tree"), m.tree.describe());
+  // Descents started below the roots from the located vertices: some, and
+  // never more than there are triangles.
+  EXPECT_GT(j.at("located_triangles").get<std::size_t>(), 0u);
+  EXPECT_LE(j.at("located_triangles").get<std::size_t>(), 1848u);
   // The case distribution counts pairs: every output triangle's pair is one
   // of them, and the pieces are the non-rejected pairs.
   std::map<std::string, std::uint64_t> pairs_of_triangles;
