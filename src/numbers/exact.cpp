@@ -165,7 +165,7 @@ struct Scratch {
   template <class F>
   void each(F f) {
     for (mpz_t* v : {a, b, o, u, w, n, num})
-      for (int i = 0; i < 3; ++i) f(v[0] + i);
+      for (int i = 0; i < 3; ++i) f(v[i]);
     for (mpz_ptr z : {fa, fb, fo, den}) f(z);
   }
 };
