@@ -122,24 +122,12 @@ class Driver {
     // build than small meshes take to split; engines fill them on demand.)
     const ConeCache& cache = ConeCache::shared(roots, std::min(o_.tree.max_depth, 4));
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
-    // Every input vertex located (Engine::locate) down to max_depth, in
-    // parallel: a triangle whose three vertices lie strictly inside one
-    // node N is carried as its index (`whole` lists) down to N, where it
-    // becomes a polygon (or to its leaf, where it is recorded whole).
-    const std::size_t nv = mesh_.points.size();
-    constexpr std::size_t kVertexBlock = 2048;
+    // Every input vertex located down to max_depth: a triangle whose three
+    // vertices lie strictly inside one node N is carried as its index
+    // (`whole` lists) down to N, where it becomes a polygon (or to its
+    // leaf, where it is recorded whole).
     const bool located = o_.locate_vertices;
-    UninitVector<VertexLoc> locs(located ? nv : 0);
-    parallel_for(std::max(1, o_.threads), located ? (nv + kVertexBlock - 1) / kVertexBlock : 0, [&](std::size_t b) {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, probe, path, cache);
-      for (std::size_t v = b * kVertexBlock; v < std::min(nv, (b + 1) * kVertexBlock); ++v)
-        locs[v] = engine.locate(static_cast<std::uint32_t>(v), o_.tree.max_depth);
-      evals += path.sign_evaluations();
-      fallbacks += path.exact_fallbacks();
-    });
+    const UninitVector<VertexLoc> locs = locate_vertices(probe, cache, o_.tree.max_depth, std::max(1, o_.threads), evals, fallbacks);
     // Every triangle's pieces in the roots, in one pass over the triangles.
     std::vector<PolyList<Path>> at_root(n_roots);
     std::vector<std::vector<std::uint32_t>> whole_at_root(n_roots);
@@ -354,6 +342,28 @@ class Driver {
     return false;
   }
 
+  // Every input vertex's location in `tree` (Engine::locate, down to
+  // max_depth), in parallel by blocks of vertices, each block with its own
+  // path and engine; their sign counts are added to evals and fallbacks.
+  // Empty when RemeshOptions::locate_vertices is off.
+  UninitVector<VertexLoc> locate_vertices(const Tree& tree, const ConeCache& cache, int max_depth, int threads,
+                                          std::atomic<std::uint64_t>& evals, std::atomic<std::uint64_t>& fallbacks) const {
+    const std::size_t nv = o_.locate_vertices ? mesh_.points.size() : 0;
+    constexpr std::size_t kBlock = 2048;
+    UninitVector<VertexLoc> locs(nv);
+    parallel_for(threads, (nv + kBlock - 1) / kBlock, [&](std::size_t b) {
+      typename Path::Rounding guard;
+      (void)guard;
+      Path path = make_();
+      Engine<Path> engine(mesh_, tree, path, cache);
+      for (std::size_t v = b * kBlock; v < std::min(nv, (b + 1) * kBlock); ++v)
+        locs[v] = engine.locate(static_cast<std::uint32_t>(v), max_depth);
+      evals += path.sign_evaluations();
+      fallbacks += path.exact_fallbacks();
+    });
+    return locs;
+  }
+
   // Split, in parallel over triangle ranges (chunks, taken in any order by
   // the threads; each chunk's output depends only on its triangles). Chunks
   // are small (64 per thread) so that the threads finish close together.
@@ -369,37 +379,16 @@ class Driver {
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
     std::atomic<bool> fingerprint_taken{false};
     std::mutex mutex;  // progress, w.path
-    // Vertex locations (Engine::locate), in blocks, before any triangle.
-    const std::size_t nv = mesh_.points.size();
-    constexpr std::size_t kVertexBlock = 2048;
-    const std::size_t n_vertex_blocks = o_.locate_vertices ? (nv + kVertexBlock - 1) / kVertexBlock : 0;
-    UninitVector<VertexLoc> locs(o_.locate_vertices ? nv : 0);
-    std::atomic<std::size_t> next_block{0}, located_blocks{0};
-    std::atomic<bool> locating_failed{false};
+    const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
+    // Every input vertex located before any triangle.
+    const UninitVector<VertexLoc> locs = locate_vertices(tree, cache, kMaxDepth, w.threads, evals, fallbacks);
     auto worker = [&]() {
       if (!fingerprint_taken.exchange(true)) w.input = fingerprint(mesh_);
-      const ConeCache& cache = ConeCache::shared(tree.roots(), std::min(tree.max_depth(), 6));
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
       Engine<Path> engine(mesh_, tree, path, cache);
-      if (o_.locate_vertices) {
-        std::size_t mine = 0;
-        try {
-          for (std::size_t b; (b = next_block.fetch_add(1)) < n_vertex_blocks; ++mine)
-            for (std::size_t v = b * kVertexBlock; v < std::min(nv, (b + 1) * kVertexBlock); ++v)
-              locs[v] = engine.locate(static_cast<std::uint32_t>(v));
-        } catch (...) {
-          locating_failed = true;
-          throw;
-        }
-        // Every block done (by any thread) before the triangles use them.
-        located_blocks += mine;
-        while (located_blocks.load() < n_vertex_blocks)
-          if (locating_failed) return;
-          else std::this_thread::yield();
-        engine.use_locations(locs.data());
-      }
+      if (o_.locate_vertices) engine.use_locations(locs.data());
       for (std::size_t c; (c = next.fetch_add(1)) < n_chunks;) {
         const std::size_t lo = c * chunk_size, hi = std::min(nt, lo + chunk_size);
         for (std::size_t t = lo; t < hi; ++t) engine.run_triangle(static_cast<std::uint32_t>(t), w.chunks[c]);
