@@ -287,6 +287,9 @@ class Engine {
         TETRATREE_CHECK(found, "root face not in a root plane");
       }
       face_plane_.push_back(m);
+      RootMask rm{0, 0};
+      for (const auto& [j, o] : m) (o > 0 ? rm.plus : rm.minus) |= 1u << j;
+      root_mask_.push_back(rm);
     }
   }
 
@@ -361,16 +364,19 @@ class Engine {
       ++out.degenerate;
       return;
     }
-    const NodeKey common = located_node(t);
-    const int common_root = common ? key_root(common) : -1;
+    // Vertices strictly inside a root R (common node N in R): the triangle
+    // lies in R's open cone, which meets no other root.
+    if (const NodeKey common = located_node(t)) {
+      ++out.located;
+      descend_from(common);
+      return;
+    }
+    const Tri& T = mesh_.triangles[t];
+    const VertexLoc &a = locs_[T[0]], &b = locs_[T[1]], &c = locs_[T[2]];
+    const std::uint32_t neg = a.neg & b.neg & c.neg, pos = a.pos & b.pos & c.pos;
     bool prepared = false;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
-      if (skips_root(t, r)) continue;
-      if (static_cast<int>(r) == common_root) {
-        ++out.located;
-        descend_from(common);
-        continue;
-      }
+      if (outside_root(neg, pos, r)) continue;
       if (!prepared) setup(t), prepared = true;
       Poly<Path> cur;
       if (!clip_to_root(static_cast<int>(r), cur)) continue;
@@ -516,14 +522,12 @@ class Engine {
   // (outside_root: on the negative side of one face), from root-plane sign
   // masks (VertexLoc; bit j: plane j).
   bool inside_root(std::uint32_t neg, std::uint32_t pos, std::size_t r) const {
-    for (const auto& [j, o] : face_plane_[r])
-      if (!((o > 0 ? pos : neg) >> j & 1)) return false;
-    return true;
+    const RootMask& m = root_mask_[r];
+    return (pos & m.plus) == m.plus && (neg & m.minus) == m.minus;
   }
   bool outside_root(std::uint32_t neg, std::uint32_t pos, std::size_t r) const {
-    for (const auto& [j, o] : face_plane_[r])
-      if ((o > 0 ? neg : pos) >> j & 1) return true;
-    return false;
+    const RootMask& m = root_mask_[r];
+    return ((neg & m.plus) | (pos & m.minus)) != 0;
   }
 
   // Triangle tri_ (positive area) from node N, which holds it whole: at a
@@ -922,6 +926,12 @@ class Engine {
   const std::vector<Cone>& roots_;
   const std::vector<IVec3>& planes_;
   std::vector<std::array<std::pair<int, int>, 3>> face_plane_;
+  // Per root, the sign-mask bits of the root planes its faces lie in, as
+  // themselves (plus) or negated (minus).
+  struct RootMask {
+    std::uint32_t plus, minus;
+  };
+  std::vector<RootMask> root_mask_;
   Chunk<Path>* out_ = nullptr;
   const VertexLoc* locs_ = nullptr;
   std::uint32_t tri_ = 0;
