@@ -192,7 +192,7 @@ class FilteredPath {
       // line through O, on three independent planes means O itself.
       for (int i = 0; i < ctx.n_active; ++i) {
         const IVec3& h = ctx.active[i];
-        if (parallel(h, r.kdir) || sign_form(r, h) != 0) continue;
+        if (parallel(h, r.kdir) || plane_point_sign(r, h) != 0) continue;
         const IVec3 d = canonical_direction(tetratree::cross(r.kdir, h));
         bool apex = false;
         for (int j = 0; j < ctx.n_active && !apex; ++j)
@@ -326,6 +326,14 @@ class FilteredPath {
         break;
       case KeyKind::input: break;
     }
+    if (const int s = x.ball.sign(g)) return s;
+    return sign_form_slow(x, g);
+  }
+
+  // sign_form of a point of KeyKind::plane on a form g not parallel to its
+  // plane (the same stages, inline).
+  int plane_point_sign(const Point& x, const IVec3& g) {
+    ++evals_;
     if (const int s = x.ball.sign(g)) return s;
     return sign_form_slow(x, g);
   }
