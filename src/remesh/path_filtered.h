@@ -347,13 +347,32 @@ class FilteredPath {
       if (CGAL::is_certain(s)) return CGAL::get_certain(s);
     }
     ++fallbacks_;
-    if (x.def == Def::input) {
-      // Input vertices (often exactly on a plane: symmetric or gridded
-      // meshes) get the exact sign by floating-point expansions, not GMP.
-      int sg;
-      if (expansion_sign(mesh_.points[x.u], apex_, g, sg)) return sg;
-    }
+    // Input vertices and edge points (often exactly on a plane or a ray:
+    // symmetric or gridded meshes) get the exact sign by floating-point
+    // expansions, not GMP.
+    int sg;
+    if (x.def == Def::input && expansion_sign(mesh_.points[x.u], apex_, g, sg)) return sg;
+    if (x.def == Def::edge_plane && edge_plane_sign(x, g, sg)) return sg;
     return CGAL::sign(vec::dot(exact_offset(x), g));
+  }
+
+  // Exact sign of h·(P − O) for P = edge (u, v) ∩ plane f, by expansions:
+  // P − O = (fv·(u − O) − fu·(v − O)) / (fv − fu) with fu = f·(u − O), so
+  // the sign is that of (fv·hu − fu·hv)·(fv − fu). Under round_point's
+  // magnitude guards (coordinates zero or in [2^-100, 2^100], forms at most
+  // 2^40) every component is a multiple of 2^-304 below 2^290: no
+  // operation underflows or overflows. False outside them (or at capacity).
+  bool edge_plane_sign(const Point& x, const IVec3& h, int& sign) const {
+    const Vec3 &pu = mesh_.points[x.u], &pv = mesh_.points[x.v];
+    if (!safe(pu) || !safe(pv) || !safe(apex_) || !small(x.f) || !small(h)) return false;
+    CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+    const Expansion fo = form(x.f, apex_), ho = form(h, apex_);
+    const Expansion fu = difference(form(x.f, pu), fo), fv = difference(form(x.f, pv), fo);
+    const Expansion hu = difference(form(h, pu), ho), hv = difference(form(h, pv), ho);
+    const Expansion num = difference(product(fv, hu), product(fu, hv)), den = difference(fv, fu);
+    if (!num.ok || !den.ok) return false;
+    sign = num.sign() * den.sign();
+    return true;
   }
 
   // Exact sign of g·(p − O) as a sum of exact products (Shewchuk's
