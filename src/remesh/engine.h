@@ -851,7 +851,7 @@ class Engine {
       ++out.cases[static_cast<int>(Case::rejected_touch)];
       return;
     }
-    const Case code = classify(poly, L);
+    const Case code = classify(poly, leaf, L);
     ++out.cases[static_cast<int>(code)];
     PieceRef piece{tri_, leaf, code, static_cast<std::uint32_t>(out.refs.size()),
                    static_cast<std::uint32_t>(poly.n), false};
@@ -873,13 +873,21 @@ class Engine {
     out.pieces.push_back(piece);
   }
 
-  Case classify(const Poly<Path>& poly, const Cone& L) {
+  Case classify(const Poly<Path>& poly, NodeKey leaf, const Cone& L) {
     int inputs = 0, n_in = 0, n_rays = 0;
     bool vertex_contact = false, edge_on_ray = false, apex = false;
     std::array<int, 3> zero_count{0, 0, 0};
     unsigned faces = 0;
     for (int k = 0; k < poly.n; ++k) {
       const V<Path>& x = poly.v[k];
+      // An input vertex whose strict node lies in L is strictly inside L
+      // (exact signs: the fast path's may differ by a rounding).
+      if (!Path::kApproximate && locs_ && x.sup.kind == Support::vertex &&
+          common_node(leaf, locs_[x.sup.a].strict) == leaf) {
+        ++inputs;
+        ++n_in;
+        continue;
+      }
       std::array<int, 3> sg;
       int zeros = 0;
       for (int i = 0; i < 3; ++i) {
