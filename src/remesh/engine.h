@@ -213,6 +213,49 @@ struct PieceRef {
   // (no default initialisers: the driver's arrays of pieces are not zero-filled)
 };
 
+// A chunk's new vertices by key: open addressing on the key hashes (a slot:
+// hash bits above, index in `fresh` + 1 below; 0 empty), keys compared
+// through `fresh` itself, rebuilt at half load. Indices are first
+// appearances, as `fresh` is in that order.
+template <class Path>
+class FreshIndex {
+ public:
+  // x's index in `fresh` (appended when its key is new).
+  std::uint32_t find_or_add(const V<Path>& x, std::vector<V<Path>>& fresh) {
+    if (2 * (fresh.size() + 1) > slots_.size()) rebuild(fresh, std::max<std::size_t>(64, 4 * fresh.size()));
+    const auto key = Path::key(x);
+    const std::uint64_t h = typename Path::KeyHash{}(key);
+    const std::uint64_t tag = h & ~std::uint64_t{0xFFFFFFFF};
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      const std::uint64_t s = slots_[i];
+      if (s == 0) {
+        const auto n = static_cast<std::uint32_t>(fresh.size());
+        slots_[i] = tag | (n + 1);
+        fresh.push_back(x);
+        return n;
+      }
+      const auto at = static_cast<std::uint32_t>(s) - 1;
+      if ((s & ~std::uint64_t{0xFFFFFFFF}) == tag && Path::key(fresh[at]) == key) return at;
+    }
+  }
+
+ private:
+  void rebuild(const std::vector<V<Path>>& fresh, std::size_t min_slots) {
+    std::size_t n = 64;
+    while (n < min_slots) n *= 2;
+    slots_.assign(n, 0);
+    const std::size_t mask = n - 1;
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      const std::uint64_t h = typename Path::KeyHash{}(Path::key(fresh[k]));
+      std::size_t i = h & mask;
+      while (slots_[i] != 0) i = (i + 1) & mask;
+      slots_[i] = (h & ~std::uint64_t{0xFFFFFFFF}) | (k + 1);
+    }
+  }
+  std::vector<std::uint64_t> slots_;
+};
+
 // The output of a run over a range of triangles. Cache-line aligned: the
 // threads fill neighbouring chunks of one array at once, and a line shared by
 // two chunks' counters and vector ends would bounce between them at every piece.
@@ -221,7 +264,7 @@ struct alignas(64) Chunk {
   std::vector<PieceRef> pieces;
   std::vector<std::uint32_t> refs;  // < n_input: input vertex; else n_input + local new index
   std::vector<V<Path>> fresh;       // new vertices in first-appearance order
-  std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
+  FreshIndex<Path> index;
   std::array<std::uint64_t, kCaseCodeCount> cases{};
   std::size_t degenerate = 0;
   std::size_t located = 0;  // triangles descended from their vertices' common strict node
@@ -862,13 +905,7 @@ class Engine {
         out.refs.push_back(x.sup.a);
         continue;
       }
-      auto key = Path::key(x);
-      auto it = out.index.find(key);
-      if (it == out.index.end()) {
-        it = out.index.emplace(std::move(key), static_cast<std::uint32_t>(out.fresh.size())).first;
-        out.fresh.push_back(x);
-      }
-      out.refs.push_back(n_input + it->second);
+      out.refs.push_back(n_input + out.index.find_or_add(x, out.fresh));
     }
     out.pieces.push_back(piece);
   }
