@@ -867,11 +867,35 @@ class Engine {
       const Test t = split_test(E.split, j);
       for (int k = 0; k < poly.n; ++k) s[j][k] = path_.sign(poly.v[k].p, t);
     }
+    // Signs that put every vertex strictly in one child (strictly positive
+    // on its split and negative on the others', or negative on all three
+    // for the centre): clip_to_child would keep the piece whole there and
+    // find the other children empty, so it descends in place.
+    if (const int c = sole_child(s, poly.n); c >= 0) {
+      for (int k = 0; k < poly.n; ++k) path_.descend(poly.v[k].p, c);
+      descend(poly, child_key(key, c), child_cone_of(key, K, c));
+      return;
+    }
     for (int c = 0; c < 4; ++c) {
       Poly<Path> child;
       if (!clip_to_child(poly, K, E.split, c, &s, child)) continue;
       descend(child, child_key(key, c), child_cone_of(key, K, c));
     }
+  }
+  // The child holding n vertices of split signs s strictly, −1 if none.
+  static int sole_child(const std::array<std::array<int, kPolyCapacity>, 3>& s, int n) {
+    int c = -1;
+    for (int k = 0; k < n; ++k) {
+      int pos = 0, neg = 0, at = 3;
+      for (int j = 0; j < 3; ++j) {
+        pos += s[j][k] > 0;
+        neg += s[j][k] < 0;
+        if (s[j][k] > 0) at = j;
+      }
+      if (pos + neg < 3 || pos > 1 || (c >= 0 && at != c)) return -1;
+      c = at;
+    }
+    return c;
   }
 
   Cone child_cone_of(NodeKey key, const Cone& K, int c) const {
