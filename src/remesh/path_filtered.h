@@ -140,7 +140,8 @@ class FilteredPath {
     nT_ = vec::cross(u, w);
     exact_nT_.reset();
     // Orientation of T seen from O: sign of nT · (A − O).
-    const auto o = CGAL::sign(vec::dot(nT_, a));
+    nA_ = vec::dot(nT_, a);
+    const auto o = CGAL::sign(nA_);
     if (CGAL::is_certain(o)) {
       orient_ = CGAL::get_certain(o);
     } else {
@@ -236,7 +237,7 @@ class FilteredPath {
     r.kk = KeyKind::line;
     r.kdir = d;
     r.ssign = static_cast<std::int8_t>(orient_ * snd);
-    const I scale = vec::dot(nT_, boxes_[mesh_.triangles[tri_][0]]) / nd;
+    const I scale = nA_ / nd;
     IBox box;
     for (int i = 0; i < 3; ++i) box[i] = I(static_cast<double>(d[i])) * scale;
     r.ball = Ball::from(box);
@@ -511,6 +512,7 @@ class FilteredPath {
   const UninitVector<Ball>& balls_;
   std::uint32_t tri_ = 0;
   IBox nT_;
+  I nA_;  // nT · (A − O), A the first vertex of T
   int orient_ = 0;
   std::optional<RVec3> exact_nT_;
   std::uint64_t evals_ = 0, fallbacks_ = 0;
