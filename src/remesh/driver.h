@@ -118,9 +118,15 @@ class Driver {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
-    // (Cones cached to depth 4 at most: the deeper levels cost more to
-    // build than small meshes take to split; engines fill them on demand.)
-    const ConeCache& cache = ConeCache::shared(roots, std::min(o_.tree.max_depth, 4));
+    // Cones cached to depth 4 at most (the deeper levels cost more to build
+    // than small meshes take to split; engines fill them on demand), and
+    // only as deep as the input vertices number twice the nodes there (the
+    // levels below, which the descent visits in part, are filled on demand).
+    int cache_depth = 1;
+    while (cache_depth < std::min(o_.tree.max_depth, 4) &&
+           (n_roots << (2 * cache_depth)) <= mesh_.points.size() / 2)
+      ++cache_depth;
+    const ConeCache& cache = ConeCache::shared(roots, cache_depth);
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
     // Every input vertex located down to max_depth: a triangle whose three
     // vertices lie strictly inside one node N is carried as its index
@@ -133,13 +139,8 @@ class Driver {
     std::vector<std::vector<std::uint32_t>> whole_at_root(n_roots);
     std::vector<std::size_t> counting_at_root(n_roots, 0);
     std::size_t degenerate = 0;
-    {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, probe, path, cache);
-      engine.defer_edge_definitions = true;
-      if (located) engine.use_locations(locs.data());
+    const VertexLoc* loc_data = located ? locs.data() : nullptr;
+    with_engine(probe, cache, loc_data, true, evals, fallbacks, [&](Engine<Path>& engine, Path& path) {
       Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
         if (path.degenerate(t)) {
@@ -163,9 +164,7 @@ class Driver {
           if (counts || keep) at_root[r].push(t, piece);
         }
       }
-      evals += path.sign_evaluations();
-      fallbacks += path.exact_fallbacks();
-    }
+    });
     if (keep) {
       keep->by_root.clear();
       keep->by_root.resize(n_roots);
@@ -174,102 +173,100 @@ class Driver {
     // Roots are independent subtrees: built in parallel, one engine each.
     std::vector<std::vector<NodeKey>> internal_of(n_roots);
     parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, probe, path, cache);
-      engine.defer_edge_definitions = true;
-      if (located) engine.use_locations(locs.data());
-      Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
-      // Node `key`: the pieces there (`here`) and the triangles whole there
-      // (`whole`), each list by triangle index.
-      std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::vector<std::uint32_t>&, std::size_t)> visit =
-          [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::vector<std::uint32_t>& whole, std::size_t counting) {
-            Poly<Path> piece, child;
-            const int depth = key_depth(key);
-            if (counting <= o_.tree.max_triangles || depth >= o_.tree.max_depth) {
-              for (std::size_t i = 0; out && i < here.size(); ++i) {
-                here.get(i, piece);
-                engine.emit_piece(here.tri(i), piece, key, K, *out);
-              }
-              for (std::size_t i = 0; out && i < whole.size(); ++i) engine.emit_whole(whole[i], key, *out);
-              return;
-            }
-            internal_of[r].push_back(key);
-            // Whole triangles: into the child holding their vertices, or,
-            // when this is the deepest node holding them, polygons merged
-            // into `here` in triangle order (the order of a descent without
-            // locations).
-            std::array<std::vector<std::uint32_t>, 4> whole_below;
-            std::vector<std::uint32_t> converted;
-            for (std::uint32_t t : whole) {
-              const NodeKey common = engine.located_node(t);
-              if (common == key) converted.push_back(t);
-              else whole_below[(common >> (2 * (key_depth(common) - depth - 1))) & 3].push_back(t);
-            }
-            whole = {};
-            if (!converted.empty()) {
-              PolyList<Path> merged;
-              merged.reserve(here.size() + converted.size(), here.vertex_count() + 3 * converted.size());
-              Cone ignored;
-              std::size_t i = 0;
-              for (std::uint32_t t : converted) {
-                for (; i < here.size() && here.tri(i) < t; ++i) here.get(i, piece), merged.push(here.tri(i), piece);
-                engine.whole_piece(t, key, piece, ignored);
-                merged.push(t, piece);
-              }
-              for (; i < here.size(); ++i) here.get(i, piece), merged.push(here.tri(i), piece);
-              here = std::move(merged);
-            }
-            const std::array<IVec3, 3> split = split_forms(K);
-            std::array<Cone, 4> kids;
-            for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
-            // Counts and centre pieces first; corner pieces then only where
-            // needed.
-            const std::size_t n = here.size();
-            std::vector<typename Engine<Path>::Signs> signs(n);
-            std::vector<std::array<bool, 4>> present(n), has(n);
-            PolyList<Path> centres;
-            centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
-            std::array<std::size_t, 4> count{};
-            for (int c = 0; c < 4; ++c) count[c] = whole_below[c].size();
-            std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
-            for (std::size_t i = 0; i < n; ++i) {
-              here.get(i, piece);
-              engine.begin(here.tri(i));
-              engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
-              for (int c = 0; c < 4; ++c) count[c] += has[i][c];
-              for (int c = 0; c < 3; ++c)
-                if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
-              if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
-            }
-            std::array<bool, 4> want;
-            for (int c = 0; c < 4; ++c)
-              want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
-            std::array<PolyList<Path>, 4> below;
-            for (int c = 0; c < 3; ++c)
-              if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
-            for (std::size_t i = 0; i < n; ++i) {
-              bool begun = false;
-              for (int c = 0; c < 3; ++c) {
-                if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
-                if (!begun) {
+      with_engine(probe, cache, loc_data, true, evals, fallbacks, [&](Engine<Path>& engine, Path&) {
+        Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
+        // Scratch of a node's pieces' split signs and child flags, used before
+        // its children are visited, so one set serves every node of the root
+        // (grown, never zero-filled again).
+        std::vector<typename Engine<Path>::Signs> signs;
+        std::vector<std::array<bool, 4>> present, has;
+        // Node `key`: the pieces there (`here`) and the triangles whole there
+        // (`whole`), each list by triangle index.
+        std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::vector<std::uint32_t>&, std::size_t)> visit =
+            [&](NodeKey key, const Cone& K, PolyList<Path>& here, std::vector<std::uint32_t>& whole, std::size_t counting) {
+              Poly<Path> piece, child;
+              const int depth = key_depth(key);
+              if (counting <= o_.tree.max_triangles || depth >= o_.tree.max_depth) {
+                for (std::size_t i = 0; out && i < here.size(); ++i) {
                   here.get(i, piece);
-                  engine.begin(here.tri(i));
-                  begun = true;
+                  engine.emit_piece(here.tri(i), piece, key, K, *out);
                 }
-                engine.corner_piece(piece, K, split, signs[i], c, child);
-                if (want[c]) below[c].push(here.tri(i), child);
-                else engine.emit_piece(here.tri(i), child, child_key(key, c), kids[c], *out);
+                for (std::size_t i = 0; out && i < whole.size(); ++i) engine.emit_whole(whole[i], key, *out);
+                return;
               }
-            }
-            below[3] = std::move(centres);
-            here = {};
-            for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
-          };
-      visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], whole_at_root[r], counting_at_root[r]);
-      evals += path.sign_evaluations();
-      fallbacks += path.exact_fallbacks();
+              internal_of[r].push_back(key);
+              // Whole triangles: into the child holding their vertices, or,
+              // when this is the deepest node holding them, polygons merged
+              // into `here` in triangle order (the order of a descent without
+              // locations).
+              std::array<std::vector<std::uint32_t>, 4> whole_below;
+              std::vector<std::uint32_t> converted;
+              for (std::uint32_t t : whole) {
+                const NodeKey common = engine.located_node(t);
+                if (common == key) converted.push_back(t);
+                else whole_below[(common >> (2 * (key_depth(common) - depth - 1))) & 3].push_back(t);
+              }
+              whole = {};
+              if (!converted.empty()) {
+                PolyList<Path> merged;
+                merged.reserve(here.size() + converted.size(), here.vertex_count() + 3 * converted.size());
+                Cone ignored;
+                std::size_t i = 0;
+                for (std::uint32_t t : converted) {
+                  for (; i < here.size() && here.tri(i) < t; ++i) here.get(i, piece), merged.push(here.tri(i), piece);
+                  engine.whole_piece(t, key, piece, ignored);
+                  merged.push(t, piece);
+                }
+                for (; i < here.size(); ++i) here.get(i, piece), merged.push(here.tri(i), piece);
+                here = std::move(merged);
+              }
+              const std::array<IVec3, 3> split = split_forms(K);
+              std::array<Cone, 4> kids;
+              for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
+              // Counts and centre pieces first; corner pieces then only where
+              // needed.
+              const std::size_t n = here.size();
+              if (signs.size() < n) signs.resize(n), present.resize(n), has.resize(n);
+              PolyList<Path> centres;
+              centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
+              std::array<std::size_t, 4> count{};
+              for (int c = 0; c < 4; ++c) count[c] = whole_below[c].size();
+              std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
+              for (std::size_t i = 0; i < n; ++i) {
+                here.get(i, piece);
+                engine.begin(here.tri(i));
+                engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
+                for (int c = 0; c < 4; ++c) count[c] += has[i][c];
+                for (int c = 0; c < 3; ++c)
+                  if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
+                if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
+              }
+              std::array<bool, 4> want;
+              for (int c = 0; c < 4; ++c)
+                want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
+              std::array<PolyList<Path>, 4> below;
+              for (int c = 0; c < 3; ++c)
+                if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
+              for (std::size_t i = 0; i < n; ++i) {
+                bool begun = false;
+                for (int c = 0; c < 3; ++c) {
+                  if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
+                  if (!begun) {
+                    here.get(i, piece);
+                    engine.begin(here.tri(i));
+                    begun = true;
+                  }
+                  engine.corner_piece(piece, K, split, signs[i], c, child);
+                  if (want[c]) below[c].push(here.tri(i), child);
+                  else engine.emit_piece(here.tri(i), child, child_key(key, c), kids[c], *out);
+                }
+              }
+              below[3] = std::move(centres);
+              here = {};
+              for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
+            };
+        visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], whole_at_root[r], counting_at_root[r]);
+      });
     });
     if (keep) {
       keep->evals = evals;
@@ -314,18 +311,16 @@ class Driver {
     }
     // Sign of g·(P − O), exact, for a new vertex.
     int sign_new(std::uint32_t id, const IVec3& g) { return path_.exact_sign(w_.fresh[id - w_.n_in].p, g); }
-    RVec3 exact(std::uint32_t id) {
-      if (id < w_.n_in) {
-        const Vec3& p = mesh_.points[id];
-        return {Rational(p[0]) - Rational(apex_[0]), Rational(p[1]) - Rational(apex_[1]),
-                Rational(p[2]) - Rational(apex_[2])};
-      }
-      if (!w_.exact_new.empty()) return w_.exact_new[id - w_.n_in];
+    // (A reference into w.exact_new or the cache, valid while this lives.)
+    const RVec3& exact(std::uint32_t id) {
+      if (id >= w_.n_in && !w_.exact_new.empty()) return w_.exact_new[id - w_.n_in];
       auto it = cache_.find(id);
-      if (it == cache_.end()) it = cache_.emplace(id, path_.exact_offset(w_.fresh[id - w_.n_in].p)).first;
-      return it->second;
+      if (it != cache_.end()) return it->second;
+      if (id >= w_.n_in) return cache_.emplace(id, path_.exact_offset(w_.fresh[id - w_.n_in].p)).first->second;
+      const Vec3& p = mesh_.points[id];
+      return cache_.emplace(id, RVec3{Rational(p[0]) - Rational(apex_[0]), Rational(p[1]) - Rational(apex_[1]),
+                                      Rational(p[2]) - Rational(apex_[2])}).first->second;
     }
-    void clear() { cache_.clear(); }
 
    private:
     const Mesh& mesh_;
@@ -352,16 +347,30 @@ class Driver {
     constexpr std::size_t kBlock = 2048;
     UninitVector<VertexLoc> locs(nv);
     parallel_for(threads, (nv + kBlock - 1) / kBlock, [&](std::size_t b) {
-      typename Path::Rounding guard;
-      (void)guard;
-      Path path = make_();
-      Engine<Path> engine(mesh_, tree, path, cache);
-      for (std::size_t v = b * kBlock; v < std::min(nv, (b + 1) * kBlock); ++v)
-        locs[v] = engine.locate(static_cast<std::uint32_t>(v), max_depth);
-      evals += path.sign_evaluations();
-      fallbacks += path.exact_fallbacks();
+      with_engine(tree, cache, nullptr, false, evals, fallbacks, [&](Engine<Path>& engine, Path&) {
+        for (std::size_t v = b * kBlock; v < std::min(nv, (b + 1) * kBlock); ++v)
+          locs[v] = engine.locate(static_cast<std::uint32_t>(v), max_depth);
+      });
     });
     return locs;
+  }
+
+  // f(engine, path): a fresh path, in its rounding mode, and an engine on
+  // `tree` with vertex locations `locs` (null: none) and deferred edge
+  // definitions when `defer`; the path's sign counts are then added to
+  // evals and fallbacks.
+  template <class F>
+  void with_engine(const Tree& tree, const ConeCache& cache, const VertexLoc* locs, bool defer,
+                   std::atomic<std::uint64_t>& evals, std::atomic<std::uint64_t>& fallbacks, F&& f) const {
+    typename Path::Rounding guard;
+    (void)guard;
+    Path path = make_();
+    Engine<Path> engine(mesh_, tree, path, cache);
+    engine.defer_edge_definitions = defer;
+    engine.use_locations(locs);
+    f(engine, path);
+    evals += path.sign_evaluations();
+    fallbacks += path.exact_fallbacks();
   }
 
   // Split, in parallel over triangle ranges (chunks, taken in any order by
@@ -454,8 +463,13 @@ class Driver {
       number[r].assign(lp.by_root[r].fresh.size(), kNone);
       n_fresh += lp.by_root[r].fresh.size();
     }
-    std::unordered_map<typename Path::Key, std::uint32_t, typename Path::KeyHash> index;
-    index.reserve(n_fresh);
+    // New vertices by key (the same vertex is met in several roots): an
+    // open-addressing table of w.fresh indices.
+    int bits = 4;
+    while ((std::size_t(1) << bits) < 2 * n_fresh) ++bits;
+    std::vector<std::uint32_t> index(std::size_t(1) << bits, kNone);
+    const std::size_t mask = index.size() - 1;
+    typename Path::KeyHash hash;
     w.pieces.resize(slots.size());
     w.refs.resize(n_refs);
     w.fresh.clear();
@@ -474,12 +488,15 @@ class Driver {
         std::uint32_t& num = number[slots[i].root][ref - w.n_in];
         if (num == kNone) {
           const V<Path>& x = ch.fresh[ref - w.n_in];
-          const auto it = index.emplace(Path::key(x), w.n_in + static_cast<std::uint32_t>(w.fresh.size()));
-          if (it.second) {
+          const typename Path::Key key = Path::key(x);
+          std::size_t slot = static_cast<std::size_t>((static_cast<std::uint64_t>(hash(key)) * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+          while (index[slot] != kNone && !(Path::key(w.fresh[index[slot]]) == key)) slot = (slot + 1) & mask;
+          if (index[slot] == kNone) {
+            index[slot] = static_cast<std::uint32_t>(w.fresh.size());
             w.fresh.push_back(x);
             if (x.sup.kind == Support::edge) w.fresh.back().dir = engine.edge_definition_of(x);
           }
-          num = it.first->second;
+          num = w.n_in + index[slot];
         }
         w.refs[ref_at++] = num;
       }
@@ -770,6 +787,7 @@ class Driver {
       std::vector<IBox> box;                     // the group's piece vertices' boxes
       std::vector<std::size_t> box_at;           // piece k − i's first box
       std::vector<std::array<double, 6>> bound;  // piece k − i's bounding box
+      std::optional<Offsets> off;                // the thread's (exact offsets kept: groups share vertices)
     };
     std::vector<std::vector<Insertion>> inserted(groups.size());
     parallel_for_paths_with<Scratch>(w.threads, groups.size(), [&](Path& path, Scratch& sc, std::size_t g) {
@@ -788,7 +806,8 @@ class Driver {
       }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      Offsets off(mesh_, tree.apex(), w, path);
+      if (!sc.off) sc.off.emplace(mesh_, tree.apex(), w, path);
+      Offsets& off = *sc.off;
       // Each piece's vertex boxes and their bounding box: a candidate held
       // by a piece's leaf lies in the piece (both lie in T, and the piece is
       // T ∩ the closed leaf), so a candidate box off that bounding box rules
@@ -877,22 +896,28 @@ class Driver {
     refs = std::move(spliced);
   }
 
-  // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and
-  // (x − a)·(b − x) > 0; then `along` = (x − a)·(b − a), its order on ab.
+  // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and x
+  // strictly between a and b on the first coordinate d where they differ;
+  // then `along` = x_d, negated when b_d < a_d: for points on ab it grows
+  // with their place from a to b, as (x − a)·(b − a) does, so it orders the
+  // points inside one segment the same way, without a product.
   // With a, b, x exactly in a plane whose normal has a non-zero component
   // `axis` (>= 0), the cross product is along that normal: its component
   // `axis` alone decides whether it is zero.
   static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, int axis, Rational& along) {
-    const RVec3 ab = vec::sub(b, a), ax = vec::sub(x, a);
     if (axis >= 0) {
       const int j = (axis + 1) % 3, k = (axis + 2) % 3;
-      if (ab[j] * ax[k] != ab[k] * ax[j]) return false;
+      if ((b[j] - a[j]) * (x[k] - a[k]) != (b[k] - a[k]) * (x[j] - a[j])) return false;
     } else {
       const RVec3 zero{Rational(0), Rational(0), Rational(0)};
-      if (!(vec::cross(ab, ax) == zero)) return false;
+      if (!(vec::cross(vec::sub(b, a), vec::sub(x, a)) == zero)) return false;
     }
-    if (vec::dot(ax, vec::sub(b, x)) <= 0) return false;
-    along = vec::dot(ax, ab);
+    int d = 0;
+    while (d < 3 && a[d] == b[d]) ++d;
+    if (d == 3) return false;
+    const bool up = a[d] < b[d];
+    if (!(up ? a[d] < x[d] && x[d] < b[d] : b[d] < x[d] && x[d] < a[d])) return false;
+    along = up ? x[d] : -x[d];
     return true;
   }
 
@@ -926,7 +951,7 @@ class Driver {
       const std::size_t n = idx.size();
       const std::size_t a = idx[(k + n - 1) % n], b = idx[k], c = idx[(k + 1) % n];
       if (certainly_not_parallel(vec::sub(box[b], box[a]), vec::sub(box[c], box[b]))) return true;
-      const RVec3 pa = off.exact(poly[a]), pb = off.exact(poly[b]), pc = off.exact(poly[c]);
+      const RVec3 &pa = off.exact(poly[a]), &pb = off.exact(poly[b]), &pc = off.exact(poly[c]);
       return !(vec::cross(vec::sub(pb, pa), vec::sub(pc, pb)) == zero);
     };
     // Whether each remaining vertex is a corner: decided once, then only for
