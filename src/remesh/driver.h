@@ -266,6 +266,9 @@ class Driver {
               for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
             };
         visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], whole_at_root[r], counting_at_root[r]);
+        // The root's vertex index is done with: freed now, so that the next
+        // root's reuses its memory (as the split frees each chunk's).
+        if (out) out->index = {};
       });
     });
     if (keep) {

@@ -315,7 +315,13 @@ class Engine {
     if (r == roots_.size()) return loc;
     NodeKey key = root_key(static_cast<int>(r));
     path_.enter_root(p, roots_[r]);
-    for (const ConeCache::Entry* E = &entry(key, roots_[r]); !tree_.is_leaf(key) && key_depth(key) < max_depth;) {
+    // A node's entry is made only when its split signs are taken: not for
+    // the node where the descent stops (in an adaptive build's probe, most
+    // of those lie below the cache, at max_depth).
+    const ConeCache::Entry* parent = nullptr;
+    int from = 0;  // which child of `parent` key is
+    while (!tree_.is_leaf(key) && key_depth(key) < max_depth) {
+      const ConeCache::Entry* E = parent ? &child_entry(key, *parent, from) : &entry(key, roots_[r]);
       int pos = 0, neg = 0, c = 3;
       for (int j = 0; j < 3; ++j) {
         const int s = path_.sign(p, split_test(E->split, j));
@@ -325,9 +331,9 @@ class Engine {
       }
       if (pos + neg < 3 || pos > 1) break;
       path_.descend(p, c);
-      const NodeKey k = child_key(key, c);
-      E = &child_entry(k, *E, c);
-      key = k;
+      parent = E;
+      from = c;
+      key = child_key(key, c);
     }
     loc.strict = key;
     return loc;
