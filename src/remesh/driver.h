@@ -679,7 +679,7 @@ class Driver {
       } else {
         std::vector<Tri> tris;
         if (!off) off.emplace(mesh_, tree.apex(), w, path);
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), *off, tris);
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), *off, normal_axis(mesh_.triangles[p.tri], *off), tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -831,14 +831,7 @@ class Driver {
         }
         sc.bound.push_back(bb);
       }
-      // Exact paths: every candidate and piece vertex lies exactly in T's
-      // plane; an axis on which T's normal is certainly non-zero.
-      int axis = -1;
-      if (!Path::kApproximate) {
-        const IBox n = vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
-        for (int d = 0; d < 3; ++d)
-          if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
-      }
+      const int axis = normal_axis(T, off);
       std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
@@ -899,22 +892,39 @@ class Driver {
     refs = std::move(spliced);
   }
 
+  // Exact paths: every piece vertex (and T-junction candidate) lies exactly
+  // in T's plane; an axis on which T's normal is certainly non-zero (−1:
+  // none, or an approximate path).
+  static int normal_axis(const Tri& T, const Offsets& off) {
+    int axis = -1;
+    if (!Path::kApproximate) {
+      const IBox n = vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
+      for (int d = 0; d < 3; ++d)
+        if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
+    }
+    return axis;
+  }
+
+  // Whether (b − a) × (x − a) = 0. With a, b, x exactly in a plane whose
+  // normal has a non-zero component `axis` (>= 0), the cross product is
+  // along that normal: its component `axis` alone decides whether it is zero.
+  static bool collinear(const RVec3& a, const RVec3& b, const RVec3& x, int axis) {
+    if (axis >= 0) {
+      const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+      return (b[j] - a[j]) * (x[k] - a[k]) == (b[k] - a[k]) * (x[j] - a[j]);
+    }
+    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
+    return vec::cross(vec::sub(b, a), vec::sub(x, a)) == zero;
+  }
+
   // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and x
   // strictly between a and b on the first coordinate d where they differ;
   // then `along` = x_d, negated when b_d < a_d: for points on ab it grows
   // with their place from a to b, as (x − a)·(b − a) does, so it orders the
-  // points inside one segment the same way, without a product.
-  // With a, b, x exactly in a plane whose normal has a non-zero component
-  // `axis` (>= 0), the cross product is along that normal: its component
-  // `axis` alone decides whether it is zero.
+  // points inside one segment the same way, without a product (`axis`:
+  // see collinear).
   static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, int axis, Rational& along) {
-    if (axis >= 0) {
-      const int j = (axis + 1) % 3, k = (axis + 2) % 3;
-      if ((b[j] - a[j]) * (x[k] - a[k]) != (b[k] - a[k]) * (x[j] - a[j])) return false;
-    } else {
-      const RVec3 zero{Rational(0), Rational(0), Rational(0)};
-      if (!(vec::cross(vec::sub(b, a), vec::sub(x, a)) == zero)) return false;
-    }
+    if (!collinear(a, b, x, axis)) return false;
     int d = 0;
     while (d < 3 && a[d] == b[d]) ++d;
     if (d == 3) return false;
@@ -943,19 +953,18 @@ class Driver {
   // an ear is a strict corner; with only three corners left, one next to a
   // flat vertex. Gives k − 2 non-degenerate triangles, T's orientation kept.
   // A vertex is a corner when its two edges are not parallel: decided on the
-  // interval boxes when they show it, exactly otherwise.
-  static void triangulate_with_flats(std::vector<std::uint32_t> poly, Offsets& off, std::vector<Tri>& out) {
+  // interval boxes when they show it, exactly otherwise (`axis`: T's, see
+  // normal_axis and collinear).
+  static void triangulate_with_flats(std::vector<std::uint32_t> poly, Offsets& off, int axis, std::vector<Tri>& out) {
     std::vector<IBox> box;
     for (std::uint32_t id : poly) box.push_back(off.box(id));
     std::vector<std::size_t> idx(poly.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    const RVec3 zero{Rational(0), Rational(0), Rational(0)};
     auto corner = [&](std::size_t k) {
       const std::size_t n = idx.size();
       const std::size_t a = idx[(k + n - 1) % n], b = idx[k], c = idx[(k + 1) % n];
       if (certainly_not_parallel(vec::sub(box[b], box[a]), vec::sub(box[c], box[b]))) return true;
-      const RVec3 &pa = off.exact(poly[a]), &pb = off.exact(poly[b]), &pc = off.exact(poly[c]);
-      return !(vec::cross(vec::sub(pb, pa), vec::sub(pc, pb)) == zero);
+      return !collinear(off.exact(poly[a]), off.exact(poly[b]), off.exact(poly[c]), axis);
     };
     // Whether each remaining vertex is a corner: decided once, then only for
     // the two neighbours of each clipped ear (the only ones whose edges change).
