@@ -118,10 +118,9 @@ class Driver {
     const RootKind roots = o_.tree.roots;
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
-    // Cones cached to depth 4 at most (the deeper levels cost more to build
-    // than small meshes take to split; engines fill them on demand), and
-    // only as deep as the input vertices number twice the nodes there (the
-    // levels below, which the descent visits in part, are filled on demand).
+    // Cones cached to depth 4 at most, a level only when the input vertices
+    // number at least twice its nodes: building a level costs more than the
+    // few nodes a small mesh visits there (engines fill those on demand).
     int cache_depth = 1;
     while (cache_depth < std::min(o_.tree.max_depth, 4) &&
            (n_roots << (2 * cache_depth)) <= mesh_.points.size() / 2)
