@@ -383,7 +383,7 @@ class Driver {
     // Every input vertex located before any triangle.
     const UninitVector<VertexLoc> locs = locate_vertices(tree, cache, kMaxDepth, w.threads, evals, fallbacks);
     auto worker = [&]() {
-      if (!fingerprint_taken.exchange(true)) w.input = fingerprint(mesh_);
+      if (o_.fingerprint && !fingerprint_taken.exchange(true)) w.input = fingerprint(mesh_);
       typename Path::Rounding guard;
       (void)guard;
       Path path = make_();
@@ -418,7 +418,7 @@ class Driver {
   // number_vertices gives), each edge vertex's definition taken in the
   // final tree (Engine::edge_definition_of). Cases go to one chunk.
   void adopt(const Tree& tree, LeafPieces& lp, Work& w) {
-    w.input = fingerprint(mesh_);
+    if (o_.fingerprint) w.input = fingerprint(mesh_);
     typename Path::Rounding guard;
     (void)guard;
     Path path = make_();

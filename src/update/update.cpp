@@ -20,6 +20,10 @@ double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 
+// A hint to fetch the cache line at p (for passes over far-apart entries).
+inline void prefetch(const void* p) { __builtin_prefetch(p); }
+inline void prefetch_write(const void* p) { __builtin_prefetch(p, 1); }
+
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(a) << 32) | b;
@@ -139,6 +143,20 @@ class Adjacency {
     if (it != extra_.end())
       for (std::uint32_t g : it->second)
         if (has(mesh.triangles[g], v)) f(g);
+  }
+  // for_faces of every vertex of `vs` in turn. The vertices lie far apart
+  // in the mesh (a cache miss per CSR range and per triangle): their ranges
+  // and triangles are fetched a few vertices ahead.
+  template <class F>
+  void for_faces_of(const std::vector<std::uint32_t>& vs, const Mesh& mesh, F&& f) const {
+    const std::size_t n = vs.size(), nv = start_.size() - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + 16 < n && vs[i + 16] < nv) prefetch(&start_[vs[i + 16]]);
+      if (i + 8 < n && vs[i + 8] < nv) prefetch(&faces_[start_[vs[i + 8]]]);
+      if (i + 4 < n && vs[i + 4] < nv)
+        for (std::uint32_t j = start_[vs[i + 4]]; j < start_[vs[i + 4] + 1]; ++j) prefetch(&mesh.triangles[faces_[j]]);
+      for_faces(vs[i], mesh, f);
+    }
   }
   std::size_t bytes() const { return 4 * (start_.capacity() + faces_.capacity() + extra_entries_); }
   static bool has(const Tri& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
@@ -321,8 +339,10 @@ void finish_selection(const Mesh& mesh, const Change& ch, const Tree& tree, Scra
     s.engine.insert(s.engine.end(), ring.begin(), ring.end());
     sort_indices(s.engine);
   } else {
-    for (std::uint32_t f : s.resplit)
-      for (std::uint32_t v : mesh.triangles[f]) sc.corner.set(v);
+    for (std::size_t i = 0; i < s.resplit.size(); ++i) {  // far apart: fetched ahead
+      if (i + 16 < s.resplit.size()) prefetch(&mesh.triangles[s.resplit[i + 16]]);
+      for (std::uint32_t v : mesh.triangles[s.resplit[i]]) sc.corner.set(v);
+    }
     s.engine = s.resplit;
   }
   st.resplit_triangles = s.resplit.size();
@@ -353,8 +373,7 @@ Selection select_by_scan(const Mesh& mesh, const Change& ch, const Tree& tree, S
 Selection select_by_adjacency(const Mesh& mesh, const Adjacency& adj, const Change& ch, const Tree& tree, Scratch& sc,
                               UpdateStats& st) {
   mark_edits(mesh, ch, sc, st);
-  for (std::uint32_t v : sc.moved.entries())
-    adj.for_faces(v, mesh, [&](std::uint32_t f) { sc.resplit.set(f); });
+  adj.for_faces_of(sc.moved.entries(), mesh, [&](std::uint32_t f) { sc.resplit.set(f); });
   Selection s;
   s.resplit = sc.resplit.entries();
   sort_indices(s.resplit);
@@ -373,20 +392,25 @@ Selection select_by_adjacency(const Mesh& mesh, const Adjacency& adj, const Chan
 // want 2: kept ones near), by a scan of the old triangles or through the
 // adjacency (a kept triangle has the same corners in both meshes).
 void mark_near(const Mesh& mesh, const Change& ch, const Selection& sel, Scratch& sc, const Adjacency* adj) {
+  // corner holds every re-split triangle's new corners; old ones differ
+  // only for the triangles the edits removed or changed.
   for (std::uint32_t v : sc.corner.entries()) sc.near.set(v);
+  for (const auto& [f, before] : ch.old_faces)
+    for (std::uint32_t v : before) sc.near.set(v);
   for (std::uint32_t f : sel.resplit)
-    if (f < ch.nf_old) {
-      for (std::uint32_t v : ch.old_corners(f, mesh)) sc.near.set(v);
-      sc.want.set(f, 1);
-    }
+    if (f < ch.nf_old) sc.want.set(f, 1);
   const std::uint8_t *near = sc.near.data(), *want = sc.want.data();
   auto test = [&](std::uint32_t f) {
     const Tri& t = mesh.triangles[f];
     if (!want[f] && near[t[0]] + near[t[1]] + near[t[2]] >= 2 && f < ch.nf_old) sc.want.set(f, 2);
   };
   if (adj) {
-    const std::size_t n = sc.near.entries().size();  // near is not changed below
-    for (std::size_t i = 0; i < n; ++i) adj->for_faces(sc.near.entries()[i], mesh, test);
+    // The triangles of a moved vertex are all re-split: not visited.
+    std::vector<std::uint32_t> probe;
+    probe.reserve(sc.near.entries().size());
+    for (std::uint32_t v : sc.near.entries())
+      if (!sc.moved[v]) probe.push_back(v);
+    adj->for_faces_of(probe, mesh, test);
   } else {
     for (std::uint32_t f = 0; f < ch.nf_old; ++f) test(f);
   }
@@ -401,7 +425,10 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> wanted_pieces(const Model& 
   if (pieces) {  // the sources sorted, then each (short) list sorted
     std::vector<std::uint32_t> sources = sc.want.entries();
     sort_indices(sources);
-    for (std::uint32_t f : sources) {
+    for (std::size_t i = 0; i < sources.size(); ++i) {  // far apart: heads and links fetched ahead
+      if (i + 16 < sources.size()) prefetch(&pieces->head[sources[i + 16]]);
+      if (i + 8 < sources.size() && pieces->head[sources[i + 8]] != kNone) prefetch(&pieces->next[pieces->head[sources[i + 8]]]);
+      const std::uint32_t f = sources[i];
       const std::size_t lo = found.size();
       for (std::uint32_t k = pieces->head[f]; k != kNone; k = pieces->next[k]) found.push_back({f, k});
       std::sort(found.begin() + static_cast<std::ptrdiff_t>(lo), found.end());
@@ -430,16 +457,22 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
                   std::vector<std::uint32_t>& local) {
   SubRun r;
   if (faces.empty()) return r;
-  for (std::uint32_t f : faces)
-    for (std::uint32_t v : mesh.triangles[f])
+  // The triangles and vertices lie far apart in the mesh: fetched ahead.
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    if (i + 16 < faces.size()) prefetch(&mesh.triangles[faces[i + 16]]);
+    if (i + 8 < faces.size())
+      for (std::uint32_t v : mesh.triangles[faces[i + 8]]) prefetch(&local[v]);
+    for (std::uint32_t v : mesh.triangles[faces[i]])
       if (local[v] == kNone) {
         local[v] = 0;
         r.vertex.push_back(v);
       }
+  }
   sort_indices(r.vertex);
   Mesh& sub = r.mesh;
   sub.points.resize(r.vertex.size());
   for (std::uint32_t i = 0; i < r.vertex.size(); ++i) {
+    if (i + 8 < r.vertex.size()) prefetch(&mesh.points[r.vertex[i + 8]]);
     local[r.vertex[i]] = i;
     sub.points[i] = mesh.points[r.vertex[i]];
   }
@@ -460,6 +493,7 @@ SubRun run_engine(const Mesh& mesh, const std::vector<std::uint32_t>& faces, con
   // vertices on kept edges are the kept ones, matched by definition. Adaptive
   // trees compute them anyway (T-junction pass).
   o.exact_coordinates = !model.tree.is_uniform();
+  o.fingerprint = false;  // the sub-mesh's model is spliced, not kept
   r.model = remesh(sub, o);
   return r;
 }
@@ -539,9 +573,12 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
     dropped_at[r] = {lo, i};
     st.dropped_output_triangles += i - lo;
   }
-  for (const auto& [src, k] : found)
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (i + 16 < found.size()) prefetch(&m.triangles[found[i + 16].second]);
+    const auto [src, k] = found[i];
     for (std::uint32_t v : m.triangles[k])
       if (v >= nv_old) (want[src] == 1 ? cand : kept_near).push_back(v - nv_old);
+  }
   sort_unique(cand);
   sort_unique(kept_near);
   std::vector<std::uint32_t> holes;  // dropped old new vertices, ascending
@@ -552,7 +589,9 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
   // corners of re-split triangles, matched by definition (the engine gives
   // a point one definition whatever the triangle making it).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> shared;  // (edge, kept old new-vertex index), sorted
-  for (std::uint32_t j : kept_near) {
+  for (std::size_t i = 0; i < kept_near.size(); ++i) {
+    if (i + 16 < kept_near.size()) prefetch(&m.new_vertices[kept_near[i + 16]]);
+    const std::uint32_t j = kept_near[i];
     const NewVertex& v = m.new_vertices[j];
     if (v.support.kind == VertexSupport::edge && sc.corner[v.support.a] && sc.corner[v.support.b])
       shared.push_back({edge_key(v.support.a, v.support.b), j});
@@ -627,6 +666,8 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
     if (have_exact) m.exact_points[nv_old + to] = std::move(m.exact_points[nv_old + from]);
   }
   for (std::size_t i = 0; i < made.size(); ++i) {
+    if (have_exact && i + 4 < made.size() && slot[i + 4] < n_new_old)  // the rationals it replaces
+      for (const Rational& x : m.exact_points[nv_old + slot[i + 4]]) prefetch(&x.mpq());
     m.new_vertices[slot[i]] = made_def[i];
     if (have_points) m.points[nv_old + slot[i]] = sm.points[sub_in + made[i]];
     if (have_exact) m.exact_points[nv_old + slot[i]] = sub_exact(made[i]);
@@ -636,11 +677,22 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
     if (have_points) m.points.resize(nv_old + n_new);
     if (have_exact) m.exact_points.resize(nv_old + n_new);
   }
-  for (std::uint32_t v : sc.moved.entries())
-    if (v < nv_old) {
-      if (have_points) m.points[v] = mesh.points[v];
-      if (have_exact) m.exact_points[v] = to_rational(mesh.points[v]);
+  // The moved input vertices' coordinates: far apart in the model's arrays
+  // (a cache miss per array, and one per rational replaced), so they are
+  // fetched a few vertices ahead.
+  const std::vector<std::uint32_t>& moved_in = sc.moved.entries();
+  for (std::size_t i = 0; i < moved_in.size(); ++i) {
+    if (have_exact) {
+      if (i + 8 < moved_in.size() && moved_in[i + 8] < nv_old) prefetch(&m.exact_points[moved_in[i + 8]]);
+      if (i + 4 < moved_in.size() && moved_in[i + 4] < nv_old)
+        for (const Rational& x : m.exact_points[moved_in[i + 4]]) prefetch(&x.mpq());
     }
+    if (have_points && i + 8 < moved_in.size() && moved_in[i + 8] < nv_old) prefetch(&m.points[moved_in[i + 8]]);
+    const std::uint32_t v = moved_in[i];
+    if (v >= nv_old) continue;
+    if (have_points) m.points[v] = mesh.points[v];
+    if (have_exact) m.exact_points[v] = to_rational(mesh.points[v]);
+  }
   auto sub_final = [&](std::uint32_t v) {  // final number of an engine vertex
     if (v < sub_in) return sub.vertex[v];
     const std::uint32_t o = sub_old[v - sub_in];
@@ -708,6 +760,14 @@ double splice(Model& m, const Mesh& mesh, const Change& ch, const Selection& sel
   std::vector<std::uint32_t> open;                            // places left by re-split sources
   std::vector<std::pair<std::size_t, std::uint32_t>> extra;   // (engine triangle, source) without a place
   for (std::size_t r = 0, k = 0; r < sel.resplit.size(); ++r) {
+    if (r + 4 < sel.resplit.size())  // the places a few sources ahead
+      for (std::size_t at = dropped_at[r + 4].first; at < dropped_at[r + 4].second; ++at) {
+        const std::uint32_t place = found[at].second;
+        prefetch_write(&m.triangles[place]);
+        prefetch_write(&m.node[place]);
+        prefetch_write(&m.source[place]);
+        prefetch_write(&m.kase[place]);
+      }
     // The engine's triangles of this source, in order (ring sources skipped).
     while (k < sm.triangles.size() && sel.engine[sm.source[k]] < sel.resplit[r]) ++k;
     std::size_t at = dropped_at[r].first;
@@ -876,7 +936,9 @@ void UpdateSession::update(const Edits& edits, UpdateStats* stats_out) {
   if (p.head.size() < nf) p.head.resize(nf, kNone);
   if (p.next.size() < m.triangles.size()) p.next.resize(m.triangles.size(), kNone);
   for (std::uint32_t f : sel.resplit) p.head[f] = kNone;
-  for (const auto& [at, src] : placed.put) {
+  for (std::size_t i = 0; i < placed.put.size(); ++i) {
+    if (i + 8 < placed.put.size()) prefetch_write(&p.next[placed.put[i + 8].first]);
+    const auto [at, src] = placed.put[i];
     p.next[at] = p.head[src];
     p.head[src] = at;
   }

@@ -155,6 +155,32 @@ TEST(Remesh, ThreadCountDoesNotChangeTheOutput) {
   EXPECT_EQ(compare_models(one, remesh(mesh, o)), "");
 }
 
+// RemeshOptions::fingerprint = false (an update's run on its sub-mesh)
+// leaves the input hash out and nothing else (uniform and adaptive trees,
+// every path).
+TEST(Remesh, WithoutTheFingerprintOnlyTheInputHashIsLeftOut) {
+  const Mesh mesh = read_mesh(repo_mesh_dir() + "/sphere966.off");
+  for (bool adaptive : {false, true})
+    for (Arithmetic a : {Arithmetic::filtered, Arithmetic::exact, Arithmetic::fast}) {
+      RemeshOptions o;
+      o.arithmetic = a;
+      o.tree.depth = 3;
+      o.tree.adaptive = adaptive;
+      o.tree.max_triangles = 16;
+      o.tree.max_depth = 5;
+      const Model with = remesh(mesh, o);
+      o.fingerprint = false;
+      Model without = remesh(mesh, o);
+      const std::string what = std::string(arithmetic_name(a)) + (adaptive ? " adaptive" : " uniform");
+      EXPECT_EQ(with.input, fingerprint(mesh)) << what;
+      EXPECT_EQ(without.input, Fingerprint{}) << what;
+      without.input = with.input;
+      EXPECT_EQ(compare_models(with, without), "") << what;
+      EXPECT_EQ(with.points, without.points) << what;
+      EXPECT_EQ(with.exact_points, without.exact_points) << what;
+    }
+}
+
 TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
   for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
     const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);

@@ -39,6 +39,11 @@ struct RemeshOptions {
   // construction. The model is the same either way; false (every triangle
   // descends from the roots) is for tests.
   bool locate_vertices = true;
+  // Hash the input into Model::input (its fingerprint, O(mesh)). False
+  // leaves it zero (Fingerprint{}): for a run whose model is not kept as
+  // such (an update's run on the touched triangles, spliced into the model
+  // being updated).
+  bool fingerprint = true;
   // Remesh in this tree (its apex and leaves, e.g. another model's) instead of
   // building one from `tree`; `tree` is then ignored.
   std::optional<Tree> given_tree;
