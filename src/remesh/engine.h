@@ -386,13 +386,14 @@ class Engine {
   }
 
   // Clips triangle t through the tree and appends its pieces to `out`.
-  // With vertex locations: a root whose face has all three vertices on its
-  // negative side is skipped (clip_to_root's prefilter, on the cached
-  // signs); in the root holding the three vertices' common strict node N
-  // the triangle's piece at every node above N is the whole triangle in
-  // exactly one child (its vertices' split signs rule the other children
-  // out, as clip_to_child would), so its descent starts at N, and at a leaf
-  // N it is emitted whole with no polygon and no sign.
+  // With vertex locations: when the three vertices have a common strict
+  // node N, the triangle lies in the open cone of N's root, which meets no
+  // other root, and its piece at every node above N is the whole triangle
+  // in exactly one child (its vertices' split signs rule the other children
+  // out, as clip_to_child would), so its descent starts at N (at a leaf N
+  // it is emitted whole with no polygon and no sign); otherwise a root whose
+  // face has all three vertices on its negative side is skipped
+  // (clip_to_root's prefilter, on the cached signs).
   void run_triangle(std::uint32_t t, Chunk<Path>& out) {
     out_ = &out;
     if (!locs_) {
