@@ -146,16 +146,17 @@ class Driver {
           ++degenerate;
           continue;
         }
-        const NodeKey common = located ? engine.located_node(t) : 0;
-        const std::size_t common_root = common ? static_cast<std::size_t>(key_root(common)) : n_roots;
+        // Vertices strictly inside one root: the triangle meets no other
+        // (as in Engine::run_triangle).
+        if (const NodeKey common = located ? engine.located_node(t) : 0) {
+          const auto r = static_cast<std::size_t>(key_root(common));
+          whole_at_root[r].push_back(t);
+          ++counting_at_root[r];
+          continue;
+        }
         bool begun = false;
         for (std::size_t r = 0; r < n_roots; ++r) {
           if (located && engine.skips_root(t, r)) continue;
-          if (r == common_root) {
-            whole_at_root[r].push_back(t);
-            ++counting_at_root[r];
-            continue;
-          }
           if (!begun) engine.begin_pieces_of_positive_area(t), begun = true;
           if (!engine.root_piece(static_cast<int>(r), piece)) continue;
           const bool counts = Engine<Path>::counts(piece);
@@ -465,17 +466,13 @@ class Driver {
       number[r].assign(lp.by_root[r].fresh.size(), kNone);
       n_fresh += lp.by_root[r].fresh.size();
     }
-    // New vertices by key (the same vertex is met in several roots): an
-    // open-addressing table of w.fresh indices.
-    int bits = 4;
-    while ((std::size_t(1) << bits) < 2 * n_fresh) ++bits;
-    std::vector<std::uint32_t> index(std::size_t(1) << bits, kNone);
-    const std::size_t mask = index.size() - 1;
-    typename Path::KeyHash hash;
+    // New vertices by key (the same vertex is met in several roots).
     w.pieces.resize(slots.size());
     w.refs.resize(n_refs);
     w.fresh.clear();
     w.fresh.reserve(n_fresh);
+    FreshIndex<Path> index;
+    index.reserve(w.fresh, n_fresh);
     std::size_t ref_at = 0;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       const Chunk<Path>& ch = lp.by_root[slots[i].root];
@@ -490,15 +487,10 @@ class Driver {
         std::uint32_t& num = number[slots[i].root][ref - w.n_in];
         if (num == kNone) {
           const V<Path>& x = ch.fresh[ref - w.n_in];
-          const typename Path::Key key = Path::key(x);
-          std::size_t slot = static_cast<std::size_t>((static_cast<std::uint64_t>(hash(key)) * 0x9E3779B97F4A7C15ull) >> (64 - bits));
-          while (index[slot] != kNone && !(Path::key(w.fresh[index[slot]]) == key)) slot = (slot + 1) & mask;
-          if (index[slot] == kNone) {
-            index[slot] = static_cast<std::uint32_t>(w.fresh.size());
-            w.fresh.push_back(x);
-            if (x.sup.kind == Support::edge) w.fresh.back().dir = engine.edge_definition_of(x);
-          }
-          num = w.n_in + index[slot];
+          const std::size_t known = w.fresh.size();
+          num = w.n_in + index.find_or_add(x, w.fresh);
+          // (Keys do not depend on dir.)
+          if (w.fresh.size() > known && x.sup.kind == Support::edge) w.fresh.back().dir = engine.edge_definition_of(x);
         }
         w.refs[ref_at++] = num;
       }

@@ -220,8 +220,10 @@ struct PieceRef {
 template <class Path>
 class FreshIndex {
  public:
-  // x's index in `fresh` (appended when its key is new).
-  std::uint32_t find_or_add(const V<Path>& x, std::vector<V<Path>>& fresh) {
+  // x's index in `fresh` (appended when its key is new); Vec: a vector of
+  // V<Path> under any allocator.
+  template <class Vec>
+  std::uint32_t find_or_add(const V<Path>& x, Vec& fresh) {
     if (2 * (fresh.size() + 1) > slots_.size()) rebuild(fresh, std::max<std::size_t>(64, 4 * fresh.size()));
     const auto key = Path::key(x);
     const std::uint64_t h = typename Path::KeyHash{}(key);
@@ -240,8 +242,13 @@ class FreshIndex {
     }
   }
 
+  // Room for n more vertices in `fresh` without a rebuild.
+  template <class Vec>
+  void reserve(const Vec& fresh, std::size_t n) { rebuild(fresh, 2 * (fresh.size() + n + 1)); }
+
  private:
-  void rebuild(const std::vector<V<Path>>& fresh, std::size_t min_slots) {
+  template <class Vec>
+  void rebuild(const Vec& fresh, std::size_t min_slots) {
     std::size_t n = 64;
     while (n < min_slots) n *= 2;
     slots_.assign(n, 0);
@@ -421,12 +428,9 @@ class Engine {
       descend_from(common);
       return;
     }
-    const Tri& T = mesh_.triangles[t];
-    const VertexLoc &a = locs_[T[0]], &b = locs_[T[1]], &c = locs_[T[2]];
-    const std::uint32_t neg = a.neg & b.neg & c.neg, pos = a.pos & b.pos & c.pos;
     bool prepared = false;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
-      if (outside_root(neg, pos, r)) continue;
+      if (skips_root(t, r)) continue;
       if (!prepared) setup(t), prepared = true;
       Poly<Path> cur;
       if (!clip_to_root(static_cast<int>(r), cur)) continue;
