@@ -45,9 +45,9 @@ set(TETRATREE_FP_FLAGS -ffp-contract=off -frounding-math -fno-fast-math)
 set(TETRATREE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 # --- the core library: tetratree::tetratree ----------------------------------
-# Components, bottom up: numbers, mesh, tree, cases, remesh, model, io, verify,
+# Components, bottom up: system (process set-up), numbers, mesh, tree, cases, remesh, model, io, verify,
 # deform, update, query.
-set(TETRATREE_CORE_COMPONENTS numbers mesh tree cases remesh model io verify deform update query)
+set(TETRATREE_CORE_COMPONENTS system numbers mesh tree cases remesh model io verify deform update query)
 set(TETRATREE_CORE_SOURCES)
 foreach(c ${TETRATREE_CORE_COMPONENTS})
   file(GLOB s CONFIGURE_DEPENDS ${TT_DIR}/src/${c}/*.cpp)

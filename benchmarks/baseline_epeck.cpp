@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "baseline_common.h"
+#include "tetratree/system/huge_pages.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
 
@@ -62,6 +63,8 @@ struct LeafPiece {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The same memory as the CLI gets (system/huge_pages.h), for a fair ratio.
+  tetratree::reexec_with_huge_pages(argv);
   const Args a = parse(argc, argv);
   try {
     const tetratree::Mesh mesh = tetratree::read_mesh(a.input);

@@ -30,6 +30,7 @@
 #include <string>
 
 #include "baseline_common.h"
+#include "tetratree/system/huge_pages.h"
 #include "tetratree/io/mesh_io.h"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
@@ -56,6 +57,8 @@ Args parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The same memory as the CLI gets (system/huge_pages.h), for a fair ratio.
+  tetratree::reexec_with_huge_pages(argv);
   const Args a = parse(argc, argv);
   try {
     const tetratree::Mesh mesh = tetratree::read_mesh(a.input);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "bench_args.h"
+#include "tetratree/system/huge_pages.h"
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/tree/cone.h"
@@ -163,6 +164,8 @@ struct Floor {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The same memory as the CLI gets (system/huge_pages.h), for a fair ratio.
+  tetratree::reexec_with_huge_pages(argv);
   int reps = 3;
   const std::string usage_line = "MESH --depth D [--reps K] [--stats OUT.json]";
   const tetratree_bench::BaselineArgs a =

@@ -278,6 +278,7 @@ int run_remesh(const RemeshArgs& a) {
     j["input"] = a.input;
     if (tree.adaptive) j["max_depth"] = tree.max_depth;  // asked; "depth" is the deepest leaf reached
     if (a.cross_check) j["cross_check"] = cc_json;
+    j["memory"] = memory_json();
     write_json(outputs.path(a.stats), j);
   }
   outputs.commit();
@@ -329,6 +330,7 @@ int run_update(const UpdateArgs& a) {
     j["input"] = a.input;
     j["edits"] = edits.file;
     j["edit_count"] = edits.list.size();
+    j["memory"] = memory_json();
     j["final_triangles"] = r.triangles.size();
     j["final_points"] = r.vertex_count();
     j["seconds"]["read_and_update"] = std::chrono::duration<double>(t1 - t0).count();

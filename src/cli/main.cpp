@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "tetratree/error.h"
+#include "tetratree/system/huge_pages.h"
 
 namespace tetratree::cli {
 
@@ -130,6 +131,10 @@ void check_limits(const RemeshEstimate& e, double output_bytes, bool force, cons
 int main(int argc, char** argv) {
   using namespace tetratree;
   using namespace tetratree::cli;
+  // Started again with malloc on transparent huge pages where the kernel
+  // leaves them to the program (system/huge_pages.h: page faults were half
+  // of a remesh's time on a virtual machine).
+  reexec_with_huge_pages(argv);
   // A short-lived process: large blocks stay in the heap once freed (glibc
   // otherwise maps each one and unmaps it on free, and every phase's arrays
   // fault their pages in again), and the heap grows in 64 MiB steps.

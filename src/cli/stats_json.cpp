@@ -5,6 +5,7 @@
 
 #include "tetratree/error.h"
 #include "tetratree/io/mesh_io.h"
+#include "tetratree/system/huge_pages.h"
 
 namespace tetratree {
 
@@ -49,6 +50,10 @@ nlohmann::json stats_to_json(const Model& r) {
                    {"coordinates", s.seconds_coordinates}, {"total", s.seconds_total}}},
   };
   return j;
+}
+
+nlohmann::json memory_json() {
+  return {{"huge_pages", malloc_uses_huge_pages()}, {"kernel_huge_page_mode", kernel_huge_page_mode()}};
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {

@@ -20,6 +20,11 @@ nlohmann::json stats_to_json(const Model& result);
 // seconds of each phase.
 nlohmann::json update_stats_to_json(const UpdateStats& stats);
 
+// How the process gets its memory: {"huge_pages": whether malloc runs with
+// glibc.malloc.hugetlb (system/huge_pages.h), "kernel_huge_page_mode"}.
+// Timings depend on it, results never.
+nlohmann::json memory_json();
+
 // The cross-check report of `remesh --cross-check` as JSON.
 nlohmann::json cross_check_to_json(const CrossCheckReport& report);
 
