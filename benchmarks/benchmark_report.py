@@ -353,7 +353,7 @@ def parallel(runs, out, machine):
         s = t1["seconds"] / t2["seconds"]
         sw = t1["wall_s"] / t2["wall_s"]
         same = t1["final_triangles"] == t2["final_triangles"] and t1["final_points"] == t2["final_points"]
-        speedups.append((s, sw, mesh, setting, sp1 / sp2))
+        speedups.append((s, sw, mesh, setting, sp1 / sp2, t1["input_triangles"]))
         rows.append([mesh, setting, t1["input_triangles"], t1["final_triangles"], fnum(t1["seconds"], 3),
                      fnum(t2["seconds"], 3), fnum(s, 3), fnum(t1["wall_s"], 2), fnum(t2["wall_s"], 2), fnum(sw, 3),
                      fnum(sp1, 3), fnum(sp2, 3), fnum(sp1 / sp2, 3), fnum(t1["seconds"] - sp1, 3),
@@ -502,11 +502,21 @@ def summary(out, machine, e2e, scal, par):
         if ratios:
             L.append(f"- filtered/fast on the scaling meshes (in-process): {spread(ratios)}.")
     if par:
-        best_ = max(par)
-        ok = sum(s >= 1.8 for s, *_ in par)
-        L.append(f"- **parallel speedup >= 1.8x on 2 cores** (in-process total): {ok} of {len(par)} rows met; "
-                 f"speedups " + ", ".join(f"{m} {s}: {v:.2f} (wall {w:.2f}, split phase {sp:.2f})"
-                                          for v, w, m, s, sp in par) + f"; best {best_[0]:.2f}.")
+        # The target (issue 14) is on meshes of a million triangles or more;
+        # the smaller rows are listed beside it.
+        def listing(rows):
+            return ", ".join(f"{m} {s} ({n} triangles): {v:.2f} (wall {w:.2f}, split phase {sp:.2f})"
+                             for v, w, m, s, sp, n in rows)
+        big = [r for r in par if r[5] >= 1_000_000]
+        small = [r for r in par if r[5] < 1_000_000]
+        if big:
+            ok = sum(r[0] >= 1.8 for r in big)
+            L.append(f"- **parallel speedup >= 1.8x on 2 cores, meshes of >= 1M triangles** (in-process total): "
+                     f"{ok} of {len(big)} rows met; speedups " + listing(big) + ".")
+        else:
+            L.append("- parallel speedup on >= 1M triangles: not measured (no such row in this run).")
+        if small:
+            L.append("  Smaller meshes (not in the target): " + listing(small) + ".")
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("\n".join(L) + "\n")
 

@@ -144,6 +144,16 @@ echo "section,mesh,setting,tool,arith,threads,rep,status,wall_s,maxrss_kb,cpu_pc
   # What the harness adds to every wall time: starting a process under it.
   h=$(for _ in 1 2 3 4 5; do python3 "$ROOT/scripts/measure_run.py" "$WORK/h.txt" 10 true && cut -d' ' -f1 "$WORK/h.txt"; done | sort -g | head -1)
   echo "harness: \`true\` under scripts/measure_run.py takes $(awk -v h="$h" 'BEGIN {printf "%.1f", h * 1000}') ms wall (best of 5), in every wall time below"
+  # Memory: every timed program (tetratree, the baselines, the floor) starts
+  # again with malloc on transparent huge pages where the kernel's mode is
+  # madvise (src/system/huge_pages.cpp); TETRATREE_HUGE_PAGES=0 turns it off.
+  thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null || true)
+  case "${TETRATREE_HUGE_PAGES:-1},$thp" in
+    0,*) echo "memory pages: 4 KiB (TETRATREE_HUGE_PAGES=0; kernel THP mode ${thp:-unknown})" ;;
+    *,madvise) echo "memory pages: malloc on 2 MiB transparent huge pages (glibc.malloc.hugetlb=1; kernel THP mode madvise)" ;;
+    *,always) echo "memory pages: transparent huge pages for every program (kernel THP mode always)" ;;
+    *) echo "memory pages: 4 KiB (kernel THP mode ${thp:-unknown})" ;;
+  esac
 } > "$WORK/machine.txt"
 
 # measure SECTION MESH SETTING TOOL ARITH THREADS REP TIMEOUT -- COMMAND...

@@ -747,7 +747,7 @@ class Driver {
     const auto& fresh = w.fresh;
     auto& pieces = w.pieces;
     auto& refs = w.refs;
-    const std::unordered_map<NodeKey, std::array<IVec3, 3>> faces = leaf_faces(tree);
+    const std::unordered_map<NodeKey, LeafFaces> faces = leaf_faces(tree);
     // New vertices on each input edge (a, b), from every triangle, bucketed
     // by a: (b, vertex) at on_edge[edge_at[a] ..].
     std::vector<std::uint32_t> edge_at(n_in + 1, 0);
@@ -781,11 +781,21 @@ class Driver {
       std::vector<IBox> box;                     // the group's piece vertices' boxes
       std::vector<std::size_t> box_at;           // piece k − i's first box
       std::vector<std::array<double, 6>> bound;  // piece k − i's bounding box
+      std::vector<const LeafFaces*> leaf;        // piece k − i's leaf
       std::optional<Offsets> off;                // the thread's (exact offsets kept: groups share vertices)
     };
     std::vector<std::vector<Insertion>> inserted(groups.size());
     parallel_for_paths_with<Scratch>(w.threads, groups.size(), [&](Path& path, Scratch& sc, std::size_t g) {
       const std::size_t i = groups[g].first, j = groups[g].second;
+      // Only pieces in leaves with a finer neighbour can gain vertices
+      // (exact paths: the fast path's pieces are not exactly T ∩ leaf).
+      sc.leaf.clear();
+      bool any = Path::kApproximate;
+      for (std::size_t k = i; k < j; ++k) {
+        sc.leaf.push_back(&faces.at(pieces[k].leaf));
+        any = any || sc.leaf.back()->finer_neighbour;
+      }
+      if (!any) return;
       // Candidates: every new vertex of this triangle's pieces and edges.
       std::vector<std::uint32_t>& cand = sc.cand;
       cand.clear();
@@ -834,6 +844,7 @@ class Driver {
           return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
         };
         for (std::size_t k = i; k < j; ++k) {
+          if (!Path::kApproximate && !sc.leaf[k - i]->finer_neighbour) continue;
           const auto& bb = sc.bound[k - i];
           if (!Path::kApproximate && (xb[0].sup() < bb[0] || xb[1].sup() < bb[1] || xb[2].sup() < bb[2] ||
                                       xb[0].inf() > bb[3] || xb[1].inf() > bb[4] || xb[2].inf() > bb[5]))
@@ -841,7 +852,7 @@ class Driver {
           const PieceRef& p = pieces[k];
           const std::uint32_t* poly = refs.data() + p.first;
           if (std::find(poly, poly + p.count, c) != poly + p.count) continue;
-          const std::array<IVec3, 3>& f = faces.at(p.leaf);
+          const std::array<IVec3, 3>& f = sc.leaf[k - i]->plane;
           if (sign(f[0]) < 0 || sign(f[1]) < 0 || sign(f[2]) < 0) continue;
           // Leaf p.leaf holds c: on an edge of its piece, or inside it.
           const IBox* pb = sc.box.data() + sc.box_at[k - i];
@@ -925,18 +936,54 @@ class Driver {
     return true;
   }
 
-  // The inward face normals of every leaf, by one walk down the tree.
-  static std::unordered_map<NodeKey, std::array<IVec3, 3>> leaf_faces(const Tree& tree) {
-    std::unordered_map<NodeKey, std::array<IVec3, 3>> out;
+  // Every leaf's inward face normals, and whether a node of its own depth
+  // across one of its faces is subdivided (`finer_neighbour`). Same-depth
+  // cones tile space conformingly (midpoint subdivision of a conforming
+  // triangulation of the roots' bases), so a vertex can lie strictly inside
+  // an edge of a leaf's piece without being one of its vertices only where
+  // a finer leaf meets the leaf's face: only a leaf with a finer neighbour
+  // gets T-junction vertices. A face is known by the two rays spanning it
+  // (exact dyadic points on the roots' bases, the same in both cones that
+  // share it; no other depth has that pair as an edge, edges halving at
+  // every level), so one walk counts the subdivided nodes of each face.
+  struct LeafFaces {
+    std::array<IVec3, 3> plane;
+    bool finer_neighbour = false;
+  };
+  static std::unordered_map<NodeKey, LeafFaces> leaf_faces(const Tree& tree) {
+    using Edge = std::array<double, 6>;
+    struct EdgeHash {
+      std::size_t operator()(const Edge& e) const {
+        std::size_t h = 0;
+        for (double x : e) h = h * 0x9E3779B97F4A7C15ull + std::hash<double>()(x);
+        return h;
+      }
+    };
+    auto face_edge = [](const Cone& K, int i) {
+      Vec3 a = K.ray[(i + 1) % 3], b = K.ray[(i + 2) % 3];
+      for (int d = 0; d < 3; ++d) a[d] += 0.0, b[d] += 0.0;  // −0 as +0
+      if (b < a) std::swap(a, b);
+      return Edge{a[0], a[1], a[2], b[0], b[1], b[2]};
+    };
+    std::unordered_map<NodeKey, LeafFaces> out;
+    std::unordered_map<Edge, int, EdgeHash> subdivided;
+    std::vector<std::pair<NodeKey, Cone>> leaves;
     std::function<void(NodeKey, const Cone&)> walk = [&](NodeKey key, const Cone& K) {
       if (tree.is_leaf(key)) {
-        out.emplace(key, K.plane);
+        leaves.push_back({key, K});
         return;
       }
+      for (int i = 0; i < 3; ++i) ++subdivided[face_edge(K, i)];
       for (int c = 0; c < 4; ++c) walk(child_key(key, c), child_cone(K, c));
     };
     const auto& roots = root_cones(tree.roots());
     for (std::size_t r = 0; r < roots.size(); ++r) walk(root_key(static_cast<int>(r)), roots[r]);
+    out.reserve(leaves.size());
+    for (const auto& [key, K] : leaves) {
+      LeafFaces f{K.plane, false};
+      for (int i = 0; i < 3 && !f.finer_neighbour; ++i) f.finer_neighbour = subdivided.count(face_edge(K, i)) > 0;
+      out.emplace(key, f);
+    }
     return out;
   }
 
