@@ -133,36 +133,26 @@ class Driver {
     // leaf, where it is recorded whole).
     const bool located = o_.locate_vertices;
     const UninitVector<VertexLoc> locs = locate_vertices(probe, cache, o_.tree.max_depth, std::max(1, o_.threads), evals, fallbacks);
-    // Every triangle's pieces in the roots, in one pass over the triangles.
-    std::vector<PolyList<Path>> at_root(n_roots);
-    std::vector<std::vector<std::uint32_t>> whole_at_root(n_roots);
-    std::vector<std::size_t> counting_at_root(n_roots, 0);
-    std::size_t degenerate = 0;
     const VertexLoc* loc_data = located ? locs.data() : nullptr;
+    // One pass over the triangles sorts them to the roots, by index: in
+    // `whole_at_root` those whose vertices lie strictly in one node (the
+    // triangle meets no other root, as in Engine::run_triangle), in
+    // `meets_root` the others, for every root not ruled out by the vertices'
+    // root-plane signs. Zero-area triangles go nowhere.
+    std::vector<std::vector<std::uint32_t>> whole_at_root(n_roots), meets_root(n_roots);
+    std::size_t degenerate = 0;
     with_engine(probe, cache, loc_data, true, evals, fallbacks, [&](Engine<Path>& engine, Path& path) {
-      Poly<Path> piece;
       for (std::uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
         if (path.degenerate(t)) {
           ++degenerate;
           continue;
         }
-        // Vertices strictly inside one root: the triangle meets no other
-        // (as in Engine::run_triangle).
         if (const NodeKey common = located ? engine.located_node(t) : 0) {
-          const auto r = static_cast<std::size_t>(key_root(common));
-          whole_at_root[r].push_back(t);
-          ++counting_at_root[r];
+          whole_at_root[static_cast<std::size_t>(key_root(common))].push_back(t);
           continue;
         }
-        bool begun = false;
-        for (std::size_t r = 0; r < n_roots; ++r) {
-          if (located && engine.skips_root(t, r)) continue;
-          if (!begun) engine.begin_pieces_of_positive_area(t), begun = true;
-          if (!engine.root_piece(static_cast<int>(r), piece)) continue;
-          const bool counts = Engine<Path>::counts(piece);
-          counting_at_root[r] += counts;
-          if (counts || keep) at_root[r].push(t, piece);
-        }
+        for (std::size_t r = 0; r < n_roots; ++r)
+          if (!located || !engine.skips_root(t, r)) meets_root[r].push_back(t);
       }
     });
     if (keep) {
@@ -170,11 +160,28 @@ class Driver {
       keep->by_root.resize(n_roots);
       keep->degenerate = degenerate;
     }
-    // Roots are independent subtrees: built in parallel, one engine each.
+    // Roots are independent subtrees: built in parallel, one engine each,
+    // each clipping its own triangles into it first (so that only the roots
+    // being built hold piece lists: their memory is reused root after root).
     std::vector<std::vector<NodeKey>> internal_of(n_roots);
     parallel_for(std::max(1, o_.threads), n_roots, [&](std::size_t r) {
       with_engine(probe, cache, loc_data, true, evals, fallbacks, [&](Engine<Path>& engine, Path&) {
         Chunk<Path>* out = keep ? &keep->by_root[r] : nullptr;
+        // The pieces in root r of the triangles that may meet it, in
+        // triangle order (those whole in r stay indices).
+        PolyList<Path> at_root;
+        std::size_t counting_at_root = whole_at_root[r].size();
+        {
+          Poly<Path> piece;
+          for (std::uint32_t t : meets_root[r]) {
+            engine.begin_pieces_of_positive_area(t);
+            if (!engine.root_piece(static_cast<int>(r), piece)) continue;
+            const bool counts = Engine<Path>::counts(piece);
+            counting_at_root += counts;
+            if (counts || keep) at_root.push(t, piece);
+          }
+          meets_root[r] = {};
+        }
         // Scratch of a node's pieces' split signs and child flags, used before
         // its children are visited, so one set serves every node of the root
         // (grown, never zero-filled again).
@@ -265,7 +272,7 @@ class Driver {
               here = {};
               for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
             };
-        visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root[r], whole_at_root[r], counting_at_root[r]);
+        visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root, whole_at_root[r], counting_at_root);
         // The root's vertex index is done with: freed now, so that the next
         // root's reuses its memory (as the split frees each chunk's).
         if (out) out->index = {};
