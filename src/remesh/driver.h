@@ -301,6 +301,9 @@ class Driver {
     UninitVector<PieceRef> pieces;    // refs: input vertex or n_in + new vertex number
     UninitVector<std::uint32_t> refs;
     std::vector<RVec3> exact_new;     // P − O exactly, for exact output
+    // Pieces given T-junction vertices: (piece, bit k set when vertex k was
+    // inserted, 0 when the piece has more than 64 vertices), by piece.
+    std::vector<std::pair<std::size_t, std::uint64_t>> inserted_at;
   };
 
   using I = CGAL::Interval_nt<false>;
@@ -677,7 +680,10 @@ class Driver {
       } else {
         std::vector<Tri> tris;
         if (!off) off.emplace(mesh_, tree.apex(), w, path);
-        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), *off, normal_axis(mesh_.triangles[p.tri], *off), tris);
+        const auto ins = std::lower_bound(w.inserted_at.begin(), w.inserted_at.end(), std::make_pair(i, std::uint64_t(0)));
+        const std::uint64_t inserted = ins != w.inserted_at.end() && ins->first == i ? ins->second : 0;
+        triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), inserted, *off,
+                               normal_axis(mesh_.triangles[p.tri], *off), tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -889,11 +895,16 @@ class Driver {
       for (std::size_t k = groups[g].first; k < groups[g].second; ++k) {
         PieceRef& p = pieces[k];
         const std::uint32_t first = static_cast<std::uint32_t>(at);
+        std::uint64_t mask = 0;
         for (std::size_t s = 0; s < p.count; ++s) {
           spliced[at++] = refs[p.first + s];
-          for (; ins != inserted[g].end() && ins->piece == k && ins->edge == s; ++ins) spliced[at++] = ins->vertex;
+          for (; ins != inserted[g].end() && ins->piece == k && ins->edge == s; ++ins) {
+            if (at - first < 64) mask |= std::uint64_t(1) << (at - first);
+            spliced[at++] = ins->vertex;
+          }
         }
         p.flats = at - first != p.count;
+        if (p.flats) w.inserted_at.push_back({k, at - first <= 64 ? mask : 0});
         p.first = first;
         p.count = static_cast<std::uint32_t>(at - first);
       }
@@ -999,8 +1010,11 @@ class Driver {
   // flat vertex. Gives k − 2 non-degenerate triangles, T's orientation kept.
   // A vertex is a corner when its two edges are not parallel: decided on the
   // interval boxes when they show it, exactly otherwise (`axis`: T's, see
-  // normal_axis and collinear).
-  static void triangulate_with_flats(std::vector<std::uint32_t> poly, Offsets& off, int axis, std::vector<Tri>& out) {
+  // normal_axis and collinear). Bit k of `inserted` marks vertex k as one the
+  // T-junction pass put strictly inside an edge (proved exactly there): flat
+  // until an ear next to it is clipped, with no test (0: none known).
+  static void triangulate_with_flats(std::vector<std::uint32_t> poly, std::uint64_t inserted, Offsets& off, int axis,
+                                     std::vector<Tri>& out) {
     std::vector<IBox> box;
     for (std::uint32_t id : poly) box.push_back(off.box(id));
     std::vector<std::size_t> idx(poly.size());
@@ -1014,7 +1028,7 @@ class Driver {
     // Whether each remaining vertex is a corner: decided once, then only for
     // the two neighbours of each clipped ear (the only ones whose edges change).
     std::vector<char> is_corner(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k) is_corner[k] = corner(k);
+    for (std::size_t k = 0; k < idx.size(); ++k) is_corner[k] = !(k < 64 && (inserted >> k & 1)) && corner(k);
     while (idx.size() > 3) {
       const std::size_t n = idx.size();
       const int corners = static_cast<int>(std::count(is_corner.begin(), is_corner.end(), 1));
