@@ -833,10 +833,11 @@ class Driver {
       sc.box.clear();
       sc.box_at.clear();
       sc.bound.clear();
+      auto searched = [&](std::size_t k) { return Path::kApproximate || sc.leaf[k - i]->finer_neighbour; };
       for (std::size_t k = i; k < j; ++k) {
         sc.box_at.push_back(sc.box.size());
         std::array<double, 6> bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-        for (std::uint32_t m = 0; m < pieces[k].count; ++m) {
+        for (std::uint32_t m = 0; searched(k) && m < pieces[k].count; ++m) {
           sc.box.push_back(off.box(refs[pieces[k].first + m]));
           for (int d = 0; d < 3; ++d) {
             bb[d] = std::min(bb[d], sc.box.back()[d].inf());
@@ -845,7 +846,7 @@ class Driver {
         }
         sc.bound.push_back(bb);
       }
-      const int axis = normal_axis(T, off);
+      int axis = -2;  // T's normal axis, found at the first exact test
       std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
@@ -857,7 +858,7 @@ class Driver {
           return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
         };
         for (std::size_t k = i; k < j; ++k) {
-          if (!Path::kApproximate && !sc.leaf[k - i]->finer_neighbour) continue;
+          if (!searched(k)) continue;
           const auto& bb = sc.bound[k - i];
           if (!Path::kApproximate && (xb[0].sup() < bb[0] || xb[1].sup() < bb[1] || xb[2].sup() < bb[2] ||
                                       xb[0].inf() > bb[3] || xb[1].inf() > bb[4] || xb[2].inf() > bb[5]))
@@ -873,6 +874,7 @@ class Driver {
             const std::size_t s1 = (s + 1) % p.count;
             if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
             Rational along;
+            if (axis == -2) axis = normal_axis(T, off);
             if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, along)) continue;
             out.push_back({k, s, along, c});
             break;
