@@ -119,11 +119,11 @@ class Driver {
     const std::size_t n_roots = root_cones(roots).size();
     const Tree probe = Tree::uniform(roots, apex, kMaxDepth);
     // Cones cached to depth 4 at most, a level only when the input vertices
-    // number at least twice its nodes: building a level costs more than the
+    // number at least four times its nodes: building a level costs more than the
     // few nodes a small mesh visits there (engines fill those on demand).
     int cache_depth = 1;
     while (cache_depth < std::min(o_.tree.max_depth, 4) &&
-           (n_roots << (2 * cache_depth)) <= mesh_.points.size() / 2)
+           (n_roots << (2 * cache_depth)) <= mesh_.points.size() / 4)
       ++cache_depth;
     const ConeCache& cache = ConeCache::shared(roots, cache_depth);
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
