@@ -61,18 +61,19 @@ std::string write_scratch(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 static std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
-static std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 RunResult run_cli(const std::vector<std::string>& args) {
   static int counter = 0;
@@ -86,8 +87,8 @@ RunResult run_cli(const std::vector<std::string>& args) {
   RunResult r;
   int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = slurp(out.string());
+  r.err = slurp(err.string());
   return r;
 }
 

@@ -19,6 +19,8 @@ std::string test_name(const std::string& file);
 std::string scratch_dir(const std::string& name);
 // Writes `text` to scratch file `name` and returns its path.
 std::string write_scratch(const std::string& name, const std::string& text);
+// The bytes of a file ("" if it cannot be read).
+std::string slurp(const std::string& path);
 
 struct RunResult {
   int status = -1;

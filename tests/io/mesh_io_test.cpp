@@ -34,12 +34,7 @@ std::string scratch(const std::string& name, const std::string& content) {
   return test::write_scratch("mesh_io_" + name, content);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -22,12 +22,7 @@ namespace fs = std::filesystem;
 namespace tetratree {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 std::vector<std::string> entries(const std::string& dir) {
   std::vector<std::string> v;

@@ -6,8 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "../test_support.h"
@@ -15,10 +13,7 @@
 namespace tetratree {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
+using test::slurp;
 
 // Sets an environment variable for the scope of a test (the CLI runs inherit
 // it), and puts back what was there.
