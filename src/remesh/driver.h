@@ -803,11 +803,10 @@ class Driver {
       // Only pieces in leaves with a finer neighbour can gain vertices
       // (exact paths: the fast path's pieces are not exactly T ∩ leaf).
       sc.leaf.clear();
-      bool any = Path::kApproximate;
-      for (std::size_t k = i; k < j; ++k) {
-        sc.leaf.push_back(&faces.at(pieces[k].leaf));
-        any = any || sc.leaf.back()->finer_neighbour;
-      }
+      for (std::size_t k = i; k < j; ++k) sc.leaf.push_back(&faces.at(pieces[k].leaf));
+      auto searched = [&](std::size_t k) { return Path::kApproximate || sc.leaf[k - i]->finer_neighbour; };
+      bool any = false;
+      for (std::size_t k = i; k < j && !any; ++k) any = searched(k);
       if (!any) return;
       // Candidates: every new vertex of this triangle's pieces and edges.
       std::vector<std::uint32_t>& cand = sc.cand;
@@ -833,7 +832,6 @@ class Driver {
       sc.box.clear();
       sc.box_at.clear();
       sc.bound.clear();
-      auto searched = [&](std::size_t k) { return Path::kApproximate || sc.leaf[k - i]->finer_neighbour; };
       for (std::size_t k = i; k < j; ++k) {
         sc.box_at.push_back(sc.box.size());
         std::array<double, 6> bb = {HUGE_VAL, HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
