@@ -150,7 +150,7 @@ echo "section,mesh,setting,tool,arith,threads,rep,status,wall_s,maxrss_kb,cpu_pc
   thp=$(sed -n 's/.*\[\(.*\)\].*/\1/p' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null || true)
   case "${TETRATREE_HUGE_PAGES:-1},$thp" in
     0,*) echo "memory pages: 4 KiB (TETRATREE_HUGE_PAGES=0; kernel THP mode ${thp:-unknown})" ;;
-    *,madvise) echo "memory pages: tetratree, the baselines and the floor run malloc on 2 MiB transparent huge pages (glibc.malloc.hugetlb=1; kernel THP mode madvise); the in-process benchmark programs (tetratree_update_bench, tetratree_query_bench, tetratree_bench) as started" ;;
+    *,madvise) echo "memory pages: tetratree, the baselines and the floor run malloc on 2 MiB transparent huge pages (glibc.malloc.hugetlb=1 with top_pad, mmap_threshold and trim_threshold, the heap aligned to 2 MiB; kernel THP mode madvise); the in-process benchmark programs (tetratree_update_bench, tetratree_query_bench, tetratree_bench) as started" ;;
     *,always) echo "memory pages: transparent huge pages for every program (kernel THP mode always)" ;;
     *) echo "memory pages: 4 KiB (kernel THP mode ${thp:-unknown})" ;;
   esac

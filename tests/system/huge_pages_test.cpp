@@ -36,11 +36,22 @@ class ScopedEnv {
 };
 
 TEST(HugePages, TheTunableIsAddedToWhatIsThere) {
-  EXPECT_EQ(tunables_with_huge_pages(nullptr), "glibc.malloc.hugetlb=1");
-  EXPECT_EQ(tunables_with_huge_pages(""), "glibc.malloc.hugetlb=1");
-  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.arena_max=2"), "glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1");
+  const std::string heap =
+      ":glibc.malloc.top_pad=33554432:glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824";
+  EXPECT_EQ(tunables_with_huge_pages(nullptr), "glibc.malloc.hugetlb=1" + heap);
+  EXPECT_EQ(tunables_with_huge_pages(""), "glibc.malloc.hugetlb=1" + heap);
+  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.arena_max=2"), "glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1" + heap);
   // A name that only begins like it is another tunable.
-  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.hugetlbx=3"), "glibc.malloc.hugetlbx=3:glibc.malloc.hugetlb=1");
+  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.hugetlbx=3"), "glibc.malloc.hugetlbx=3:glibc.malloc.hugetlb=1" + heap);
+}
+
+TEST(HugePages, TheUsersOwnHeapSettingsAreKept) {
+  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.top_pad=0"),
+            "glibc.malloc.top_pad=0:glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
+            "glibc.malloc.trim_threshold=1073741824");
+  EXPECT_EQ(tunables_with_huge_pages("glibc.malloc.trim_threshold=0:glibc.malloc.mmap_threshold=65536"),
+            "glibc.malloc.trim_threshold=0:glibc.malloc.mmap_threshold=65536:glibc.malloc.hugetlb=1:"
+            "glibc.malloc.top_pad=33554432");
 }
 
 TEST(HugePages, TheUsersOwnSettingIsKept) {
