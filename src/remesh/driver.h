@@ -127,12 +127,16 @@ class Driver {
       ++cache_depth;
     const ConeCache& cache = ConeCache::shared(roots, cache_depth);
     std::atomic<std::uint64_t> evals{0}, fallbacks{0};
-    // Every input vertex located down to max_depth: a triangle whose three
+    // Every input vertex located down to the cache's depth (where nodes are
+    // looked up, not made), and then one level deeper each time a node
+    // holding it is subdivided (below): a triangle whose three
     // vertices lie strictly inside one node N is carried as its index
     // (`whole` lists) down to N, where it becomes a polygon (or to its
-    // leaf, where it is recorded whole).
+    // leaf, where it is recorded whole). located_to[v]: the depth v's walk
+    // was given (it stopped there when its strict node is that deep).
     const bool located = o_.locate_vertices;
-    const UninitVector<VertexLoc> locs = locate_vertices(probe, cache, o_.tree.max_depth, std::max(1, o_.threads), evals, fallbacks);
+    UninitVector<VertexLoc> locs = locate_vertices(probe, cache, cache_depth, std::max(1, o_.threads), evals, fallbacks);
+    std::vector<std::uint8_t> located_to(located ? mesh_.points.size() : 0, static_cast<std::uint8_t>(cache_depth));
     const VertexLoc* loc_data = located ? locs.data() : nullptr;
     // One pass over the triangles sorts them to the roots, by index: in
     // `whole_at_root` those whose vertices lie strictly in one node (the
@@ -209,7 +213,20 @@ class Driver {
               std::array<std::vector<std::uint32_t>, 4> whole_below;
               std::vector<std::uint32_t> converted;
               for (std::uint32_t t : whole) {
-                const NodeKey common = engine.located_node(t);
+                NodeKey common = engine.located_node(t);
+                if (common == key) {
+                  // Its vertices whose walk stopped at this depth go one level
+                  // on (the vertices of a triangle whole in root r lie
+                  // strictly inside r: only r's task reads or writes them).
+                  bool deeper = false;
+                  for (const std::uint32_t v : mesh_.triangles[t])
+                    if (located_to[v] == depth && key_depth(locs[v].strict) == depth) {
+                      engine.deepen(v, locs[v], depth + 1);
+                      located_to[v] = static_cast<std::uint8_t>(depth + 1);
+                      deeper = true;
+                    }
+                  if (deeper) common = engine.located_node(t);
+                }
                 if (common == key) converted.push_back(t);
                 else whole_below[(common >> (2 * (key_depth(common) - depth - 1))) & 3].push_back(t);
               }

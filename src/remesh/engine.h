@@ -366,13 +366,43 @@ class Engine {
     std::size_t r = 0;
     while (r < roots_.size() && !inside_root(loc.neg, loc.pos, r)) ++r;
     if (r == roots_.size()) return loc;
-    NodeKey key = root_key(static_cast<int>(r));
     path_.enter_root(p, roots_[r]);
+    loc.strict = walk(p, root_key(static_cast<int>(r)), nullptr, 0, r, max_depth);
+    return loc;
+  }
+
+  // Continues input vertex v's location (from locate, stopped at the depth
+  // limit it was given) down to max_depth: the point is entered and
+  // descended to where the walk stopped, without signs, and the walk goes on
+  // from there, so the result is locate(v, max_depth)'s.
+  void deepen(std::uint32_t v, VertexLoc& loc, int max_depth) {
+    const NodeKey at = loc.strict;
+    const int r = key_root(at), d = key_depth(at);
+    typename Path::Point p = path_.input(v);
+    path_.enter_root(p, roots_[static_cast<std::size_t>(r)]);
+    NodeKey key = root_key(r);
+    const ConeCache::Entry* parent = nullptr;
+    int from = 0;
+    for (int level = 1; level < d; ++level) {
+      const int c = static_cast<int>((at >> (2 * (d - level - 1))) & 3);
+      parent = parent ? &child_entry(key, *parent, from) : &entry(key, roots_[static_cast<std::size_t>(r)]);
+      path_.descend(p, c);
+      from = c;
+      key = child_key(key, c);
+    }
+    loc.strict = walk(p, key, parent, from, static_cast<std::size_t>(r), max_depth);
+  }
+
+ private:
+  // locate's descent from node `key` of root r (entered and descended to it;
+  // `parent` its parent's entry, null at the root, `from` which child it is),
+  // child by child while the point lies strictly inside one child, to
+  // max_depth at most; returns the node where it stops.
+  NodeKey walk(typename Path::Point& p, NodeKey key, const ConeCache::Entry* parent, int from, std::size_t r,
+               int max_depth) {
     // A node's entry is made only when its split signs are taken: not for
     // the node where the descent stops (in an adaptive build's probe, most
     // of those lie below the cache, at max_depth).
-    const ConeCache::Entry* parent = nullptr;
-    int from = 0;  // which child of `parent` key is
     while (!tree_.is_leaf(key) && key_depth(key) < max_depth) {
       const ConeCache::Entry* E = parent ? &child_entry(key, *parent, from) : &entry(key, roots_[r]);
       int pos = 0, neg = 0, c = 3;
@@ -388,9 +418,10 @@ class Engine {
       from = c;
       key = child_key(key, c);
     }
-    loc.strict = key;
-    return loc;
+    return key;
   }
+
+ public:
 
   // Clips triangle t through the tree and appends its pieces to `out`.
   // With vertex locations: when the three vertices have a common strict
