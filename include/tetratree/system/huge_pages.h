@@ -18,11 +18,11 @@
 // (trim_threshold), so memory freed by one phase is reused by the next
 // instead of faulted in again. elephant.off at depth 1 (5,558 triangles):
 // 5.5 ms in remesh with the huge-page tunable alone, 2.3-2.6 ms with the
-// four; 704 page faults against about 200-550 (the heap's first partial
-// 2 MiB, where its random start falls, stays on 4 KiB pages).
-//
-// That partial 2 MiB is then skipped (align_heap_to_huge_pages), so that
-// the run's memory is on huge pages from its first block.
+// four. The heap's first partial 2 MiB (where its random start falls) would
+// stay on 4 KiB pages: it is skipped (align_heap_to_huge_pages), so that the
+// run's memory is on huge pages from its first block. Page faults of that
+// run: 704 with the huge-page tunable alone, about 200 with all of it, as
+// many as `tetratree --version` takes.
 //
 // The CLI and the benchmark programs call reexec_with_huge_pages first in
 // main(). A program that links the library can do the same, or set
