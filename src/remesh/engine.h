@@ -422,7 +422,6 @@ class Engine {
   }
 
  public:
-
   // Clips triangle t through the tree and appends its pieces to `out`.
   // With vertex locations: when the three vertices have a common strict
   // node N, the triangle lies in the open cone of N's root, which meets no

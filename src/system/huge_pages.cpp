@@ -74,6 +74,8 @@ bool malloc_uses_huge_pages() {
 
 std::size_t align_heap_to_huge_pages() {
 #if defined(__linux__) && defined(__GLIBC__) && !defined(TETRATREE_SANITIZED)
+  static void* gap = nullptr;
+  if (gap) return 0;
   constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
   // The main arena's top chunk ends at the program break; keepcost is its size.
   const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(sbrk(0));
@@ -84,9 +86,8 @@ std::size_t align_heap_to_huge_pages() {
   if (up - top < 64 || up + kHuge > end) return 0;
   // A chunk of user size n takes n + 8 rounded up to 16 bytes: this one ends
   // at the boundary. It is never touched beyond its header, so it costs
-  // address space, not memory, and it is kept for the process's life.
-  static void* gap = nullptr;
-  if (gap) return 0;
+  // address space, not memory, and it is kept for the process's life. (A
+  // free chunk elsewhere may serve it instead: then nothing is aligned.)
   gap = std::malloc(up - top - 8);
   return gap ? up - top : 0;
 #else
