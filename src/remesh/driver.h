@@ -341,6 +341,14 @@ class Driver {
     }
     // Sign of g·(P − O), exact, for a new vertex.
     int sign_new(std::uint32_t id, const IVec3& g) { return path_.exact_sign(w_.fresh[id - w_.n_in].p, g); }
+    // Sign of g·(P − O), exact: on the vertex's box `b` when it decides, else
+    // from the vertex's definition.
+    int sign(std::uint32_t id, const IVec3& g, const IBox& b) {
+      const auto s = CGAL::sign(I(static_cast<double>(g[0])) * b[0] + I(static_cast<double>(g[1])) * b[1] +
+                                I(static_cast<double>(g[2])) * b[2]);
+      if (CGAL::is_certain(s)) return static_cast<int>(CGAL::get_certain(s));
+      return id >= w_.n_in ? sign_new(id, g) : path_.exact_sign(path_.input(id), g);
+    }
     // (A reference into w.exact_new or the cache, valid while this lives.)
     const RVec3& exact(std::uint32_t id) {
       if (id >= w_.n_in && !w_.exact_new.empty()) return w_.exact_new[id - w_.n_in];
@@ -359,6 +367,10 @@ class Driver {
     Path& path_;
     std::unordered_map<std::uint32_t, RVec3> cache_;
   };
+
+  static IBox to_box(const IVec3& g) {
+    return {I(static_cast<double>(g[0])), I(static_cast<double>(g[1])), I(static_cast<double>(g[2]))};
+  }
 
   // Whether some component of u × v is certainly non-zero.
   static bool certainly_not_parallel(const IBox& u, const IBox& v) {
@@ -801,10 +813,13 @@ class Driver {
       groups.push_back({i, j});
       i = j;
     }
+    // An insertion on edge (a, b) of a piece, placed along coordinate d,
+    // where a and b differ (increasing from a to b when `up`).
     struct Insertion {
       std::size_t piece, edge;
-      Rational along;
       std::uint32_t vertex;
+      int d;
+      bool up;
     };
     struct Scratch {
       std::vector<std::uint32_t> cand;
@@ -862,16 +877,13 @@ class Driver {
         sc.bound.push_back(bb);
       }
       int axis = -2;  // T's normal axis, found at the first exact test
+      // T's normal (exact paths: every piece vertex and candidate lies
+      // exactly in T's plane), for the collinearity shortcut below.
+      const IBox normal =
+          Path::kApproximate ? IBox{} : vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
       std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
-        // Exact sign of g·(x − O): on the box when it decides, else from the
-        // vertex definition.
-        auto sign = [&](const IVec3& g) {
-          const auto s = CGAL::sign(I(static_cast<double>(g[0])) * xb[0] + I(static_cast<double>(g[1])) * xb[1] +
-                                    I(static_cast<double>(g[2])) * xb[2]);
-          return CGAL::is_certain(s) ? static_cast<int>(CGAL::get_certain(s)) : off.sign_new(c, g);
-        };
         for (std::size_t k = i; k < j; ++k) {
           if (!searched(k)) continue;
           const auto& bb = sc.bound[k - i];
@@ -882,23 +894,61 @@ class Driver {
           const std::uint32_t* poly = refs.data() + p.first;
           if (std::find(poly, poly + p.count, c) != poly + p.count) continue;
           const std::array<IVec3, 3>& f = sc.leaf[k - i]->plane;
-          if (sign(f[0]) < 0 || sign(f[1]) < 0 || sign(f[2]) < 0) continue;
+          std::array<int, 3> sx;
+          bool held = true;
+          for (int q = 0; q < 3 && held; ++q) held = (sx[q] = off.sign(c, f[q], xb)) >= 0;
+          if (!held) continue;
           // Leaf p.leaf holds c: on an edge of its piece, or inside it.
           const IBox* pb = sc.box.data() + sc.box_at[k - i];
           for (std::size_t s = 0; s < p.count; ++s) {
             const std::size_t s1 = (s + 1) % p.count;
             if (certainly_not_parallel(vec::sub(pb[s1], pb[s]), vec::sub(xb, pb[s]))) continue;
-            Rational along;
-            if (axis == -2) axis = normal_axis(T, off);
-            if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, along)) continue;
-            out.push_back({k, s, along, c});
+            // Collinear without rationals when c and both ends lie on a face
+            // plane of the leaf that T's plane crosses (they all lie in T's
+            // plane: on the line where the two meet); then c's place between
+            // the ends from the boxes when they show it.
+            int place = 0;  // 1: strictly inside, -1: not, 0: undecided
+            int d = -1;
+            bool up = false;
+            if (!Path::kApproximate) {
+              for (int q = 0; q < 3 && place == 0; ++q)
+                if (sx[q] == 0 && certainly_not_parallel(normal, to_box(f[q])) &&
+                    off.sign(poly[s], f[q], pb[s]) == 0 && off.sign(poly[s1], f[q], pb[s1]) == 0) {
+                  for (int e = 0; e < 3 && d < 0; ++e)
+                    if (pb[s][e].sup() < pb[s1][e].inf() || pb[s1][e].sup() < pb[s][e].inf()) d = e;
+                  if (d < 0) break;
+                  up = pb[s][d].sup() < pb[s1][d].inf();
+                  const I lo = up ? pb[s][d] : pb[s1][d], hi = up ? pb[s1][d] : pb[s][d];
+                  if (lo.sup() < xb[d].inf() && xb[d].sup() < hi.inf()) place = 1;
+                  else if (xb[d].sup() <= lo.inf() || xb[d].inf() >= hi.sup()) place = -1;
+                }
+            }
+            if (place < 0) continue;
+            if (place == 0) {
+              if (axis == -2) axis = normal_axis(T, off);
+              if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, d, up)) continue;
+            }
+            out.push_back({k, s, c, d, up});
             break;
           }
         }
       }
-      std::sort(out.begin(), out.end(), [](const Insertion& x, const Insertion& y) {
+      // Along each edge from its first end: points inside a segment come in
+      // the same order on every coordinate where its ends differ, so x's own
+      // coordinate d orders x and y (on the boxes when they are apart).
+      auto before = [&](const Insertion& x, const Insertion& y) {
+        const int d = x.d;
+        const I bx = off.box(x.vertex)[d], by = off.box(y.vertex)[d];
+        if (bx.sup() < by.inf()) return x.up;
+        if (by.sup() < bx.inf()) return !x.up;
+        const Rational& ex = off.exact(x.vertex)[d];
+        const Rational& ey = off.exact(y.vertex)[d];
+        if (ex != ey) return x.up ? ex < ey : ey < ex;
+        return x.vertex < y.vertex;  // (distinct vertices are apart: not reached)
+      };
+      std::sort(out.begin(), out.end(), [&](const Insertion& x, const Insertion& y) {
         if (x.piece != y.piece || x.edge != y.edge) return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
-        return x.along != y.along ? x.along < y.along : x.vertex < y.vertex;
+        return x.vertex != y.vertex && before(x, y);
       });
     });
     std::size_t n_inserted = 0;
@@ -956,19 +1006,15 @@ class Driver {
 
   // Whether x lies strictly inside segment ab: (b − a) × (x − a) = 0 and x
   // strictly between a and b on the first coordinate d where they differ;
-  // then `along` = x_d, negated when b_d < a_d: for points on ab it grows
-  // with their place from a to b, as (x − a)·(b − a) does, so it orders the
-  // points inside one segment the same way, without a product (`axis`:
-  // see collinear).
-  static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, int axis, Rational& along) {
+  // then d, and whether b_d > a_d (`up`: along ab, x_d grows when up and
+  // falls otherwise; `axis`: see collinear).
+  static bool strictly_inside(const RVec3& a, const RVec3& b, const RVec3& x, int axis, int& d, bool& up) {
     if (!collinear(a, b, x, axis)) return false;
-    int d = 0;
+    d = 0;
     while (d < 3 && a[d] == b[d]) ++d;
     if (d == 3) return false;
-    const bool up = a[d] < b[d];
-    if (!(up ? a[d] < x[d] && x[d] < b[d] : b[d] < x[d] && x[d] < a[d])) return false;
-    along = up ? x[d] : -x[d];
-    return true;
+    up = a[d] < b[d];
+    return up ? a[d] < x[d] && x[d] < b[d] : b[d] < x[d] && x[d] < a[d];
   }
 
   // Every leaf's inward face normals, and whether a node of its own depth
