@@ -74,7 +74,6 @@ static std::string quote(const std::string& s) {
   return q + "'";
 }
 
-
 RunResult run_cli(const std::vector<std::string>& args) {
   static int counter = 0;
   fs::path dir = fs::temp_directory_path() / ("tetratree_test_" + std::to_string(::getpid()));

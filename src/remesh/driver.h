@@ -344,8 +344,7 @@ class Driver {
     // Sign of g·(P − O), exact: on the vertex's box `b` when it decides, else
     // from the vertex's definition.
     int sign(std::uint32_t id, const IVec3& g, const IBox& b) {
-      const auto s = CGAL::sign(I(static_cast<double>(g[0])) * b[0] + I(static_cast<double>(g[1])) * b[1] +
-                                I(static_cast<double>(g[2])) * b[2]);
+      const auto s = CGAL::sign(vec::dot(b, g));
       if (CGAL::is_certain(s)) return static_cast<int>(CGAL::get_certain(s));
       return id >= w_.n_in ? sign_new(id, g) : path_.exact_sign(path_.input(id), g);
     }
@@ -712,7 +711,7 @@ class Driver {
         const auto ins = std::lower_bound(w.inserted_at.begin(), w.inserted_at.end(), std::make_pair(i, std::uint64_t(0)));
         const std::uint64_t inserted = ins != w.inserted_at.end() && ins->first == i ? ins->second : 0;
         triangulate_with_flats(std::vector<std::uint32_t>(v, v + p.count), inserted, *off,
-                               normal_axis(mesh_.triangles[p.tri], *off), tris);
+                               normal_axis(normal_box(mesh_.triangles[p.tri], *off)), tris);
         TETRATREE_CHECK(tris.size() == p.count - 2, "ear clipping did not give k - 2 triangles");
         std::copy(tris.begin(), tris.end(), res.triangles.begin() + static_cast<std::ptrdiff_t>(at));
       }
@@ -876,11 +875,9 @@ class Driver {
         }
         sc.bound.push_back(bb);
       }
-      int axis = -2;  // T's normal axis, found at the first exact test
-      // T's normal (exact paths: every piece vertex and candidate lies
-      // exactly in T's plane), for the collinearity shortcut below.
-      const IBox normal =
-          Path::kApproximate ? IBox{} : vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
+      // T's normal, for the collinearity shortcut below and the exact test.
+      const IBox normal = normal_box(T, off);
+      const int axis = normal_axis(normal);
       std::vector<Insertion>& out = inserted[g];
       for (std::uint32_t c : cand) {
         const IBox xb = off.box(c);
@@ -925,7 +922,6 @@ class Driver {
             }
             if (place < 0) continue;
             if (place == 0) {
-              if (axis == -2) axis = normal_axis(T, off);
               if (!strictly_inside(off.exact(poly[s]), off.exact(poly[s1]), off.exact(c), axis, d, up)) continue;
             }
             out.push_back({k, s, c, d, up});
@@ -979,16 +975,18 @@ class Driver {
     refs = std::move(spliced);
   }
 
+  // T's normal on the vertex boxes.
+  static IBox normal_box(const Tri& T, const Offsets& off) {
+    return vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
+  }
   // Exact paths: every piece vertex (and T-junction candidate) lies exactly
-  // in T's plane; an axis on which T's normal is certainly non-zero (−1:
-  // none, or an approximate path).
-  static int normal_axis(const Tri& T, const Offsets& off) {
+  // in T's plane; an axis on which T's normal (`n`, normal_box) is certainly
+  // non-zero (−1: none, or an approximate path).
+  static int normal_axis(const IBox& n) {
     int axis = -1;
-    if (!Path::kApproximate) {
-      const IBox n = vec::cross(vec::sub(off.box(T[1]), off.box(T[0])), vec::sub(off.box(T[2]), off.box(T[0])));
+    if (!Path::kApproximate)
       for (int d = 0; d < 3; ++d)
         if (n[d].inf() > 0 || n[d].sup() < 0) axis = d;
-    }
     return axis;
   }
 
