@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -18,18 +19,27 @@ inline void run_threads(int threads, F&& f) {
     f();
     return;
   }
-  std::vector<std::thread> pool;
   std::exception_ptr error;
   std::mutex m;
-  for (int i = 0; i < threads; ++i)
-    pool.emplace_back([&]() {
-      try {
-        f();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-      }
-    });
+  auto guarded = [&]() {
+    try {
+      f();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(m);
+      if (!error) error = std::current_exception();
+    }
+  };
+  // The calling thread is one of the threads: threads − 1 are started (each
+  // start costs tens of microseconds, which small runs felt at every loop).
+  // Every caller's f takes its work from a shared counter, so a thread that
+  // could not be started only leaves more to the others.
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));
+  try {
+    for (int i = 1; i < threads; ++i) pool.emplace_back(guarded);
+  } catch (const std::system_error&) {
+  }
+  guarded();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }
