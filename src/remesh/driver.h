@@ -186,11 +186,12 @@ class Driver {
           }
           meets_root[r] = {};
         }
-        // Scratch of a node's pieces' split signs and child flags, used before
+        // Scratch of a node's pieces' order, split signs and child flags, used before
         // its children are visited, so one set serves every node of the root
         // (grown, never zero-filled again).
         std::vector<typename Engine<Path>::Signs> signs;
         std::vector<std::array<bool, 4>> present, has;
+        std::vector<std::size_t> order;
         // Node `key`: the pieces there (`here`) and the triangles whole there
         // (`whole`), each list by triangle index.
         std::function<void(NodeKey, const Cone&, PolyList<Path>&, std::vector<std::uint32_t>&, std::size_t)> visit =
@@ -231,39 +232,43 @@ class Driver {
                 else whole_below[(common >> (2 * (key_depth(common) - depth - 1))) & 3].push_back(t);
               }
               whole = {};
+              // The converted triangles' polygons, and the order of a descent
+              // without locations: by triangle, `here`'s and theirs merged
+              // (order[i] >= h: conv's order[i] − h), without copying `here`.
+              PolyList<Path> conv;
+              const std::size_t h = here.size(), n = h + converted.size();
+              if (order.size() < n) order.resize(n);
               if (!converted.empty()) {
-                PolyList<Path> merged;
-                merged.reserve(here.size() + converted.size(), here.vertex_count() + 3 * converted.size());
+                conv.reserve(converted.size(), 3 * converted.size());
                 Cone ignored;
-                std::size_t i = 0;
-                for (std::uint32_t t : converted) {
-                  for (; i < here.size() && here.tri(i) < t; ++i) here.get(i, piece), merged.push(here.tri(i), piece);
-                  engine.whole_piece(t, key, piece, ignored);
-                  merged.push(t, piece);
-                }
-                for (; i < here.size(); ++i) here.get(i, piece), merged.push(here.tri(i), piece);
-                here = std::move(merged);
+                for (std::uint32_t t : converted) engine.whole_piece(t, key, piece, ignored), conv.push(t, piece);
+                for (std::size_t i = 0, j = 0, k = 0; k < n; ++k)
+                  order[k] = j == conv.size() || (i < h && here.tri(i) < conv.tri(j)) ? i++ : h + j++;
+              } else {
+                for (std::size_t k = 0; k < n; ++k) order[k] = k;
               }
+              auto list = [&](std::size_t k) -> const PolyList<Path>& { return order[k] < h ? here : conv; };
+              auto at = [&](std::size_t k) { return order[k] < h ? order[k] : order[k] - h; };
               const std::array<IVec3, 3> split = split_forms(K);
               std::array<Cone, 4> kids;
               for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
               // Counts and centre pieces first; corner pieces then only where
               // needed.
-              const std::size_t n = here.size();
               if (signs.size() < n) signs.resize(n), present.resize(n), has.resize(n);
               PolyList<Path> centres;
-              centres.reserve(n, here.vertex_count() + 3 * n);  // a clip adds one vertex at most
+              centres.reserve(n, here.vertex_count() + conv.vertex_count() + 3 * n);  // a clip adds one vertex at most
               std::array<std::size_t, 4> count{};
               for (int c = 0; c < 4; ++c) count[c] = whole_below[c].size();
               std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
               for (std::size_t i = 0; i < n; ++i) {
-                here.get(i, piece);
-                engine.begin(here.tri(i));
+                const std::uint32_t t = list(i).tri(at(i));
+                list(i).get(at(i), piece);
+                engine.begin(t);
                 engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
                 for (int c = 0; c < 4; ++c) count[c] += has[i][c];
                 for (int c = 0; c < 3; ++c)
                   if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
-                if (has[i][3] || (out && present[i][3])) centres.push(here.tri(i), child);
+                if (has[i][3] || (out && present[i][3])) centres.push(t, child);
               }
               std::array<bool, 4> want;
               for (int c = 0; c < 4; ++c)
@@ -273,20 +278,22 @@ class Driver {
                 if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
               for (std::size_t i = 0; i < n; ++i) {
                 bool begun = false;
+                const std::uint32_t t = list(i).tri(at(i));
                 for (int c = 0; c < 3; ++c) {
                   if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
                   if (!begun) {
-                    here.get(i, piece);
-                    engine.begin(here.tri(i));
+                    list(i).get(at(i), piece);
+                    engine.begin(t);
                     begun = true;
                   }
                   engine.corner_piece(piece, K, split, signs[i], c, child);
-                  if (want[c]) below[c].push(here.tri(i), child);
-                  else engine.emit_piece(here.tri(i), child, child_key(key, c), kids[c], *out);
+                  if (want[c]) below[c].push(t, child);
+                  else engine.emit_piece(t, child, child_key(key, c), kids[c], *out);
                 }
               }
               below[3] = std::move(centres);
               here = {};
+              conv = {};
               for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);
             };
         visit(root_key(static_cast<int>(r)), root_cones(roots)[r], at_root, whole_at_root[r], counting_at_root);
