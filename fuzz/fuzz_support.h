@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "tetratree/error.h"
@@ -19,10 +20,21 @@
 
 namespace tetratree::fuzz {
 
+// The process's scratch files, removed when it exits (a crash leaves them:
+// libFuzzer saves the input that did it anyway).
+struct ScratchFiles {
+  std::set<std::string> paths;
+  ~ScratchFiles() {
+    for (const auto& p : paths) std::remove(p.c_str());
+  }
+};
+
 inline std::string scratch_file(const std::uint8_t* data, std::size_t size, const std::string& ext) {
+  static ScratchFiles files;
   const char* dir = std::getenv("TMPDIR");
   const std::string path = std::string(dir && *dir ? dir : "/tmp") + "/tetratree-fuzz-" +
                            std::to_string(::getpid()) + ext;
+  files.paths.insert(path);
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
                                                                  static_cast<std::streamsize>(size));
   return path;

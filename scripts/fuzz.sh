@@ -27,6 +27,9 @@ for t in "${targets[@]}"; do bins+=("${t}_fuzz"); done
 bash scripts/clang_build.sh "${bins[@]}"
 mkdir -p build-clang/fuzz-artifacts
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# The harnesses' scratch files (fuzz_support.h) go here, not to /tmp.
+rm -rf build-clang/fuzz-scratch && mkdir -p build-clang/fuzz-scratch
+export TMPDIR=$PWD/build-clang/fuzz-scratch
 for t in "${targets[@]}"; do
   work=build-clang/fuzz-work/$t
   rm -rf "$work" && mkdir -p "$work"
