@@ -186,9 +186,9 @@ class Driver {
           }
           meets_root[r] = {};
         }
-        // Scratch of a node's pieces' order, split signs and child flags, used before
-        // its children are visited, so one set serves every node of the root
-        // (grown, never zero-filled again).
+        // Scratch of a node's pieces' order, split signs and child flags, used
+        // before its children are visited, so one set serves every node of the
+        // root (grown, never zero-filled again).
         std::vector<typename Engine<Path>::Signs> signs;
         std::vector<std::array<bool, 4>> present, has;
         std::vector<std::size_t> order;

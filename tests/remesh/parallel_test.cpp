@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -50,7 +51,8 @@ TEST(Parallel, AnExceptionReachesTheCallerAfterEveryThreadFinished) {
     EXPECT_THROW(run_threads(threads, f), std::runtime_error) << threads << " threads";
     EXPECT_EQ(finished.load(), threads - 1);
   }
-  // From the calling thread's own share too (a parallel loop's first index).
+  // And from inside a parallel loop, whichever thread meets the failing
+  // index: the caller gets the exception once every thread is done.
   std::atomic<std::size_t> visited{0};
   EXPECT_THROW(parallel_for(2, 50000,
                             [&](std::size_t i) {
