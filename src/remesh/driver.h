@@ -236,17 +236,13 @@ class Driver {
               // without locations: by triangle, `here`'s and theirs merged
               // (order[i] >= h: conv's order[i] − h), without copying `here`.
               PolyList<Path> conv;
-              const std::size_t h = here.size(), n = h + converted.size();
+              conv.reserve(converted.size(), 3 * converted.size());
+              Cone ignored;
+              for (std::uint32_t t : converted) engine.whole_piece(t, key, piece, ignored), conv.push(t, piece);
+              const std::size_t h = here.size(), n = h + conv.size();
               if (order.size() < n) order.resize(n);
-              if (!converted.empty()) {
-                conv.reserve(converted.size(), 3 * converted.size());
-                Cone ignored;
-                for (std::uint32_t t : converted) engine.whole_piece(t, key, piece, ignored), conv.push(t, piece);
-                for (std::size_t i = 0, j = 0, k = 0; k < n; ++k)
-                  order[k] = j == conv.size() || (i < h && here.tri(i) < conv.tri(j)) ? i++ : h + j++;
-              } else {
-                for (std::size_t k = 0; k < n; ++k) order[k] = k;
-              }
+              for (std::size_t i = 0, j = 0, k = 0; k < n; ++k)
+                order[k] = j == conv.size() || (i < h && here.tri(i) < conv.tri(j)) ? i++ : h + j++;
               auto list = [&](std::size_t k) -> const PolyList<Path>& { return order[k] < h ? here : conv; };
               auto at = [&](std::size_t k) { return order[k] < h ? order[k] : order[k] - h; };
               const std::array<IVec3, 3> split = split_forms(K);
