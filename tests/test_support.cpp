@@ -145,6 +145,9 @@ std::string compare_models(const Model& a, const Model& b) {
       return "provenance of triangle " + std::to_string(i) + " differs";
   }
   if (a.stats.cases != b.stats.cases) return "case distributions differ";
+  if (a.new_vertices.size() != b.new_vertices.size()) return "new-vertex counts differ";
+  for (std::size_t i = 0; i < a.new_vertices.size(); ++i)
+    if (!(a.new_vertices[i] == b.new_vertices[i])) return "definition of new vertex " + std::to_string(i) + " differs";
   return "";
 }
 

@@ -54,7 +54,8 @@ Mesh make_mesh(std::vector<Vec3> points, std::vector<Tri> triangles);
 Model run(const Mesh& m, Arithmetic a, int depth, const TreeOptions& base = TreeOptions());
 
 // Two results are the same exact model: same vertices (exactly), triangles,
-// provenance and case codes. Returns "" or a description of the first difference.
+// provenance, case codes and new-vertex definitions (support and plane or
+// line, sign included). Returns "" or a description of the first difference.
 std::string compare_models(const Model& a, const Model& b);
 
 // Every double of `doubles` is the nearest double (rational_to_double) to

@@ -108,7 +108,7 @@ class Driver {
   // Adaptive tree (DESIGN §1): subdivide a node while more than
   // max_triangles input triangles have a positive-area piece in it and its
   // depth is below max_depth. One descent: the triangles' pieces in a node
-  // are clipped into its children (Engine::child_signs), once per node.
+  // are clipped into its children (Engine::child_piece), once per node.
   // Without `keep`, corner pieces are built only for the children that are
   // subdivided in turn (most children are leaves) and pieces that do not
   // count are dropped; with it, every piece (touching and lost ones too,
@@ -248,46 +248,51 @@ class Driver {
               const std::array<IVec3, 3> split = split_forms(K);
               std::array<Cone, 4> kids;
               for (int c = 0; c < 4; ++c) kids[c] = child_cone(K, c);
-              // Counts and centre pieces first; corner pieces then only where
-              // needed.
+              // The corner children's counts from the signs alone, so that
+              // each piece's child pieces are then made together (sharing
+              // cuts: Engine::open_cuts) and go where they belong: into the
+              // lists of the children subdivided in turn, emitted at a leaf
+              // when keeping every piece, or dropped. A centre piece is kept
+              // when it counts (or, keeping every piece, when present).
               if (signs.size() < n) signs.resize(n), present.resize(n), has.resize(n);
-              PolyList<Path> centres;
-              centres.reserve(n, here.vertex_count() + conv.vertex_count() + 3 * n);  // a clip adds one vertex at most
               std::array<std::size_t, 4> count{};
               for (int c = 0; c < 4; ++c) count[c] = whole_below[c].size();
               std::array<std::size_t, 3> corner_pieces{}, corner_vertices{};
               for (std::size_t i = 0; i < n; ++i) {
+                const PolyList<Path>& l = list(i);
+                const int m = l.count(at(i));
+                engine.split_signs(l.vertices(at(i)), m, l.counts(at(i)), split, signs[i], present[i], has[i]);
+                for (int c = 0; c < 3; ++c) {
+                  count[c] += has[i][c];
+                  if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += static_cast<std::size_t>(m) + 1;
+                }
+              }
+              std::array<bool, 4> want;
+              auto subdivided = [&](int c) {
+                return count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
+              };
+              std::array<PolyList<Path>, 4> below;
+              for (int c = 0; c < 3; ++c)
+                if ((want[c] = subdivided(c))) below[c].reserve(corner_pieces[c], corner_vertices[c]);
+              below[3].reserve(n, here.vertex_count() + conv.vertex_count() + 3 * n);  // a clip adds one vertex at most
+              for (std::size_t i = 0; i < n; ++i) {
                 const std::uint32_t t = list(i).tri(at(i));
                 list(i).get(at(i), piece);
                 engine.begin(t);
-                engine.child_signs(piece, K, split, signs[i], present[i], has[i], child);
-                for (int c = 0; c < 4; ++c) count[c] += has[i][c];
-                for (int c = 0; c < 3; ++c)
-                  if (out ? present[i][c] : has[i][c]) ++corner_pieces[c], corner_vertices[c] += piece.n + 1;
-                if (has[i][3] || (out && present[i][3])) centres.push(t, child);
-              }
-              std::array<bool, 4> want;
-              for (int c = 0; c < 4; ++c)
-                want[c] = count[c] > o_.tree.max_triangles && key_depth(key) + 1 < o_.tree.max_depth;
-              std::array<PolyList<Path>, 4> below;
-              for (int c = 0; c < 3; ++c)
-                if (want[c]) below[c].reserve(corner_pieces[c], corner_vertices[c]);
-              for (std::size_t i = 0; i < n; ++i) {
-                bool begun = false;
-                const std::uint32_t t = list(i).tri(at(i));
+                engine.open_cuts();
+                present[i][3] = engine.child_piece(piece, K, split, signs[i], 3, child);
+                has[i][3] = present[i][3] && Engine<Path>::counts(child);
+                count[3] += has[i][3];
+                if (has[i][3] || (out && present[i][3])) below[3].push(t, child);
                 for (int c = 0; c < 3; ++c) {
-                  if (!(out ? present[i][c] : want[c] && has[i][c])) continue;
-                  if (!begun) {
-                    list(i).get(at(i), piece);
-                    engine.begin(t);
-                    begun = true;
-                  }
-                  engine.corner_piece(piece, K, split, signs[i], c, child);
+                  if (!(want[c] ? has[i][c] || (out && present[i][c]) : out && present[i][c])) continue;
+                  engine.child_piece(piece, K, split, signs[i], c, child);
                   if (want[c]) below[c].push(t, child);
                   else engine.emit_piece(t, child, child_key(key, c), kids[c], *out);
                 }
+                engine.close_cuts();
               }
-              below[3] = std::move(centres);
+              want[3] = subdivided(3);
               here = {};
               conv = {};
               for (int c = 0; c < 4; ++c) visit(child_key(key, c), kids[c], below[c], whole_below[c], want[c] ? count[c] : 0);

@@ -20,6 +20,12 @@
 //   int sign(const Point&, const Test&)        -1, 0, +1
 //   Point cut(x, y, sx, sy, test, ctx, support, along_plane)
 //                                              the point of segment xy on test's plane
+//   static constexpr bool kCutByDefinition     cut() depends on x and y only through
+//                                              the support and along_plane, and on test
+//                                              only through its plane (Engine's cut memo)
+//   void reuse_cut(Point&, const Test&)        (then) a cut point made for test's
+//                                              plane with the other sign, as cut()
+//                                              would have made it for test
 //   static Key key(const V&)                   identity of a new vertex
 //   RVec3 exact_offset(const Point&)           P − O exactly (exact output)
 //   int exact_sign(const Point&, const IVec3& g) sign of g·(P − O) for that
@@ -161,6 +167,13 @@ class PolyList {
     v_.insert(v_.end(), p.v.begin(), p.v.begin() + p.n);
     e_.insert(e_.end(), p.e.begin(), p.e.begin() + p.n);
   }
+  // Polygon i's vertices in place (count(i) of them), and whether it has
+  // positive area (Engine::counts).
+  const V<Path>* vertices(std::size_t i) const { return v_.data() + first_[i]; }
+  int count(std::size_t i) const {
+    return static_cast<int>((i + 1 < first_.size() ? first_[i + 1] : v_.size()) - first_[i]);
+  }
+  bool counts(std::size_t i) const { return count(i) >= 3 && flags_[i] == 0; }
   void get(std::size_t i, Poly<Path>& p) const {
     const std::size_t lo = first_[i], hi = i + 1 < first_.size() ? first_[i + 1] : v_.size();
     TETRATREE_CHECK(hi - lo <= kPolyCapacity, "polygon capacity exceeded");
@@ -486,7 +499,7 @@ class Engine {
   }
   bool root_piece(int r, Poly<Path>& out) { return clip_to_root(r, out); }
 
-  // Triangle t for child_signs, corner_piece and emit_piece. The path's
+  // Triangle t for child_piece and emit_piece. The path's
   // per-triangle state (which only its cuts use) is set up at the first cut:
   // most pieces lie whole in one child and are never cut there.
   void begin(std::uint32_t t) {
@@ -495,36 +508,34 @@ class Engine {
     begun_ = false;
   }
 
-  // The split signs of a piece `poly` in node (K, its split forms), s[j][k]
-  // for split j and vertex k; whether each child's piece is non-empty
-  // (present[c]) and counts (has[c]); the centre child's piece in `centre`.
-  // A corner child's piece follows from the signs alone (what clip() would
-  // decide: non-empty when some vertex is not on the negative side; counting
-  // when poly counts and some vertex is on the positive side, or all lie in
-  // the plane and the tie-break is won), so it is built only when asked for
-  // (corner_piece).
+  // The split signs of a piece's n vertices `v` in a node (its split
+  // forms), s[j][k] for split j and vertex k, and whether each corner
+  // child's piece is non-empty (present[c], c < 3) and counts (has[c]; the
+  // piece counts when `counting`): what clip() would decide from the signs
+  // alone (non-empty when some vertex is not on the negative side; counting
+  // when the piece counts and some vertex is on the positive side, or all
+  // lie in the plane and the tie-break is won). The centre child's piece
+  // needs its clips (child_piece).
   using Signs = std::array<std::array<int, kPolyCapacity>, 3>;
-  void child_signs(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split, Signs& s,
-                   std::array<bool, 4>& present, std::array<bool, 4>& has, Poly<Path>& centre) {
-    const bool whole = counts(poly);
+  void split_signs(const V<Path>* v, int n, bool counting, const std::array<IVec3, 3>& split, Signs& s,
+                   std::array<bool, 4>& present, std::array<bool, 4>& has) {
     for (int j = 0; j < 3; ++j) {
       const Test test = split_test(split, j);
       int pos = 0, neg = 0;
-      for (int k = 0; k < poly.n; ++k) {
-        s[j][k] = path_.sign(poly.v[k].p, test);
+      for (int k = 0; k < n; ++k) {
+        s[j][k] = path_.sign(v[k].p, test);
         pos += s[j][k] > 0;
         neg += s[j][k] < 0;
       }
-      present[j] = neg < poly.n;
-      has[j] = whole && (pos > 0 || (neg == 0 && lex_positive(test.g)));
+      present[j] = neg < n;
+      has[j] = counting && (pos > 0 || (neg == 0 && lex_positive(test.g)));
     }
-    present[3] = clip_to_child(poly, K, split, 3, &s, centre);
-    has[3] = present[3] && counts(centre);
   }
-  // Corner child c < 3's piece, from child_signs' signs (present[c] true).
-  void corner_piece(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split, const Signs& s, int c,
-                    Poly<Path>& out) {
-    clip_to_child(poly, K, split, c, &s, out);
+  // Child c's piece of `poly` (in node K), from split_signs' signs; false
+  // when it is empty (for a corner: present[c] false).
+  bool child_piece(const Poly<Path>& poly, const Cone& K, const std::array<IVec3, 3>& split, const Signs& s, int c,
+                   Poly<Path>& out) {
+    return clip_to_child(poly, K, split, c, &s, out);
   }
   // Triangle t's piece `poly` at leaf (key, cone L), recorded in `out` as
   // run_triangle would (with the edge vertices' definitions deferred, see
@@ -796,6 +807,21 @@ class Engine {
 
   V<Path> make_cut(const V<Path>& x, const V<Path>& y, int sx, int sy, const Test& test,
                    const CutCtx& ctx, const EdgeSup& along) {
+    if constexpr (Path::kCutByDefinition) {
+      if (memo_open_) {
+        for (int i = 0; i < memo_n_; ++i) {
+          const CutMemo& m = memo_[i];
+          if (m.along.tedge != along.tedge || m.along.plane != along.plane || !same_line(m.g, test.g)) continue;
+          V<Path> out = m.v;
+          if (m.g != test.g) {
+            path_.reuse_cut(out.p, test);
+            if (out.sup.kind == Support::edge)
+              out.dir = defer_edge_definitions ? test.g : edge_definition(out.p, test.g, ctx, out.sup);
+          }
+          return out;
+        }
+      }
+    }
     Support sup;
     if (along.tedge >= 0) {
       const Tri& T = mesh_.triangles[tri_];
@@ -814,8 +840,23 @@ class Engine {
     }
     V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
     if (sup.kind == Support::edge && !defer_edge_definitions) out.dir = edge_definition(out.p, test.g, ctx, sup);
+    if constexpr (Path::kCutByDefinition)
+      if (memo_open_ && memo_n_ < kMemoCapacity) memo_[memo_n_++] = {along, test.g, out};
     return out;
   }
+
+  // The cut memo: while open (one piece of one triangle clipped into the
+  // children of one node, so one set of active planes), a path whose cut
+  // points follow from their definition (Path::kCutByDefinition) makes each
+  // point once, though the centre child's clips and a corner child's clip
+  // both cut the polygon's edges by that corner's split plane (with opposite
+  // signs). Opened for the clips of one piece at one node, closed before
+  // anything else is clipped.
+  void open_cuts() {
+    memo_n_ = 0;
+    memo_open_ = Path::kCutByDefinition;
+  }
+  void close_cuts() { memo_open_ = false; }
 
   static int128 dot128(const IVec3& a, const IVec3& b) {
     return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] + static_cast<int128>(a[2]) * b[2];
@@ -917,11 +958,14 @@ class Engine {
       descend(poly, child_key(key, c), child_cone_of(key, K, c));
       return;
     }
-    for (int c = 0; c < 4; ++c) {
-      Poly<Path> child;
-      if (!clip_to_child(poly, K, E.split, c, &s, child)) continue;
-      descend(child, child_key(key, c), child_cone_of(key, K, c));
-    }
+    // The four children's pieces first (one cut memo), then their descents.
+    std::array<Poly<Path>, 4> child;
+    std::array<bool, 4> present;
+    open_cuts();
+    for (int c = 0; c < 4; ++c) present[c] = clip_to_child(poly, K, E.split, c, &s, child[c]);
+    close_cuts();
+    for (int c = 0; c < 4; ++c)
+      if (present[c]) descend(child[c], child_key(key, c), child_cone_of(key, K, c));
   }
   // The child holding n vertices of split signs s strictly, −1 if none.
   static int sole_child(const std::array<std::array<int, kPolyCapacity>, 3>& s, int n) {
@@ -1046,6 +1090,18 @@ class Engine {
   const VertexLoc* locs_ = nullptr;
   std::uint32_t tri_ = 0;
   bool begun_ = false;  // path_.begin_triangle(tri_) done
+  // Cut memo (open_cuts): a polygon edge's support, the cut plane (either
+  // sign) and the cut made for it. A piece's clips into four children make
+  // at most two cuts each per plane, 12 in all.
+  struct CutMemo {
+    EdgeSup along;
+    IVec3 g;
+    V<Path> v;
+  };
+  static constexpr int kMemoCapacity = 12;
+  std::array<CutMemo, kMemoCapacity> memo_;
+  int memo_n_ = 0;
+  bool memo_open_ = false;
   Poly<Path> base_;
   std::vector<std::array<int, 3>> plane_signs_;
   std::map<IVec3, std::vector<IVec3>> through_;  // planes_through cache

@@ -18,6 +18,7 @@ class ExactPath {
     RVec3 q;  // P − O exactly
   };
   static constexpr bool kApproximate = false;  // signs may be inconsistent
+  static constexpr bool kCutByDefinition = false;  // the oracle makes every cut itself
   using Rounding = NoRounding;
   struct Key {
     Support sup;

@@ -25,6 +25,7 @@ class FastPath {
     std::array<IVec3, 2> on;
   };
   static constexpr bool kApproximate = true;  // signs may be inconsistent
+  static constexpr bool kCutByDefinition = false;  // cuts are computed from the segment's ends
   using Rounding = NoRounding;
   struct Key {
     Support sup;

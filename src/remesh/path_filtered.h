@@ -93,6 +93,10 @@ class FilteredPath {
     Ball ball;           // encloses P − O
   };
   static constexpr bool kApproximate = false;  // signs may be inconsistent
+  // A cut point is its definition (edge ∩ plane, or T ∩ the line of two
+  // planes), whatever the segment's ends; the plane's sign shows only in an
+  // edge point's form f.
+  static constexpr bool kCutByDefinition = true;
   using Rounding = CGAL::Protect_FPU_rounding<true>;
   struct Key {
     Support sup;
@@ -242,6 +246,11 @@ class FilteredPath {
     for (int i = 0; i < 3; ++i) box[i] = I(static_cast<double>(d[i])) * scale;
     r.ball = Ball::from(box);
     return r;
+  }
+
+  // (Engine's cut memo) The point cut() made for −t's plane, as made for t.
+  void reuse_cut(Point& p, const Test& t) const {
+    if (p.def == Def::edge_plane) p.f = t.g;
   }
 
   static Key key(const V<FilteredPath>& x) { return {x.sup, x.p.kk, x.p.kdir}; }
