@@ -227,6 +227,9 @@ int run_remesh(const RemeshArgs& a) {
   o.threads = a.threads;
   o.coordinates = !a.output.empty() || !a.exact_out.empty();
   o.exact_coordinates = !a.exact_out.empty() || a.layers;
+  // The input's fingerprint (a serial hash of every byte, about 1 ms per
+  // 800 KB) only for the outputs that record it: a PLY model, an exact model.
+  o.fingerprint = !a.exact_out.empty() || (!a.output.empty() && mesh_format(a.output) == ".ply");
   o.given_tree = given_tree(a.tree);
   const bool binary_ply = !a.output.empty() && mesh_format(a.output) == ".ply" && !a.ascii;
   const RemeshEstimate estimate =

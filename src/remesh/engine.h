@@ -579,6 +579,7 @@ class Engine {
   void setup(std::uint32_t t) {
     path_.begin_triangle(t);
     begun_ = true;
+    root_memo_.n = 0;
     const Tri& T = mesh_.triangles[t];
     base_.reset();
     for (int k = 0; k < 3; ++k) {
@@ -683,18 +684,23 @@ class Engine {
     }
     cur = base_;
     for (int k = 0; k < 3; ++k) path_.enter_root(cur.v[k].p, R);
+    // Every root clip of the triangle has the root planes as context: the
+    // cuts on a face shared with a root clipped before are the memo's
+    // (setup empties it).
     CutCtx ctx{tri_, planes_.data(), static_cast<int>(planes_.size())};
-    bool first = true;
-    for (int i = 0; i < 3; ++i) {
+    if constexpr (Path::kCutByDefinition) memo_ = &root_memo_;
+    bool first = true, empty = false;
+    for (int i = 0; i < 3 && !empty; ++i) {
       Poly<Path> next;
       const ClipResult res = clip(cur, first ? fs[i].data() : nullptr, face_test(R, i), next, ctx);
-      if (res == ClipResult::empty) return false;
-      if (res != ClipResult::whole) {
+      empty = res == ClipResult::empty;
+      if (!empty && res != ClipResult::whole) {
         cur = next;
         first = false;
       }
     }
-    return true;
+    memo_ = nullptr;
+    return !empty;
   }
 
   // poly (in cone K, split forms `split`) ∩ child c, in the child's
@@ -808,10 +814,12 @@ class Engine {
   V<Path> make_cut(const V<Path>& x, const V<Path>& y, int sx, int sy, const Test& test,
                    const CutCtx& ctx, const EdgeSup& along) {
     if constexpr (Path::kCutByDefinition) {
-      if (memo_open_) {
-        for (int i = 0; i < memo_n_; ++i) {
-          const CutMemo& m = memo_[i];
-          if (m.along.tedge != along.tedge || m.along.plane != along.plane || !same_line(m.g, test.g)) continue;
+      if (memo_) {
+        for (int i = 0; i < memo_->n; ++i) {
+          const auto& m = memo_->cut[static_cast<std::size_t>(i)];
+          // (A cut inside T is on the line common to both planes: their
+          // signs do not matter.)
+          if (m.along.tedge != along.tedge || !same_line(m.along.plane, along.plane) || !same_line(m.g, test.g)) continue;
           V<Path> out = m.v;
           if (m.g != test.g) {
             path_.reuse_cut(out.p, test);
@@ -841,7 +849,7 @@ class Engine {
     V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
     if (sup.kind == Support::edge && !defer_edge_definitions) out.dir = edge_definition(out.p, test.g, ctx, sup);
     if constexpr (Path::kCutByDefinition)
-      if (memo_open_ && memo_n_ < kMemoCapacity) memo_[memo_n_++] = {along, test.g, out};
+      if (memo_ && memo_->n < CutMemo::kCapacity) memo_->cut[static_cast<std::size_t>(memo_->n++)] = {along, test.g, out};
     return out;
   }
 
@@ -851,12 +859,13 @@ class Engine {
   // point once, though the centre child's clips and a corner child's clip
   // both cut the polygon's edges by that corner's split plane (with opposite
   // signs). Opened for the clips of one piece at one node, closed before
-  // anything else is clipped.
+  // anything else is clipped. (A triangle's clips to the roots, which share
+  // faces, have a memo of their own: clip_to_root.)
   void open_cuts() {
-    memo_n_ = 0;
-    memo_open_ = Path::kCutByDefinition;
+    node_memo_.n = 0;
+    memo_ = Path::kCutByDefinition ? &node_memo_ : nullptr;
   }
-  void close_cuts() { memo_open_ = false; }
+  void close_cuts() { memo_ = nullptr; }
 
   static int128 dot128(const IVec3& a, const IVec3& b) {
     return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] + static_cast<int128>(a[2]) * b[2];
@@ -1090,18 +1099,23 @@ class Engine {
   const VertexLoc* locs_ = nullptr;
   std::uint32_t tri_ = 0;
   bool begun_ = false;  // path_.begin_triangle(tri_) done
-  // Cut memo (open_cuts): a polygon edge's support, the cut plane (either
-  // sign) and the cut made for it. A piece's clips into four children make
-  // at most two cuts each per plane, 12 in all.
+  // Cut memos (open_cuts, clip_to_root): a polygon edge's support, the cut
+  // plane (either sign) and the cut made for it; cuts beyond the capacity
+  // are made each time. A piece's clips into four children make at most two
+  // cuts each per plane, 12 in all; a triangle's root clips, two per face
+  // of each root it meets.
   struct CutMemo {
-    EdgeSup along;
-    IVec3 g;
-    V<Path> v;
+    struct Cut {
+      EdgeSup along;
+      IVec3 g;
+      V<Path> v;
+    };
+    static constexpr int kCapacity = 12;
+    std::array<Cut, kCapacity> cut;
+    int n = 0;
   };
-  static constexpr int kMemoCapacity = 12;
-  std::array<CutMemo, kMemoCapacity> memo_;
-  int memo_n_ = 0;
-  bool memo_open_ = false;
+  CutMemo node_memo_, root_memo_;
+  CutMemo* memo_ = nullptr;  // the open one, if any
   Poly<Path> base_;
   std::vector<std::array<int, 3>> plane_signs_;
   std::map<IVec3, std::vector<IVec3>> through_;  // planes_through cache
