@@ -521,6 +521,15 @@ class Driver {
     index.reserve(w.fresh, n_fresh);
     std::size_t ref_at = 0;
     for (std::size_t i = 0; i < slots.size(); ++i) {
+      // Slots are in triangle order, the roots' pieces in descent order: each
+      // piece and its refs are a cache miss, fetched ahead.
+      if (i + 16 < slots.size()) {
+        const Slot& a = slots[i + 16];
+        __builtin_prefetch(&lp.by_root[a.root].pieces[a.index]);
+        const Slot& b = slots[i + 8];
+        const Chunk<Path>& cb = lp.by_root[b.root];
+        __builtin_prefetch(cb.refs.data() + cb.pieces[b.index].first);
+      }
       const Chunk<Path>& ch = lp.by_root[slots[i].root];
       PieceRef p = ch.pieces[slots[i].index];
       const std::uint32_t first = static_cast<std::uint32_t>(ref_at);
@@ -796,7 +805,7 @@ class Driver {
     const auto& fresh = w.fresh;
     auto& pieces = w.pieces;
     auto& refs = w.refs;
-    const std::unordered_map<NodeKey, LeafFaces> faces = leaf_faces(tree);
+    const LeafTable faces = leaf_faces(tree);
     // New vertices on each input edge (a, b), from every triangle, bucketed
     // by a: (b, vertex) at on_edge[edge_at[a] ..].
     std::vector<std::uint32_t> edge_at(n_in + 1, 0);
@@ -1037,7 +1046,38 @@ class Driver {
     std::array<IVec3, 3> plane;
     bool finer_neighbour = false;
   };
-  static std::unordered_map<NodeKey, LeafFaces> leaf_faces(const Tree& tree) {
+  // The leaves' faces by node key (open addressing: the T-junction pass
+  // looks one up for every piece).
+  class LeafTable {
+   public:
+    explicit LeafTable(std::size_t n) {
+      std::size_t size = 16;
+      while (size < 2 * n) size *= 2;
+      slots_.assign(size, {0, 0});
+      faces_.reserve(n);
+    }
+    void add(NodeKey k, const LeafFaces& f) {
+      std::size_t i = slot(k);
+      while (slots_[i].first != 0) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = {k, static_cast<std::uint32_t>(faces_.size())};
+      faces_.push_back(f);
+    }
+    const LeafFaces& at(NodeKey k) const {
+      for (std::size_t i = slot(k);; i = (i + 1) & (slots_.size() - 1)) {
+        if (slots_[i].first == k) return faces_[slots_[i].second];
+        TETRATREE_CHECK(slots_[i].first != 0, "a piece's node is not a leaf");
+      }
+    }
+
+   private:
+    std::size_t slot(NodeKey k) const {
+      const std::uint64_t h = static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ull;
+      return static_cast<std::size_t>(h ^ (h >> 32)) & (slots_.size() - 1);
+    }
+    std::vector<std::pair<NodeKey, std::uint32_t>> slots_;  // (key, index in faces_); key 0: empty
+    std::vector<LeafFaces> faces_;
+  };
+  static LeafTable leaf_faces(const Tree& tree) {
     using Edge = std::array<double, 6>;
     struct EdgeHash {
       std::size_t operator()(const Edge& e) const {
@@ -1052,7 +1092,6 @@ class Driver {
       if (b < a) std::swap(a, b);
       return Edge{a[0], a[1], a[2], b[0], b[1], b[2]};
     };
-    std::unordered_map<NodeKey, LeafFaces> out;
     std::unordered_map<Edge, int, EdgeHash> subdivided;
     std::vector<std::pair<NodeKey, Cone>> leaves;
     std::function<void(NodeKey, const Cone&)> walk = [&](NodeKey key, const Cone& K) {
@@ -1065,11 +1104,11 @@ class Driver {
     };
     const auto& roots = root_cones(tree.roots());
     for (std::size_t r = 0; r < roots.size(); ++r) walk(root_key(static_cast<int>(r)), roots[r]);
-    out.reserve(leaves.size());
+    LeafTable out(leaves.size());
     for (const auto& [key, K] : leaves) {
       LeafFaces f{K.plane, false};
       for (int i = 0; i < 3 && !f.finer_neighbour; ++i) f.finer_neighbour = subdivided.count(face_edge(K, i)) > 0;
-      out.emplace(key, f);
+      out.add(key, f);
     }
     return out;
   }
