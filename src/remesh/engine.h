@@ -823,8 +823,7 @@ class Engine {
           V<Path> out = m.v;
           if (m.g != test.g) {
             path_.reuse_cut(out.p, test);
-            if (out.sup.kind == Support::edge)
-              out.dir = defer_edge_definitions ? test.g : edge_definition(out.p, test.g, ctx, out.sup);
+            if (out.sup.kind == Support::edge) out.dir = edge_point_definition(out.p, test.g, ctx, out.sup);
           }
           return out;
         }
@@ -838,16 +837,16 @@ class Engine {
     } else {
       sup = {Support::face, tri_, 0};
     }
-    // Definition: the cut plane for an edge point (one canonical plane when
-    // the point lies on several, edge_definition); for a point inside T the
-    // line through O common to the polygon edge's plane and the cut plane.
-    const IVec3 dir = sup.kind == Support::edge ? test.g : canonical_direction(tetratree::cross(along.plane, test.g));
     if (!begun_) {
       path_.begin_triangle(tri_);
       begun_ = true;
     }
-    V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), dir};
-    if (sup.kind == Support::edge && !defer_edge_definitions) out.dir = edge_definition(out.p, test.g, ctx, sup);
+    V<Path> out{sup, path_.cut(x, y, sx, sy, test, ctx, sup, along.plane), {0, 0, 0}};
+    // Definition: the cut plane for an edge point (one canonical plane when
+    // the point lies on several, edge_definition); for a point inside T the
+    // line through O common to the polygon edge's plane and the cut plane.
+    out.dir = sup.kind == Support::edge ? edge_point_definition(out.p, test.g, ctx, sup)
+                                        : canonical_direction(tetratree::cross(along.plane, test.g));
     if constexpr (Path::kCutByDefinition)
       if (memo_ && memo_->n < CutMemo::kCapacity) memo_->cut[static_cast<std::size_t>(memo_->n++)] = {along, test.g, out};
     return out;
@@ -866,6 +865,13 @@ class Engine {
     memo_ = Path::kCutByDefinition ? &node_memo_ : nullptr;
   }
   void close_cuts() { memo_ = nullptr; }
+
+  // An edge point's definition when cut on plane g: g itself while
+  // definitions are deferred (defer_edge_definitions), else
+  // edge_definition's.
+  IVec3 edge_point_definition(const typename Path::Point& p, const IVec3& g, const CutCtx& ctx, const Support& sup) {
+    return defer_edge_definitions ? g : edge_definition(p, g, ctx, sup);
+  }
 
   static int128 dot128(const IVec3& a, const IVec3& b) {
     return static_cast<int128>(a[0]) * b[0] + static_cast<int128>(a[1]) * b[1] + static_cast<int128>(a[2]) * b[2];
