@@ -175,7 +175,7 @@ class PolyList {
   }
   bool counts(std::size_t i) const { return count(i) >= 3 && flags_[i] == 0; }
   void get(std::size_t i, Poly<Path>& p) const {
-    const std::size_t lo = first_[i], hi = i + 1 < first_.size() ? first_[i + 1] : v_.size();
+    const std::size_t lo = first_[i], hi = lo + static_cast<std::size_t>(count(i));
     TETRATREE_CHECK(hi - lo <= kPolyCapacity, "polygon capacity exceeded");
     std::copy(v_.begin() + static_cast<std::ptrdiff_t>(lo), v_.begin() + static_cast<std::ptrdiff_t>(hi), p.v.begin());
     std::copy(e_.begin() + static_cast<std::ptrdiff_t>(lo), e_.begin() + static_cast<std::ptrdiff_t>(hi), p.e.begin());
