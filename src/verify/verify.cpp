@@ -608,6 +608,15 @@ class Verifier {
         }
         zeros = 1;
       }
+      if (zeros == 1 && approx_ && u.size() == 1) {
+        // Rounded within τ of one edge, used by one input triangle: a vertex
+        // on the edge is used by every triangle around it, so unless the
+        // edge has only this one, the vertex is inside the face (a sliver's
+        // corner); if it has, the recorded support decides.
+        const auto& ar = around.at(ukey(T[edge], T[(edge + 1) % 3]));
+        const NewVertex* rec = i < m_.new_vertices.size() ? &m_.new_vertices[i] : nullptr;
+        if (ar.size() > 1 || (rec && rec->support.kind == VertexSupport::face)) zeros = 0;
+      }
       if (zeros >= 2) {
         c.fail(v, "new vertex ", v, " coincides with a vertex of input triangle ", s);
         return;

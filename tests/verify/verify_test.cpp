@@ -4,6 +4,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 
 #include "test_support.h"
@@ -268,6 +270,64 @@ INSTANTIATE_TEST_SUITE_P(SharedMeshes, VerifyApproximateSlow, ::testing::ValuesI
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return s;
                          });
+
+// An off-centre torus, written with 9 decimals as a user's script would: at
+// depth 3 some new vertices inside a triangle lie within τ of one of its edges
+// (the corners of slivers). By incidence (used by that triangle alone, the
+// edge having two) and by their recorded support they are face vertices; the
+// approximate verifier must not take them for edge vertices with a T-junction.
+static std::string write_off_centre_torus() {
+  const std::string path = scratch_dir("verify_approx_torus") + "/torus.obj";
+  std::ofstream out(path);
+  const int nu = 48, nv = 20;
+  const double pi = std::acos(-1.0), R = 1.0, r = 0.35, c[3] = {0.37, -0.21, 0.13};
+  char line[128];
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv, w = R + r * std::cos(v);
+      std::snprintf(line, sizeof line, "v %.9f %.9f %.9f\n", c[0] + w * std::cos(u), c[1] + w * std::sin(u), c[2] + r * std::sin(v));
+      out << line;
+    }
+  auto id = [&](int i, int j) { return (i % nu) * nv + (j % nv) + 1; };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      out << "f " << id(i, j) << ' ' << id(i + 1, j) << ' ' << id(i + 1, j + 1) << '\n';
+      out << "f " << id(i, j) << ' ' << id(i + 1, j + 1) << ' ' << id(i, j + 1) << '\n';
+    }
+  return path;
+}
+
+TEST(VerifyApproximate, FaceVerticesWithinToleranceOfAnEdgePass) { expect_rounded_model_passes(write_off_centre_torus()); }
+
+// The same torus with a crack along an input edge: one edge vertex split in
+// two, each copy used by one of the edge's two triangles. Each copy now looks
+// like a face vertex by incidence; its recorded support (the edge) and the
+// valences must still name it.
+TEST(VerifyApproximateMutations, NamesACrackAlongAnInputEdge) {
+  const Mesh mesh = read_mesh(write_off_centre_torus());
+  const Model r = run(mesh, Arithmetic::filtered, 3);
+  const std::string path = scratch_dir("verify_approx_crack") + "/m.ply";
+  write_model_ply(path, r);
+  Model a = read_approximate_model(path, mesh);
+  ASSERT_TRUE(verify(a, mesh).ok());
+  std::size_t i = 0;
+  while (i < a.new_vertices.size() && a.new_vertices[i].support.kind != VertexSupport::edge) ++i;
+  ASSERT_LT(i, a.new_vertices.size());
+  const std::uint32_t v = static_cast<std::uint32_t>(a.input_points + i), copy = static_cast<std::uint32_t>(a.points.size());
+  a.points.push_back(a.points[v]);
+  a.new_vertices.push_back(a.new_vertices[i]);
+  std::uint32_t first = UINT32_MAX;
+  std::size_t moved = 0;
+  for (std::size_t f = 0; f < a.triangles.size(); ++f)
+    for (std::uint32_t& k : a.triangles[f])
+      if (k == v) {
+        if (first == UINT32_MAX) first = a.source[f];
+        if (a.source[f] != first) k = copy, ++moved;
+      }
+  ASSERT_GT(moved, 0u);
+  const VerifyReport rep = verify(a, mesh);
+  EXPECT_GT(rep.failures("conforming"), 0u) << rep.text();
+}
 
 TEST(VerifyApproximateMutations, NamesAVisiblyMovedVertexAndAWrongCase) {
   Fixture f;
