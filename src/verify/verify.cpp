@@ -490,10 +490,23 @@ class Verifier {
   }
 
   // Edge k of input triangle s on which both p and q lie, or -1.
-  int common_edge(std::uint32_t s, const Pt& p, const Pt& q) {
+  // Exactly, only one edge can hold both (a vertex on two is a corner). On
+  // an approximate model, within τ of two edges (an output edge rounded to
+  // or near a corner of T), the one both vertices name: a corner of T by
+  // being its end, a new vertex by its recorded support.
+  int common_edge(std::uint32_t s, std::uint32_t a, std::uint32_t b) {
+    const Tri& T = in_.triangles[s];
+    const std::uint32_t n_in = static_cast<std::uint32_t>(in_.points.size());
+    auto names = [&](int e, std::uint32_t v) {
+      const std::uint32_t x = std::min(T[e], T[(e + 1) % 3]), y = std::max(T[e], T[(e + 1) % 3]);
+      if (v < n_in) return v == x || v == y;
+      const std::size_t i = v - n_in;
+      return i < m_.new_vertices.size() && m_.new_vertices[i].support == VertexSupport{VertexSupport::edge, x, y};
+    };
+    int found = -1;
     for (int e = 0; e < 3; ++e)
-      if (on(T_[s].edge[e], p) && on(T_[s].edge[e], q)) return e;
-    return -1;
+      if (on(T_[s].edge[e], P_[a]) && on(T_[s].edge[e], P_[b]) && (found < 0 || (names(e, a) && names(e, b)))) found = e;
+    return found;
   }
 
   // --- (2) tiling, per input triangle -------------------------------------
@@ -545,7 +558,7 @@ class Verifier {
           if (a < b) interior[s].push_back(ukey(a, b));
           continue;
         }
-        const int e = common_edge(static_cast<std::uint32_t>(s), P_[a], P_[b]);
+        const int e = common_edge(static_cast<std::uint32_t>(s), a, b);
         if (e < 0) {
           c.fail(s, "edge ", a, "-", b, " inside input triangle ", s, " has no twin (a T-junction or a gap)");
           continue;
@@ -594,28 +607,31 @@ class Verifier {
       int zeros = 0, edge = -1;
       for (int e = 0; e < 3; ++e)
         if (on(T_[s].edge[e], P_[v])) ++zeros, edge = e;
-      if (zeros >= 2 && approx_) {
-        // Rounded within τ of two edges (near a corner): the edge whose
-        // triangles are the vertex's users, else the closest one.
+      if (approx_ && zeros >= 1) {
+        // Rounded within τ of `zeros` of T's edges (a sliver's corner, or
+        // near a corner of T): placed by incidence. An edge fits when its
+        // triangles are exactly the vertex's users, the face when only s
+        // uses it; between fits the recorded support decides (an edge
+        // first); with none, the closest edge (failed below).
+        const NewVertex* rec = i < m_.new_vertices.size() ? &m_.new_vertices[i] : nullptr;
+        const bool face_fits = u.size() == 1;
+        int fit = -1, closest = -1;
         FT best = 0;
-        edge = -1;
         for (int e = 0; e < 3; ++e) {
           if (!on(T_[s].edge[e], P_[v])) continue;
-          const auto& ar = around.at(ukey(T[e], T[(e + 1) % 3]));
-          const bool users_match = std::all_of(u.begin(), u.end(), [&](std::uint32_t w) { return std::find(ar.begin(), ar.end(), w) != ar.end(); });
-          const FT d2 = users_match ? FT(-1) : CGAL::squared_distance(T_[s].edge[e], P_[v]);
-          if (edge < 0 || d2 < best) best = d2, edge = e;
+          const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
+          const auto& ar = around.at(ukey(a, b));
+          const bool fits = ar.size() == u.size() && std::all_of(u.begin(), u.end(), [&](std::uint32_t w) {
+                              return std::find(ar.begin(), ar.end(), w) != ar.end();
+                            });
+          const bool recorded = rec && rec->support == VertexSupport{VertexSupport::edge, a, b};
+          if (fits && (fit < 0 || recorded)) fit = e;
+          const FT d2 = CGAL::squared_distance(T_[s].edge[e], P_[v]);
+          if (closest < 0 || d2 < best) best = d2, closest = e;
         }
-        zeros = 1;
-      }
-      if (zeros == 1 && approx_ && u.size() == 1) {
-        // Rounded within τ of one edge, used by one input triangle: a vertex
-        // on the edge is used by every triangle around it, so unless the
-        // edge has only this one, the vertex is inside the face (a sliver's
-        // corner); if it has, the recorded support decides.
-        const auto& ar = around.at(ukey(T[edge], T[(edge + 1) % 3]));
-        const NewVertex* rec = i < m_.new_vertices.size() ? &m_.new_vertices[i] : nullptr;
-        if (ar.size() > 1 || (rec && rec->support.kind == VertexSupport::face)) zeros = 0;
+        if (fit >= 0 && !(face_fits && rec && rec->support.kind == VertexSupport::face)) edge = fit, zeros = 1;
+        else if (face_fits) zeros = 0;
+        else edge = closest, zeros = 1;
       }
       if (zeros >= 2) {
         c.fail(v, "new vertex ", v, " coincides with a vertex of input triangle ", s);

@@ -299,6 +299,35 @@ static std::string write_off_centre_torus() {
 
 TEST(VerifyApproximate, FaceVerticesWithinToleranceOfAnEdgePass) { expect_rounded_model_passes(write_off_centre_torus()); }
 
+// A UV sphere without its poles (two border loops), 24 × 11 rings about the
+// apex: the vertices at 45° steps lie within an ulp of the roots' planes, so
+// new vertices on the border edges round onto or next to input corners (within
+// τ of two edges) and a face vertex near an edge is used by one triangle. By
+// incidence and recorded support, the PLY of this correct model passes.
+static std::string write_open_sphere() {
+  const std::string path = scratch_dir("verify_approx_sphere") + "/open_sphere.off";
+  std::ofstream out(path);
+  const int nu = 24, nv = 12;
+  const double pi = std::acos(-1.0);
+  out << "OFF\n" << nu * (nv - 1) << ' ' << 2 * nu * (nv - 2) << " 0\n";
+  char line[128];
+  for (int j = 1; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double t = pi * j / nv, p = 2 * pi * i / nu;
+      std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
+      out << line;
+    }
+  auto id = [&](int j, int i) { return (j - 1) * nu + i % nu; };
+  for (int j = 1; j + 1 < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      out << "3 " << id(j, i) << ' ' << id(j + 1, i) << ' ' << id(j + 1, i + 1) << '\n';
+      out << "3 " << id(j, i) << ' ' << id(j + 1, i + 1) << ' ' << id(j, i + 1) << '\n';
+    }
+  return path;
+}
+
+TEST(VerifyApproximate, VerticesRoundedNearCornersOfAnOpenMeshPass) { expect_rounded_model_passes(write_open_sphere()); }
+
 // The same torus with a crack along an input edge: one edge vertex split in
 // two, each copy used by one of the edge's two triangles. Each copy now looks
 // like a face vertex by incidence; its recorded support (the edge) and the
