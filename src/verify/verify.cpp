@@ -489,7 +489,7 @@ class Verifier {
     }
   }
 
-  // Edge k of input triangle s on which both p and q lie, or -1.
+  // Edge k of input triangle s on which both vertices a and b lie, or -1.
   // Exactly, only one edge can hold both (a vertex on two is a corner). On
   // an approximate model, within τ of two edges (an output edge rounded to
   // or near a corner of T), the one both vertices name: a corner of T by
