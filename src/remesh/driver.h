@@ -1145,7 +1145,12 @@ class Driver {
         if (!is_corner[k]) continue;
         if (corners >= 4 || !is_corner[(k + n - 1) % n] || !is_corner[(k + 1) % n]) pick = k;
       }
-      TETRATREE_CHECK(pick < n, "no ear in a piece polygon");
+      // Exact paths always have an ear (the piece is convex, k − 2 > 0 of its
+      // vertices are strict corners). The fast path's pieces are only near
+      // T ∩ leaf and may repeat a vertex or be flat: there the first vertex
+      // goes, as a fan would take it (its model is approximate anyway).
+      TETRATREE_CHECK(pick < n || Path::kApproximate, "no ear in a piece polygon");
+      if (pick == n) pick = 0;
       out.push_back({poly[idx[(pick + n - 1) % n]], poly[idx[pick]], poly[idx[(pick + 1) % n]]});
       idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(pick));
       is_corner.erase(is_corner.begin() + static_cast<std::ptrdiff_t>(pick));

@@ -181,6 +181,31 @@ TEST(Remesh, WithoutTheFingerprintOnlyTheInputHashIsLeftOut) {
     }
 }
 
+// The fast path on an adaptive tree: its pieces are only near T ∩ leaf (a
+// vertex may repeat, a piece may be flat), yet every piece that got T-junction
+// vertices is still triangulated into k − 2 triangles, with no internal error.
+// Two squares meeting at a seam of duplicated vertices, their vertices on the
+// tree's planes through the bounding-box centre (it failed: "no ear").
+TEST(Remesh, TheFastPathTriangulatesEveryPieceOnAnAdaptiveTree) {
+  Mesh mesh;
+  mesh.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 0, 0}, {2, 0, 0.3}, {2, 1, 0.3}, {1, 1, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  RemeshOptions o;
+  o.arithmetic = Arithmetic::fast;
+  o.tree.adaptive = true;
+  o.tree.max_triangles = 2;
+  o.tree.max_depth = 5;
+  Model m;
+  ASSERT_NO_THROW(m = remesh(mesh, o));
+  EXPECT_GT(m.stats.leaves, 24u);
+  EXPECT_EQ(m.triangles.size(), m.node.size());
+  for (const Tri& t : m.triangles)
+    for (std::uint32_t v : t) EXPECT_LT(v, m.vertex_count());
+  // The exact paths make the same tree's model with every property proved.
+  o.arithmetic = Arithmetic::filtered;
+  EXPECT_TRUE(verify_result(remesh(mesh, o), mesh).ok());
+}
+
 TEST(Remesh, FilteredIsIdenticalToTheExactOracleOnSmallMeshes) {
   for (const char* name : {"sphere966.off", "mesh_with_border.off"}) {
     const Mesh mesh = read_mesh(repo_mesh_dir() + "/" + name);
