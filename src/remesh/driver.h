@@ -1145,8 +1145,8 @@ class Driver {
         if (!is_corner[k]) continue;
         if (corners >= 4 || !is_corner[(k + n - 1) % n] || !is_corner[(k + 1) % n]) pick = k;
       }
-      // Exact paths always have an ear (the piece is convex, k − 2 > 0 of its
-      // vertices are strict corners). The fast path's pieces are only near
+      // Exact paths always have an ear (the piece is convex, with at least
+      // three strict corners). The fast path's pieces are only near
       // T ∩ leaf and may repeat a vertex or be flat: there the first vertex
       // goes, as a fan would take it (its model is approximate anyway).
       TETRATREE_CHECK(pick < n || Path::kApproximate, "no ear in a piece polygon");
