@@ -24,7 +24,12 @@ constexpr double kMargin = 0.05;  // share of the picture left free on each side
 
 }  // namespace
 
-std::array<double, 3> Projector::project(const Vec3& p) const {
+Vec3 Projector::scaled(const Vec3& p) const {
+  return shift == 0 ? p : Vec3{std::ldexp(p[0], shift), std::ldexp(p[1], shift), std::ldexp(p[2], shift)};
+}
+
+std::array<double, 3> Projector::project(const Vec3& p0) const {
+  const Vec3 p = scaled(p0);
   const double u = dot(p, right), v = dot(p, up), w = dot(p, eye);
   return {ox + (u - cx) * scale, oy - (v - cy) * scale, w};
 }
@@ -39,11 +44,20 @@ Projector make_projector(const std::vector<Vec3>& points, const std::vector<Tri>
   // (elevation ±90°) it follows the azimuth instead.
   pr.right = std::abs(std::cos(el)) > 1e-9 ? unit(cross(Vec3{0, 1, 0}, pr.eye)) : Vec3{std::cos(az), 0, -std::sin(az)};
   pr.up = cross(pr.eye, pr.right);
+  // A mesh far from unit size (a cube of 1e-310, of 1e300) is drawn as its
+  // copy scaled by a power of two, so that its spans and the scale that maps
+  // them to pixels neither underflow nor overflow.
+  double big = 0;
+  for (const Tri& t : triangles)
+    for (std::uint32_t v : t)
+      for (double x : points[v]) big = std::max(big, std::abs(x));
+  if (big > 0 && std::isfinite(big) && (big < 0x1p-500 || big > 0x1p500)) pr.shift = -std::ilogb(big);
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
   for (const Tri& t : triangles)
     for (std::uint32_t v : t) {
-      const double u = dot(points[v], pr.right), w = dot(points[v], pr.up);
+      const Vec3 p = pr.scaled(points[v]);
+      const double u = dot(p, pr.right), w = dot(p, pr.up);
       lo[0] = std::min(lo[0], u), hi[0] = std::max(hi[0], u);
       lo[1] = std::min(lo[1], w), hi[1] = std::max(hi[1], w);
     }
@@ -57,7 +71,8 @@ Projector make_projector(const std::vector<Vec3>& points, const std::vector<Tri>
   return pr;
 }
 
-Rgb shade(const Projector& pr, const Vec3& a, const Vec3& b, const Vec3& c, Rgb color) {
+Rgb shade(const Projector& pr, const Vec3& a0, const Vec3& b0, const Vec3& c0, Rgb color) {
+  const Vec3 a = pr.scaled(a0), b = pr.scaled(b0), c = pr.scaled(c0);
   const Vec3 n = cross(sub(b, a), sub(c, a));
   const double nn = std::sqrt(dot(n, n));
   const double light = 0.3 + 0.7 * (nn > 0 ? std::abs(dot(n, pr.eye)) / nn : 0.0);

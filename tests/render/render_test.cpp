@@ -6,6 +6,8 @@
 // PNG bytes on every run.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -79,6 +81,31 @@ TEST(Render, PictureHasItsSizeTheBackgroundAndTheMesh) {
   EXPECT_GT(background, 320u * 200 / 3);
   EXPECT_GE(r.id_at(160, 100), 0);  // the centre shows the mesh
   EXPECT_EQ(r.id_at(0, 0), -1);     // a corner shows the background
+}
+
+// A mesh of any size is drawn: scaled by 2^-1040 (coordinates subnormal) or
+// by 2^1000, a tetrahedron of small dyadic coordinates (exact at every scale)
+// gives the picture of its unit-size copy, pixel for pixel (it was blank below
+// about 1e-300: the spans were clamped there).
+TEST(Render, AMeshOfAnySizeGivesThePictureOfItsUnitCopy) {
+  const std::vector<Vec3> unit = {{-1, -0.5, -0.25}, {1, -0.5, 0.5}, {0.25, 1, -0.5}, {0, 0.125, 1}};
+  const std::vector<Tri> tris = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  const std::vector<Rgb> colors = {{200, 30, 30}, {30, 200, 30}, {30, 30, 200}, {200, 200, 30}};
+  RenderOptions o;
+  o.width = 120;
+  o.height = 90;
+  const Rendering want = render(unit, tris, colors, o);
+  std::size_t drawn = 0;
+  for (std::int64_t id : want.id) drawn += id >= 0;
+  EXPECT_GT(drawn, 120u * 90 / 6);
+  for (int e : {-1040, -600, 600, 1000}) {
+    std::vector<Vec3> pts = unit;
+    for (Vec3& p : pts)
+      for (double& x : p) x = std::ldexp(x, e);
+    const Rendering got = render(pts, tris, colors, o);
+    EXPECT_EQ(got.id, want.id) << "2^" << e;
+    EXPECT_EQ(got.image.rgb, want.image.rgb) << "2^" << e;
+  }
 }
 
 TEST(Render, EachPixelShowsTheColourOfTheLeafOfItsTriangle) {

@@ -39,6 +39,8 @@ struct Rendering {
 struct Projector {
   Vec3 right, up, eye;  // orthonormal: eye points at the viewer
   double scale = 1, cx = 0, cy = 0, ox = 0, oy = 0;
+  int shift = 0;  // points are first scaled by 2^shift (meshes beyond 2^±500 in size)
+  Vec3 scaled(const Vec3& p) const;
   std::array<double, 3> project(const Vec3& p) const;
 };
 // The projection render() uses for these points (the used ones) and options.
