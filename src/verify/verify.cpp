@@ -496,12 +496,9 @@ class Verifier {
   // being its end, a new vertex by its recorded support.
   int common_edge(std::uint32_t s, std::uint32_t a, std::uint32_t b) {
     const Tri& T = in_.triangles[s];
-    const std::uint32_t n_in = static_cast<std::uint32_t>(in_.points.size());
     auto names = [&](int e, std::uint32_t v) {
-      const std::uint32_t x = std::min(T[e], T[(e + 1) % 3]), y = std::max(T[e], T[(e + 1) % 3]);
-      if (v < n_in) return v == x || v == y;
-      const std::size_t i = v - n_in;
-      return i < m_.new_vertices.size() && m_.new_vertices[i].support == VertexSupport{VertexSupport::edge, x, y};
+      const std::uint32_t x = T[e], y = T[(e + 1) % 3];
+      return v < in_.points.size() ? v == x || v == y : records_edge(v, x, y);
     };
     int found = -1;
     for (int e = 0; e < 3; ++e)
@@ -605,31 +602,30 @@ class Verifier {
       const std::uint32_t s = u[0];
       const Tri& T = in_.triangles[s];
       int zeros = 0, edge = -1;
+      bool near[3];
       for (int e = 0; e < 3; ++e)
-        if (on(T_[s].edge[e], P_[v])) ++zeros, edge = e;
+        if ((near[e] = on(T_[s].edge[e], P_[v]))) ++zeros, edge = e;
       if (approx_ && zeros >= 1) {
         // Rounded within τ of `zeros` of T's edges (a sliver's corner, or
         // near a corner of T): placed by incidence. An edge fits when its
         // triangles are exactly the vertex's users, the face when only s
         // uses it; between fits the recorded support decides (an edge
         // first); with none, the closest edge (failed below).
-        const NewVertex* rec = i < m_.new_vertices.size() ? &m_.new_vertices[i] : nullptr;
         const bool face_fits = u.size() == 1;
+        const bool face_recorded = i < m_.new_vertices.size() && m_.new_vertices[i].support.kind == VertexSupport::face;
         int fit = -1, closest = -1;
         FT best = 0;
         for (int e = 0; e < 3; ++e) {
-          if (!on(T_[s].edge[e], P_[v])) continue;
-          const std::uint32_t a = std::min(T[e], T[(e + 1) % 3]), b = std::max(T[e], T[(e + 1) % 3]);
-          const auto& ar = around.at(ukey(a, b));
+          if (!near[e]) continue;
+          const auto& ar = around.at(ukey(T[e], T[(e + 1) % 3]));
           const bool fits = ar.size() == u.size() && std::all_of(u.begin(), u.end(), [&](std::uint32_t w) {
                               return std::find(ar.begin(), ar.end(), w) != ar.end();
                             });
-          const bool recorded = rec && rec->support == VertexSupport{VertexSupport::edge, a, b};
-          if (fits && (fit < 0 || recorded)) fit = e;
+          if (fits && (fit < 0 || records_edge(v, T[e], T[(e + 1) % 3]))) fit = e;
           const FT d2 = CGAL::squared_distance(T_[s].edge[e], P_[v]);
           if (closest < 0 || d2 < best) best = d2, closest = e;
         }
-        if (fit >= 0 && !(face_fits && rec && rec->support.kind == VertexSupport::face)) edge = fit, zeros = 1;
+        if (fit >= 0 && !(face_fits && face_recorded)) edge = fit, zeros = 1;
         else if (face_fits) zeros = 0;
         else edge = closest, zeros = 1;
       }
@@ -713,6 +709,13 @@ class Verifier {
       if (list.size() > 1)
         for (std::uint32_t t : list) out[t] = 1;
     return out;
+  }
+
+  // Whether new vertex v records edge support (a, b), in either order.
+  bool records_edge(std::uint32_t v, std::uint32_t a, std::uint32_t b) const {
+    const std::size_t i = v - in_.points.size();
+    return i < m_.new_vertices.size() &&
+           m_.new_vertices[i].support == VertexSupport{VertexSupport::edge, std::min(a, b), std::max(a, b)};
   }
 
   // The recorded support and definition of new vertex v (model.h NewVertex).
