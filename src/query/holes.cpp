@@ -1,10 +1,12 @@
 #include "tetratree/query/holes.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
+
+#include "tetratree/error.h"
 
 namespace tetratree {
 
@@ -23,41 +25,71 @@ std::unordered_map<std::uint64_t, std::uint32_t> edge_counts(const std::vector<T
   return count;
 }
 
-// Loops with, per loop edge, the triangle it belongs to.
+// Loops with, per loop edge, the triangle it belongs to. A boundary edge is
+// an edge with an odd number of triangles (the parity point in solid needs),
+// directed as in the first of them; every vertex then has an even number of
+// boundary edges, so a walk that leaves each vertex by an unused edge closes
+// at its start. The walk takes, at each vertex, its first unused boundary
+// edge leaving it in its triangle's direction, else the first one entering
+// it (a wrongly oriented triangle, or an odd non-manifold edge), walked
+// backwards; loops start at the lowest vertex with an unused edge.
 std::vector<std::pair<BoundaryLoop, std::vector<std::uint32_t>>> loops_with_triangles(
     const std::vector<Vec3>& points, const std::vector<Tri>& triangles) {
   const auto count = edge_counts(triangles);
-  // Directed boundary edges by tail vertex (ordered map: loops in a fixed order).
-  std::multimap<std::uint32_t, std::pair<std::uint32_t, std::uint32_t>> next;  // tail -> (head, triangle)
+  struct Edge {
+    std::uint32_t a, b, tri;
+  };
+  std::vector<Edge> edges;  // in triangle order
+  std::unordered_set<std::uint64_t> taken;
+  std::uint32_t n_vertices = 0;
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t a = triangles[t][i], b = triangles[t][(i + 1) % 3];
-      if (count.at(edge_key(a, b)) == 1) next.emplace(a, std::make_pair(b, static_cast<std::uint32_t>(t)));
+      if (count.at(edge_key(a, b)) % 2 == 1 && taken.insert(edge_key(a, b)).second) {
+        edges.push_back({a, b, static_cast<std::uint32_t>(t)});
+        n_vertices = std::max(n_vertices, std::max(a, b) + 1);
+      }
     }
-  std::vector<std::pair<BoundaryLoop, std::vector<std::uint32_t>>> out;
+  // Per vertex: the edges leaving it, then those entering it, each in edge order.
+  std::vector<std::uint32_t> at(n_vertices + 1, 0), around(2 * edges.size());
+  for (const Edge& e : edges) ++at[e.a + 1], ++at[e.b + 1];
+  for (std::uint32_t v = 0; v < n_vertices; ++v) at[v + 1] += at[v];
+  {
+    std::vector<std::uint32_t> next(at.begin(), at.end() - 1);
+    for (std::uint32_t k = 0; k < edges.size(); ++k) around[next[edges[k].a]++] = k;
+    for (std::uint32_t k = 0; k < edges.size(); ++k) around[next[edges[k].b]++] = k;
+  }
+  std::vector<char> used(edges.size(), 0);
+  std::vector<std::uint32_t> first(at.begin(), at.end() - 1);  // per vertex: no unused edge before it
+  auto unused_edge = [&](std::uint32_t v) -> std::int64_t {
+    while (first[v] < at[v + 1] && used[around[first[v]]]) ++first[v];
+    return first[v] < at[v + 1] ? static_cast<std::int64_t>(around[first[v]]) : -1;
+  };
   auto length = [&](std::uint32_t a, std::uint32_t b) {
     if (points.empty()) return 0.0;
     double s = 0;
     for (int k = 0; k < 3; ++k) s += (points[a][k] - points[b][k]) * (points[a][k] - points[b][k]);
     return std::sqrt(s);
   };
-  while (!next.empty()) {
-    BoundaryLoop loop;
-    std::vector<std::uint32_t> tris;
-    auto it = next.begin();
-    const std::uint32_t start = it->first;
-    std::uint32_t v = start;
-    while (it != next.end()) {
-      const auto [head, tri] = it->second;
-      loop.vertices.push_back(v);
-      loop.length += length(v, head);
-      tris.push_back(tri);
-      next.erase(it);
-      v = head;
-      if (v == start) break;
-      it = next.find(v);
+  std::vector<std::pair<BoundaryLoop, std::vector<std::uint32_t>>> out;
+  for (std::uint32_t start = 0; start < n_vertices; ++start) {
+    while (unused_edge(start) >= 0) {
+      BoundaryLoop loop;
+      std::vector<std::uint32_t> tris;
+      std::uint32_t v = start;
+      do {
+        const std::int64_t k = unused_edge(v);
+        TETRATREE_CHECK(k >= 0, "a boundary walk stopped before its start");
+        const Edge& e = edges[static_cast<std::size_t>(k)];
+        used[static_cast<std::size_t>(k)] = 1;
+        const std::uint32_t w = e.a == v ? e.b : e.a;
+        loop.vertices.push_back(v);
+        loop.length += length(v, w);
+        tris.push_back(e.tri);
+        v = w;
+      } while (v != start);
+      out.emplace_back(std::move(loop), std::move(tris));
     }
-    out.emplace_back(std::move(loop), std::move(tris));
   }
   return out;
 }

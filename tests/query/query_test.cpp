@@ -444,15 +444,20 @@ TEST(QuerySolid, ApexOnSurfaceTriangle) {
   expect_agreement(m, query_points(m, 50, 12, 8), "sphere with O on an edge");
 }
 
-TEST(QuerySolid, OpenMeshIsAnErrorListingItsLoops) {
-  const Model m = model_of(read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off"), 2);
+// The message of SolidQuery's refusal of m ("" when it accepts it).
+std::string solid_refusal(const Model& m) {
   const QueryIndex index(m);
   try {
     SolidQuery solid(index);
-    FAIL() << "no error on an open mesh";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("1 boundary loop: loop 0 ("), std::string::npos) << e.what();
+    return e.what();
   }
+  return "";
+}
+
+TEST(QuerySolid, OpenMeshIsAnErrorListingItsLoops) {
+  const std::string why = solid_refusal(model_of(read_mesh(test::repo_mesh_dir() + "/mesh_with_border.off"), 2));
+  EXPECT_NE(why.find("1 boundary loop: loop 0 ("), std::string::npos) << why;
 }
 
 TEST(QueryRays, HitsAgreeWithBruteForce) {
@@ -634,6 +639,83 @@ TEST(QueryHoles, MeshWithBorder) {
   EXPECT_EQ(kept, input_loops[0].vertices);
   EXPECT_EQ(odd_edges(m.triangles), topo.boundary_edges * 0 + odd_edges(m.triangles));
   EXPECT_GT(odd_edges(m.triangles), 0u);
+}
+
+// Checks that `mesh` has one boundary loop, through `vertices` in order, of
+// `length`, and so has its depth-2 model with apex `apex` (more edges, the same
+// length up to rounding); gives the model.
+Model expect_one_loop(const Mesh& mesh, const std::vector<std::uint32_t>& vertices, double length, const Vec3& apex) {
+  const auto input_loops = boundary_loops(mesh.points, mesh.triangles);
+  EXPECT_EQ(input_loops.size(), 1u);
+  if (input_loops.size() == 1) {
+    EXPECT_EQ(input_loops[0].vertices, vertices);
+    EXPECT_NEAR(input_loops[0].length, length, 1e-15 * length);
+  }
+  TreeOptions t;
+  t.apex_mode = ApexMode::point;
+  t.apex_point = apex;
+  Model m = model_of(mesh, 2, t);
+  const auto loops = holes(m);
+  EXPECT_EQ(loops.size(), 1u);
+  if (loops.size() == 1) {
+    EXPECT_GT(loops[0].vertices.size(), vertices.size());
+    EXPECT_NEAR(loops[0].length, length, 1e-12 * length);
+  }
+  return m;
+}
+
+// A unit square of two triangles, the second one wrongly oriented: its edges
+// run against the first one's, and the loop still goes once around the square
+// (it was two open chains, reported as two holes).
+TEST(QueryHoles, AWronglyOrientedTriangleIsOnTheSameLoop) {
+  expect_one_loop(test::make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 3, 2}}), {0, 1, 2, 3}, 4,
+                  {0.3, 0.4, 0.5});
+}
+
+// An octahedron with a square membrane across its equator: every equator edge
+// has three triangles, so the surface is not closed for parity (point in
+// solid refuses it) and the equator is its one boundary loop (none before: only
+// edges of one triangle counted, and the refusal listed 0 loops).
+TEST(QueryHoles, AnEdgeOfThreeTrianglesIsOnALoop) {
+  const Mesh mesh = test::make_mesh({{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}},
+                                    {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}, {1, 0, 5}, {2, 1, 5}, {3, 2, 5}, {0, 3, 5},
+                                     {0, 1, 2}, {0, 2, 3}});
+  EXPECT_EQ(odd_edges(mesh.triangles), 4u);
+  const std::string why = solid_refusal(expect_one_loop(mesh, {0, 1, 2, 3}, 4 * std::sqrt(2.0), {0.05, 0.02, 0.3}));
+  EXPECT_NE(why.find("1 boundary loop: loop 0 ("), std::string::npos) << why;
+}
+
+// Every loop closes, and each boundary edge (odd number of triangles) is on
+// exactly one loop, once: on meshes of random triangles over few vertices
+// (non-manifold edges, pinches, both orientations).
+TEST(QueryHoles, LoopsCoverTheOddEdgesOnce) {
+  std::mt19937_64 rng(5);
+  for (int round = 0; round < 200; ++round) {
+    const std::uint32_t nv = 4 + static_cast<std::uint32_t>(rng() % 6);
+    std::vector<Vec3> pts;
+    for (std::uint32_t v = 0; v < nv; ++v) pts.push_back({double(rng() % 7), double(rng() % 7), double(rng() % 7)});
+    std::vector<Tri> tris;
+    for (std::size_t k = 0, n = 1 + rng() % 12; k < n; ++k) {
+      const std::uint32_t a = rng() % nv, b = rng() % nv, c = rng() % nv;
+      if (a != b && b != c && a != c) tris.push_back({a, b, c});
+    }
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> odd;
+    for (const Tri& t : tris)
+      for (int i = 0; i < 3; ++i) {
+        auto e = std::minmax(t[i], t[(i + 1) % 3]);
+        odd[{e.first, e.second}] ^= 1;
+      }
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> on_loops;
+    for (const auto& l : boundary_loops(pts, tris)) {
+      ASSERT_FALSE(l.vertices.empty());
+      for (std::size_t i = 0; i < l.vertices.size(); ++i) {
+        auto e = std::minmax(l.vertices[i], l.vertices[(i + 1) % l.vertices.size()]);
+        ++on_loops[{e.first, e.second}];
+      }
+    }
+    for (const auto& [e, o] : odd) EXPECT_EQ(on_loops.count(e) ? on_loops[e] : 0, o) << "round " << round;
+    for (const auto& [e, n] : on_loops) EXPECT_TRUE(odd.count(e) && odd[e] == 1) << "round " << round;
+  }
 }
 
 // --- the curve ---------------------------------------------------------------

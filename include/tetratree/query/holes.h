@@ -1,6 +1,10 @@
 // Holes of a surface: its boundary loops (DESIGN §7). A boundary edge is an
-// undirected edge (by vertex index) with exactly one triangle; a loop chains
-// boundary edges head to tail in their triangles' direction.
+// undirected edge (by vertex index) with an odd number of triangles (the
+// parity point in solid needs: an edge of three triangles is one); a loop
+// chains boundary edges head to tail, in their triangles' direction where it
+// can (a wrongly oriented triangle's edge is walked backwards), and always
+// closes. At a vertex with several boundary edges (a pinch) the walk takes the
+// first edge leaving it in triangle order.
 #pragma once
 #include <cstdint>
 #include <string>
