@@ -53,6 +53,7 @@ Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& tris)
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> boundary_next;  // boundary graph
   for (const auto& [key, c] : edges) {
     const std::uint32_t n = c[0] + c[1];
+    t.odd_edges += n % 2;
     if (n == 1) {
       ++t.boundary_edges;
       const std::uint32_t a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);

@@ -131,6 +131,26 @@ TEST(Cli, InfoSphereIsClosedManifoldGenus0) {
   EXPECT_EQ(line_starting(r.out, "euler characteristic: "), "euler characteristic: 2");
 }
 
+// A closed octahedron with a membrane across its equator: no edge of one
+// triangle, but four of three, which point in solid (parity) refuses.
+TEST(Cli, InfoCountsTheEdgesOfOddParity) {
+  const std::string path = test::write_scratch(
+      "membrane.off",
+      "OFF\n6 10 0\n1 0 0\n0 1 0\n-1 0 0\n0 -1 0\n0 0 1\n0 0 -1\n"
+      "3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n3 1 0 5\n3 2 1 5\n3 3 2 5\n3 0 3 5\n3 0 1 2\n3 0 2 3\n");
+  RunResult r = run_cli({"info", path});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "closed: "), "closed: yes (0 boundary edges, 0 boundary loops)");
+  EXPECT_EQ(line_starting(r.out, "edges with an odd number of triangles: "),
+            "edges with an odd number of triangles: 4 (point in solid needs none)");
+  r = run_cli({"info", sphere()});
+  EXPECT_EQ(line_starting(r.out, "edges with an odd number of triangles: "),
+            "edges with an odd number of triangles: 0 (point in solid needs none)");
+  r = run_cli({"query", path, "--holes"});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "1 hole"), "1 hole (boundary loops)") << r.out;
+}
+
 TEST(Cli, InfoMeshWithBorderIsNotClosed) {
   const RunResult r = run_cli({"info", test::repo_mesh_dir() + "/mesh_with_border.off"});
   ASSERT_EQ(r.status, 0) << describe(r);

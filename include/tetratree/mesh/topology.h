@@ -17,6 +17,7 @@ struct Topology {
   std::size_t boundary_edges = 0;       // with one incident triangle
   std::size_t boundary_loops = 0;
   std::size_t non_manifold_edges = 0;   // with more than two incident triangles
+  std::size_t odd_edges = 0;            // with an odd number of incident triangles (point in solid needs none)
   std::size_t non_manifold_vertices = 0;  // whose triangles form more than one fan
   std::size_t inconsistent_edges = 0;   // two triangles using the edge in the same direction
   std::size_t components = 0;           // connected by shared vertices
