@@ -45,6 +45,8 @@ int run_render(const RenderArgs& a) {
   const ColorBy by = color_by_from_name(a.color);
 
   LoadedModel m = load_model_or_mesh(a.input, a.mesh_input, a.tree, a.arith, a.before_after);
+  // A blank picture would pass for a drawing: refused, nothing written.
+  if (m.model.triangles.empty()) throw InputError(a.input, "nothing to draw: the model has no triangles");
   std::vector<std::int32_t> layers;
   if (by == ColorBy::layer) {
     // Layers are exact: they need the model's exact points (from a .ttx/.ttb,

@@ -295,6 +295,13 @@ TEST(Render, CommandLine) {
   r = test::run_cli({"render", dir + "/missing.off", "-o", dir + "/x.png"});
   EXPECT_EQ(r.status, 1);
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+  // A mesh whose only triangle has zero area: its model is empty, and a blank
+  // picture (written before, exit 0) would pass for a drawing.
+  const std::string flat = test::write_scratch("render_flat.off", "OFF\n3 1 0\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n");
+  r = test::run_cli({"render", flat, "-o", dir + "/x.png"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("nothing to draw: the model has no triangles"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
 }
 
 // `remesh --face-colors leaf` writes the colours render() uses, read back
