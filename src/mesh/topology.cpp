@@ -25,10 +25,17 @@ struct UnionFind {
 };
 }  // namespace
 
-Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& tris) {
+Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& all) {
   Topology t;
   t.vertices = points.size();
-  t.triangles = tris.size();
+  t.triangles = all.size();
+  // A triangle repeating a corner (a removed triangle's tombstone (a, a, a),
+  // or (a, a, b)) has no edges and joins nothing: left out of the rest.
+  std::vector<Tri> tris;
+  tris.reserve(all.size());
+  for (const Tri& f : all)
+    if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2]) tris.push_back(f);
+  t.repeated_corner_triangles = all.size() - tris.size();
   {
     std::vector<std::uint32_t> order(points.size());
     std::iota(order.begin(), order.end(), 0u);
@@ -104,7 +111,7 @@ Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& tris)
   }
   for (std::uint32_t v = 0; v < points.size(); ++v)
     if (used[v] && uf.find(v) == v) ++t.components;
-  t.euler = static_cast<long>(t.used_vertices) - static_cast<long>(t.edges) + static_cast<long>(t.triangles);
+  t.euler = static_cast<long>(t.used_vertices) - static_cast<long>(t.edges) + static_cast<long>(tris.size());
   return t;
 }
 

@@ -151,6 +151,25 @@ TEST(Cli, InfoCountsTheEdgesOfOddParity) {
   EXPECT_EQ(line_starting(r.out, "1 hole"), "1 hole (boundary loops)") << r.out;
 }
 
+// A tetrahedron with two triangles repeating a corner (a removed triangle's
+// tombstone, as an edited mesh is written, and (a, a, b)): they have no
+// edges and leave the topology alone (before, the mesh read as not closed,
+// with 8 edges, 2 odd and 2 non-manifold ones).
+TEST(Cli, InfoLeavesTrianglesRepeatingACornerOut) {
+  const std::string path = test::write_scratch(
+      "tombstones.off", "OFF\n4 6 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 2 0 3\n3 2 2 2\n3 0 0 1\n");
+  const RunResult r = run_cli({"info", path});
+  ASSERT_EQ(r.status, 0) << describe(r);
+  EXPECT_EQ(line_starting(r.out, "triangles: "), "triangles: 6 (2 of zero area)");
+  EXPECT_EQ(line_starting(r.out, "edges: "), "edges: 6");
+  EXPECT_EQ(line_starting(r.out, "closed: "), "closed: yes (0 boundary edges, 0 boundary loops)");
+  EXPECT_EQ(line_starting(r.out, "edges with an odd number of triangles: "),
+            "edges with an odd number of triangles: 0 (point in solid needs none)");
+  EXPECT_EQ(line_starting(r.out, "manifold: "), "manifold: yes (0 non-manifold edges, 0 non-manifold vertices)");
+  EXPECT_EQ(line_starting(r.out, "components: "), "components: 1");
+  EXPECT_EQ(line_starting(r.out, "genus: "), "genus: 0");
+}
+
 TEST(Cli, InfoMeshWithBorderIsNotClosed) {
   const RunResult r = run_cli({"info", test::repo_mesh_dir() + "/mesh_with_border.off"});
   ASSERT_EQ(r.status, 0) << describe(r);
