@@ -17,11 +17,15 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 
+// Triangles per edge. A triangle repeating a corner (a tombstone (a, a, a),
+// or (a, a, b), which names edge a–b twice) adds nothing odd: its "edges"
+// from a vertex to itself are no edges.
 std::unordered_map<std::uint64_t, std::uint32_t> edge_counts(const std::vector<Tri>& triangles) {
   std::unordered_map<std::uint64_t, std::uint32_t> count;
   count.reserve(triangles.size() * 2);
   for (const Tri& t : triangles)
-    for (int i = 0; i < 3; ++i) ++count[edge_key(t[i], t[(i + 1) % 3])];
+    for (int i = 0; i < 3; ++i)
+      if (t[i] != t[(i + 1) % 3]) ++count[edge_key(t[i], t[(i + 1) % 3])];
   return count;
 }
 
@@ -45,7 +49,7 @@ std::vector<std::pair<BoundaryLoop, std::vector<std::uint32_t>>> loops_with_tria
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t a = triangles[t][i], b = triangles[t][(i + 1) % 3];
-      if (count.at(edge_key(a, b)) % 2 == 1 && taken.insert(edge_key(a, b)).second) {
+      if (a != b && count.at(edge_key(a, b)) % 2 == 1 && taken.insert(edge_key(a, b)).second) {
         edges.push_back({a, b, static_cast<std::uint32_t>(t)});
         n_vertices = std::max(n_vertices, std::max(a, b) + 1);
       }

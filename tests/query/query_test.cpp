@@ -687,7 +687,7 @@ TEST(QueryHoles, AnEdgeOfThreeTrianglesIsOnALoop) {
 
 // Every loop closes, and each boundary edge (odd number of triangles) is on
 // exactly one loop, once: on meshes of random triangles over few vertices
-// (non-manifold edges, pinches, both orientations).
+// (non-manifold edges, pinches, both orientations, repeated corners).
 TEST(QueryHoles, LoopsCoverTheOddEdgesOnce) {
   std::mt19937_64 rng(5);
   for (int round = 0; round < 200; ++round) {
@@ -697,13 +697,13 @@ TEST(QueryHoles, LoopsCoverTheOddEdgesOnce) {
     std::vector<Tri> tris;
     for (std::size_t k = 0, n = 1 + rng() % 12; k < n; ++k) {
       const std::uint32_t a = rng() % nv, b = rng() % nv, c = rng() % nv;
-      if (a != b && b != c && a != c) tris.push_back({a, b, c});
+      tris.push_back({a, b, c});  // repeated corners too (tombstones): they change no parity
     }
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> odd;
     for (const Tri& t : tris)
       for (int i = 0; i < 3; ++i) {
         auto e = std::minmax(t[i], t[(i + 1) % 3]);
-        odd[{e.first, e.second}] ^= 1;
+        if (e.first != e.second) odd[{e.first, e.second}] ^= 1;
       }
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> on_loops;
     for (const auto& l : boundary_loops(pts, tris)) {
