@@ -125,7 +125,7 @@ int run_info(const InfoArgs& a) {
   if (given_apex) std::cout << "apex (given): (" << fmt(given) << ")\n";
   std::cout << "closed: " << (t.closed() ? "yes" : "no") << " (" << t.boundary_edges << " boundary edges, "
             << t.boundary_loops << " boundary loops)\n"
-            << "edges with an odd number of triangles: " << t.odd_edges << " (point in solid needs none)\n"
+            << "edges with an odd number of triangles: " << odd_edges(mesh.triangles) << " (point in solid needs none)\n"
             << "manifold: " << (t.manifold() ? "yes" : "no") << " (" << t.non_manifold_edges << " non-manifold edges, "
             << t.non_manifold_vertices << " non-manifold vertices)\n"
             << "consistently oriented: " << (t.oriented() ? "yes" : "no") << "\n"

@@ -35,7 +35,6 @@ Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& all) 
   tris.reserve(all.size());
   for (const Tri& f : all)
     if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2]) tris.push_back(f);
-  t.repeated_corner_triangles = all.size() - tris.size();
   {
     std::vector<std::uint32_t> order(points.size());
     std::iota(order.begin(), order.end(), 0u);
@@ -60,7 +59,6 @@ Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& all) 
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> boundary_next;  // boundary graph
   for (const auto& [key, c] : edges) {
     const std::uint32_t n = c[0] + c[1];
-    t.odd_edges += n % 2;
     if (n == 1) {
       ++t.boundary_edges;
       const std::uint32_t a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);

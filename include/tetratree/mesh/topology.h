@@ -13,12 +13,10 @@ struct Topology {
   std::size_t used_vertices = 0;        // referenced by a triangle
   std::size_t duplicate_vertices = 0;   // vertices equal to an earlier one
   std::size_t edges = 0;                // undirected, by vertex index
-  std::size_t triangles = 0;             // all, as given
-  std::size_t repeated_corner_triangles = 0;  // with a corner twice (tombstones): left out of every count below
+  std::size_t triangles = 0;            // all, as given; those repeating a corner (tombstones) are left out below
   std::size_t boundary_edges = 0;       // with one incident triangle
   std::size_t boundary_loops = 0;
   std::size_t non_manifold_edges = 0;   // with more than two incident triangles
-  std::size_t odd_edges = 0;            // with an odd number of incident triangles (point in solid needs none)
   std::size_t non_manifold_vertices = 0;  // whose triangles form more than one fan
   std::size_t inconsistent_edges = 0;   // two triangles using the edge in the same direction
   std::size_t components = 0;           // connected by shared vertices
