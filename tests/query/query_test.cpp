@@ -637,8 +637,9 @@ TEST(QueryHoles, MeshWithBorder) {
   ASSERT_NE(it, kept.end());
   std::rotate(kept.begin(), it, kept.end());
   EXPECT_EQ(kept, input_loops[0].vertices);
-  EXPECT_EQ(odd_edges(m.triangles), topo.boundary_edges * 0 + odd_edges(m.triangles));
-  EXPECT_GT(odd_edges(m.triangles), 0u);
+  // A manifold mesh: its odd edges are its boundary edges, the loop's edges.
+  EXPECT_EQ(odd_edges(mesh.triangles), topo.boundary_edges);
+  EXPECT_EQ(odd_edges(m.triangles), loops[0].vertices.size());
 }
 
 // Checks that `mesh` has one boundary loop, through `vertices` in order, of
