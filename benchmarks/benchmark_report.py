@@ -52,6 +52,7 @@ def load_runs(path):
             r["final_triangles"] = st.get("final_triangles")
             r["final_points"] = st.get("final_points", st.get("final_vertices"))
             r["leaves"] = st.get("leaves")
+            r["mean_leaf_depth"] = st.get("leaf_depth", {}).get("mean")
             r["ok"] = r["status"] == 0 and (bool(st) or r["tool"] == "verify")
             runs.append(r)
     return runs
@@ -166,7 +167,7 @@ def endtoend(runs, out, machine):
               "floor_s", "fast_over_floor", "filtered_over_floor"]
     rows, md, agg = [], [], {"ff": [], "af": [], "bf": [], "ffw": [], "afw": [], "bfw": [], "ffo": [], "ffow": [],
                              "mismatch": [], "target75k": [], "fast_floor": [], "filt_floor": [], "adaptive": []}
-    per_tri = {}  # (mesh, setting) -> (filtered in-process s per output triangle, leaves)
+    per_tri = {}  # (mesh, setting) -> (filtered in-process s per output triangle, leaves, mean leaf depth)
     for mesh, setting in keys:
         group = [r for r in rs if r["mesh"] == mesh and r["setting"] == setting]
         pick = lambda tool, arith: best([r for r in group if r["tool"] == tool and r["arith"] == arith])
@@ -198,7 +199,7 @@ def endtoend(runs, out, machine):
         r_ffo, r_ffow = ratio(sec(filt_o), sec(fast_o)), ratio(wall(filt_o), wall(fast_o))
         r_fl, r_ffl = ratio(sec(fast), sec(floor)), ratio(sec(filt), sec(floor))
         if filt and filt["ok"] and filt["final_triangles"]:
-            per_tri[(mesh, setting)] = (filt["seconds"] / filt["final_triangles"], filt["leaves"])
+            per_tri[(mesh, setting)] = (filt["seconds"] / filt["final_triangles"], filt["leaves"], filt["mean_leaf_depth"])
         if mesh == "camel_x1" and filt_o and filt_o["ok"]:
             agg["target75k"].append((filt_o["wall_s"], filt_o["seconds"], n_in.get(mesh)))
         for k, v in (("ff", r_ff), ("af", r_af), ("bf", r_bf), ("ffw", r_ffw), ("afw", r_afw), ("bfw", r_bfw),
@@ -234,14 +235,19 @@ def endtoend(runs, out, machine):
                   f"{ms(sec(floor)) if floor else '—'} | {fnum(r_fl, 1)} | {fnum(r_ffl, 1)} |")
     # Adaptive against the uniform tree of the same mesh nearest in leaves, per
     # output triangle (filtered, in-process).
-    for (mesh, setting), (a_cost, a_leaves) in per_tri.items():
+    # Beside it, the same ratio per unit of mean leaf depth (stats leaf_depth):
+    # a piece passes one split per level, and the small leaves of an adaptive
+    # tree lie deeper than the uniform tree's.
+    for (mesh, setting), (a_cost, a_leaves, a_depth) in per_tri.items():
         if setting != "adaptive" or not a_leaves:
             continue
-        uni = [(abs(math.log(l / a_leaves)), c, st, l) for (m, st), (c, l) in per_tri.items()
+        uni = [(abs(math.log(l / a_leaves)), c, st, l, d) for (m, st), (c, l, d) in per_tri.items()
                if m == mesh and st != "adaptive" and l]
         if uni:
-            _, u_cost, u_set, u_leaves = min(uni)
-            agg["adaptive"].append((a_cost / u_cost, mesh, f"{a_leaves} leaves vs {u_set} {u_leaves}"))
+            _, u_cost, u_set, u_leaves, u_depth = min(uni)
+            per_depth = a_cost / a_depth / (u_cost / u_depth) if a_depth and u_depth else None
+            agg["adaptive"].append((a_cost / u_cost, mesh, f"{a_leaves} leaves vs {u_set} {u_leaves}", per_depth,
+                                    a_depth, u_depth))
     write_csv(os.path.join(out, "endtoend.csv"), header, rows)
     with open(os.path.join(out, "endtoend.md"), "w") as f:
         f.write("# End to end: tetratree remesh vs. two CGAL baselines\n\n")
@@ -473,7 +479,10 @@ def summary(out, machine, e2e, scal, par):
             g = geomean([v for v, *_ in ad])
             L.append(f"- **adaptive within 1.5x of a uniform tree of comparable size, per output triangle** "
                      f"(filtered, in-process; the uniform row of the same mesh nearest in leaves): "
-                     f"{sum(v <= 1.5 for v, *_ in ad)} of {len(ad)} meshes met; " + spread(ad) + ".")
+                     f"{sum(v <= 1.5 for v, *_ in ad)} of {len(ad)} meshes met; " + spread([x[:3] for x in ad]) + ".")
+            nd = [(x[3], x[1], f"mean leaf depth {x[4]:.2f} vs {x[5]:.2f}") for x in ad if x[3] is not None]
+            if nd:
+                L.append(f"  Per output triangle and unit of mean leaf depth (stats `leaf_depth`): " + spread(nd) + ".")
         if e2e["fast_floor"]:
             L.append(f"- Against the bare double kernel (tetratree_floor, uniform rows, in-process, no output): "
                      f"fast/floor {spread(e2e['fast_floor'])}; filtered/floor {spread(e2e['filt_floor'])}.")

@@ -1,6 +1,7 @@
 #include "stats_json.h"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "tetratree/error.h"
@@ -17,6 +18,21 @@ std::vector<int> table_codes() {
     if (is_case_code(i)) c.push_back(i);
   return c;
 }
+
+// Output triangles by the depth of their leaf, and the mean depth: a piece
+// at depth d passed d − 1 splits, so this is what the split's cost per
+// output triangle follows (an adaptive tree's small leaves are deep).
+nlohmann::json leaf_depths(const Model& r) {
+  std::map<int, std::size_t> at;
+  for (const NodeKey k : r.node) ++at[key_depth(k)];
+  nlohmann::json triangles = nlohmann::json::object();
+  double sum = 0;
+  for (const auto& [depth, n] : at) {
+    triangles[std::to_string(depth)] = n;
+    sum += static_cast<double>(depth) * static_cast<double>(n);
+  }
+  return {{"mean", r.node.empty() ? 0.0 : sum / static_cast<double>(r.node.size())}, {"triangles", triangles}};
+}
 }  // namespace
 
 nlohmann::json stats_to_json(const Model& r) {
@@ -32,6 +48,7 @@ nlohmann::json stats_to_json(const Model& r) {
       {"nodes", s.nodes},
       {"leaves", s.leaves},
       {"depth", s.depth},
+      {"leaf_depth", leaf_depths(r)},
       {"pieces", s.pieces},
       {"located_triangles", s.located_triangles},
       {"tree", r.tree.describe()},

@@ -13,6 +13,7 @@
 #include "tetratree/cases/cases.h"
 #include "tetratree/io/mesh_io.h"
 #include "tetratree/io/model_io.h"
+#include "tetratree/tree/node_key.h"
 
 namespace tetratree {
 namespace {
@@ -52,6 +53,8 @@ TEST(Outputs, StatsJsonMatchesTheModel) {
   EXPECT_EQ(j.at("nodes"), 504);
   EXPECT_EQ(j.at("leaves"), 384);
   EXPECT_EQ(j.at("depth"), 3);
+  EXPECT_EQ(j.at("leaf_depth").at("triangles"), nlohmann::json({{"3", 8576}}));
+  EXPECT_EQ(j.at("leaf_depth").at("mean"), 3.0);
   EXPECT_EQ(j.at("arithmetic"), "filtered");
   EXPECT_EQ(j.at("tree"), m.tree.describe());
   // Descents started below the roots from the located vertices: some, and
@@ -78,6 +81,30 @@ TEST(Outputs, StatsJsonMatchesTheModel) {
     EXPECT_GE(j.at("timings").at(t).get<double>(), 0.0) << t;
     EXPECT_LE(j.at("timings").at(t).get<double>(), j.at("timings").at("total").get<double>() + 1e-9) << t;
   }
+}
+
+// An adaptive tree's output triangles lie at several depths: the stats count
+// them per depth of their leaf (read here from the leaf's name, r5.0.3 being
+// depth 3) and give the mean.
+TEST(Outputs, StatsJsonCountsTrianglesByLeafDepth) {
+  const std::string dir = test::scratch_dir("outputs_leaf_depth");
+  const std::string in = test::repo_mesh_dir() + "/sphere966.off";
+  const auto r = run_cli({"remesh", in, "--adaptive", "16", "--max-depth", "5", "--stats", dir + "/s.json",
+                          "--exact-out", dir + "/m.ttx"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = read_json(dir + "/s.json");
+  const Model m = read_model(dir + "/m.ttx");
+  std::map<std::string, std::size_t> expected;
+  double sum = 0;
+  for (const NodeKey k : m.node) {
+    const std::string name = key_to_string(k);
+    const int depth = 1 + static_cast<int>(std::count(name.begin(), name.end(), '.'));
+    ++expected[std::to_string(depth)];
+    sum += depth;
+  }
+  ASSERT_GE(expected.size(), 3u) << "the tree should have leaves at several depths";
+  EXPECT_EQ(j.at("leaf_depth").at("triangles"), nlohmann::json(expected));
+  EXPECT_NEAR(j.at("leaf_depth").at("mean").get<double>(), sum / static_cast<double>(m.node.size()), 1e-12);
 }
 
 TEST(Outputs, TableRowsAreTheReferenceFigures) {
