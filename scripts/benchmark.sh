@@ -40,7 +40,9 @@
 #   --build DIR        build directory (default: $TETRATREE_BUILD_DIR, ./build,
 #                      or ../build when it is configured for this source tree)
 #   --out DIR          results directory (default benchmarks/results)
-#   --reps N           repetitions of the fast/filtered runs, best kept (default 3)
+#   --reps N           repetitions of the fast/filtered runs, best kept (default 5:
+#                      with 3, this host's slow-memory spells once left every
+#                      filtered run of a row 1.6x its usual time)
 #   --pmp-max N        baseline (b) only on meshes with at most N triangles (6000)
 #   --pmp-budget S     baseline (b) per-run budget in seconds (120); a mesh's
 #                      deeper settings are skipped once one took more than 60 s
@@ -88,7 +90,7 @@ if [ -z "$MESHDIR" ]; then
   if [ -d "$ROOT/../shared/meshes" ]; then MESHDIR="$ROOT/../shared/meshes"; else MESHDIR="$ROOT/data/meshes"; fi
 fi
 MESHDIR="$(cd "$MESHDIR" && pwd)"
-[ -n "$REPS" ] || REPS=$([ $QUICK = 1 ] && echo 1 || echo 3)
+[ -n "$REPS" ] || REPS=$([ $QUICK = 1 ] && echo 1 || echo 5)
 [ -n "$SCALING_LEVELS" ] || SCALING_LEVELS=$([ $QUICK = 1 ] && echo 2 || echo 4)
 [ -n "$SCALING_MESH" ] || SCALING_MESH="$MESHDIR/fandisk.off"
 [ -f "$SCALING_MESH" ] || SCALING_MESH="$(ls -S "$MESHDIR"/*.off | tail -1)"
