@@ -34,7 +34,7 @@ Topology topology(const std::vector<Vec3>& points, const std::vector<Tri>& all) 
   std::vector<Tri> tris;
   tris.reserve(all.size());
   for (const Tri& f : all)
-    if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2]) tris.push_back(f);
+    if (!repeats_a_corner(f)) tris.push_back(f);
   {
     std::vector<std::uint32_t> order(points.size());
     std::iota(order.begin(), order.end(), 0u);

@@ -39,20 +39,23 @@ std::unordered_map<std::uint64_t, std::uint32_t> edge_counts(const std::vector<T
 // backwards; loops start at the lowest vertex with an unused edge.
 std::vector<std::pair<BoundaryLoop, std::vector<std::uint32_t>>> loops_with_triangles(
     const std::vector<Vec3>& points, const std::vector<Tri>& triangles) {
-  const auto count = edge_counts(triangles);
+  auto count = edge_counts(triangles);
   struct Edge {
     std::uint32_t a, b, tri;
   };
   std::vector<Edge> edges;  // in triangle order
-  std::unordered_set<std::uint64_t> taken;
   std::uint32_t n_vertices = 0;
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t a = triangles[t][i], b = triangles[t][(i + 1) % 3];
-      if (a != b && count.at(edge_key(a, b)) % 2 == 1 && taken.insert(edge_key(a, b)).second) {
-        edges.push_back({a, b, static_cast<std::uint32_t>(t)});
-        n_vertices = std::max(n_vertices, std::max(a, b) + 1);
-      }
+      if (a == b) continue;
+      // An odd edge is taken once, from its first triangle: its count is
+      // then set to 0 (even), so later triangles pass it by.
+      std::uint32_t& c = count.at(edge_key(a, b));
+      if (c % 2 == 0) continue;
+      c = 0;
+      edges.push_back({a, b, static_cast<std::uint32_t>(t)});
+      n_vertices = std::max(n_vertices, std::max(a, b) + 1);
     }
   // Per vertex: the edges leaving it, then those entering it, each in edge order.
   std::vector<std::uint32_t> at(n_vertices + 1, 0), around(2 * edges.size());

@@ -357,7 +357,7 @@ class Verifier {
         fatal = true;
         continue;
       }
-      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) c.fail(f, "triangle ", f, " repeats a vertex");
+      if (repeats_a_corner(t)) c.fail(f, "triangle ", f, " repeats a vertex");
       if (m_.source[f] >= in_.triangles.size()) {
         c.fail(f, "triangle ", f, " has source ", m_.source[f], " out of range");
         fatal = true;

@@ -15,6 +15,10 @@ namespace tetratree {
 using Vec3 = std::array<double, 3>;
 using Tri = std::array<std::uint32_t, 3>;
 
+// Whether t names one vertex twice (an edited mesh's tombstone (a, a, a), or
+// (a, a, b)): such a triangle has no edges and no area.
+inline bool repeats_a_corner(const Tri& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
 struct Mesh {
   std::vector<Vec3> points;               // as in the file, in file order
   std::vector<Tri> triangles;             // after fanning polygons
